@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(bridgemc VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: a study is millions of runs.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BRIDGEMC_NATIVE "Tune the build for this machine's CPU (-march=native)" ON)
+option(BRIDGEMC_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+endif()
+if(BRIDGEMC_NATIVE)
+  add_compile_options(-march=native -mno-avx512f)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(study)
+
+if(BRIDGEMC_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,28 @@
+#!/bin/sh
+# Installs, with apt-get, the Debian packages bridgemc needs that are not there yet.
+# Does nothing (and needs no network or root) when every package is already installed.
+set -eu
+
+PACKAGES="cmake g++ make pkg-config libeigen3-dev libboost-program-options-dev libboost-math-dev \
+nlohmann-json3-dev libsqlite3-dev sqlite3 catch2 librandom123-dev python3 python3-matplotlib"
+
+missing=""
+for p in $PACKAGES; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing="$missing $p"
+  fi
+done
+
+if [ -z "$missing" ]; then
+  exit 0
+fi
+
+echo "bootstrap: installing$missing" >&2
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+# shellcheck disable=SC2086
+$SUDO apt-get install -y -qq --no-install-recommends $missing >/dev/null

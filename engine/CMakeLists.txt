@@ -1,0 +1,23 @@
+# The simulation engine: deck modes, vehicles, road, the coupled crossing and its reference.
+add_library(bridgemc_engine STATIC
+  beam_basis.cpp
+  case_config.cpp
+  crossing.cpp
+  crossing_run.cpp
+  deck_config.cpp
+  deck_modes.cpp
+  json_reader.cpp
+  road_config.cpp
+  road_phases.cpp
+  road_sample.cpp
+  case_runner.cpp
+  road_profile.cpp
+  run_summary.cpp
+  solver_config.cpp
+  transverse_basis.cpp
+  vehicle_config.cpp
+  vehicle_model.cpp
+)
+target_include_directories(bridgemc_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(bridgemc_engine SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(bridgemc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,0 +1,350 @@
+#include "case_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace bridgemc {
+
+namespace {
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error) *error = message;
+  return false;
+}
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void ReadModes(ObjectReader r, ModeSelection* m) {
+  if (r.Has("count") && r.Has("fmax_hz"))
+    throw ConfigError(r.path(), "give either count or fmax_hz, not both");
+  r.Optional("count", &m->count);
+  r.Optional("fmax_hz", &m->fmax_hz);
+  r.Finish();
+}
+
+void ReadBasis(ObjectReader r, RitzBasis* b) {
+  r.Optional("beam_modes", &b->beam_modes);
+  r.Optional("transverse_terms", &b->transverse_terms);
+  r.Optional("elements_per_span", &b->elements_per_span);
+  r.Finish();
+}
+
+AxleConfig ReadAxle(ObjectReader r) {
+  AxleConfig a;
+  a.x = r.Number("x");
+  a.track = r.Number("track");
+  a.mass = r.Number("mass");
+  a.k_tyre = r.Number("k_tyre");
+  a.c_tyre = r.Number("c_tyre");
+  r.Finish();
+  return a;
+}
+
+SuspensionConfig ReadSuspension(ObjectReader r) {
+  SuspensionConfig s;
+  s.x = r.Number("x");
+  s.k = r.Number("k");
+  s.c = r.Number("c");
+  const Json& axles = r.Array("axles");
+  s.axles.clear();
+  for (std::size_t i = 0; i < axles.size(); ++i)
+    s.axles.push_back(AsInteger(axles[i], IndexPath(r.Path("axles"), i)));
+  if (r.Has("shares")) {
+    s.shares = r.Numbers("shares");
+  } else {
+    s.shares.assign(s.axles.size(), s.axles.empty() ? 0.0 : 1.0 / s.axles.size());
+  }
+  r.Finish();
+  return s;
+}
+
+RoadConfig ReadRoad(ObjectReader r) {
+  RoadConfig road;
+  if (r.Has("class") && r.Has("A_r"))
+    throw ConfigError(r.path(), "give either class or A_r, not both");
+  r.Optional("class", &road.iso_class);
+  r.Optional("A_r", &road.A_r);
+  r.Optional("terms", &road.terms);
+  r.Optional("n_max", &road.n_max);
+  r.Optional("period", &road.period);
+  r.Optional("seed", &road.seed);
+  r.Optional("phases", &road.phases);
+  std::string tracks = "shared";
+  r.Optional("tracks", &tracks);
+  if (tracks != "shared" && tracks != "independent")
+    throw ConfigError(r.Path("tracks"), "must be \"shared\" or \"independent\"");
+  road.independent_tracks = tracks == "independent";
+  r.Finish();
+  return road;
+}
+
+ContactConfig ReadContact(ObjectReader r) {
+  ContactConfig c;
+  std::string model = "linear";
+  r.Optional("model", &model);
+  if (model == "linear") {
+    c.model = ContactModel::kLinear;
+  } else if (model == "unilateral") {
+    c.model = ContactModel::kUnilateral;
+  } else {
+    throw ConfigError(r.Path("model"), "must be \"linear\" or \"unilateral\"");
+  }
+  r.Optional("patch_length", &c.patch_length);
+  r.Finish();
+  return c;
+}
+
+SolverConfig ReadSolver(ObjectReader r) {
+  SolverConfig s;
+  r.Optional("dt", &s.dt);
+  r.Optional("newmark_gamma", &s.newmark_gamma);
+  r.Optional("newmark_beta", &s.newmark_beta);
+  std::string coupling = "direct";
+  r.Optional("coupling", &coupling);
+  if (coupling == "direct") {
+    s.coupling = Coupling::kDirect;
+  } else if (coupling == "iterative") {
+    s.coupling = Coupling::kIterative;
+  } else {
+    throw ConfigError(r.Path("coupling"), "must be \"direct\" or \"iterative\"");
+  }
+  r.Optional("tolerance", &s.tolerance);
+  r.Optional("max_iterations", &s.max_iterations);
+  r.Optional("tail", &s.tail);
+  r.Optional("approach", &s.approach);
+  r.Optional("static_step", &s.static_step);
+  r.Finish();
+  return s;
+}
+
+std::vector<EvalPoint> ReadPoints(const Json& j, const std::string& path, const DeckConfig& deck) {
+  if (j.is_object()) {
+    ObjectReader r(j, path);
+    const int girders = r.Integer("girders");
+    r.Finish();
+    if (girders < 1) throw ConfigError(path + ".girders", "must be >= 1");
+    return GirderPoints(deck, girders);
+  }
+  if (!j.is_array()) throw ConfigError(path, "must be an array of points or {\"girders\": n}");
+  std::vector<EvalPoint> points;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    ObjectReader r(j[i], IndexPath(path, i));
+    EvalPoint p;
+    p.label = r.String("label");
+    p.x = r.Number("x");
+    p.y = r.Number("y");
+    r.Finish();
+    points.push_back(p);
+  }
+  return points;
+}
+
+std::vector<LoadPath> ReadLoadPaths(const Json& j, const std::string& path) {
+  if (!j.is_array()) throw ConfigError(path, "must be an array");
+  std::vector<LoadPath> paths;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    ObjectReader r(j[i], IndexPath(path, i));
+    LoadPath p;
+    p.name = "case " + std::to_string(i + 1);
+    r.Optional("name", &p.name);
+    p.y = r.Number("y");
+    r.Finish();
+    paths.push_back(p);
+  }
+  return paths;
+}
+
+RunConfig ReadRun(ObjectReader r) {
+  RunConfig run;
+  r.Optional("speed_kmh", &run.speed_kmh);
+  r.Optional("load_case", &run.load_case);
+  r.Finish();
+  return run;
+}
+
+}  // namespace
+
+std::vector<EvalPoint> GirderPoints(const DeckConfig& deck, int girders) {
+  std::vector<EvalPoint> points;
+  double x0 = 0;
+  for (std::size_t s = 0; s < deck.spans.size(); ++s) {
+    for (int g = 1; g <= girders; ++g) {
+      EvalPoint p;
+      // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "S" + std::string&&.
+      p.label = "S";
+      p.label += std::to_string(s + 1);
+      p.label += 'G';
+      p.label += std::to_string(g);
+      p.x = x0 + 0.5 * deck.spans[s];
+      p.y = (g - 0.5) * deck.width / girders;
+      points.push_back(p);
+    }
+    x0 += deck.spans[s];
+  }
+  return points;
+}
+
+std::vector<LoadPath> PaperLoadPaths(double width) {
+  return {{"case 1", width / 10}, {"case 2", 3 * width / 10}, {"case 3", width / 2}};
+}
+
+bool RunConfig::IsValid(std::string* error) const {
+  if (!std::isfinite(speed_kmh) || speed_kmh <= 0) return Fail(error, "run.speed_kmh: must be > 0");
+  if (load_case < 1) return Fail(error, "run.load_case: must be >= 1");
+  return true;
+}
+
+void CaseConfig::ApplyDefaults() {
+  if (points.empty()) points = GirderPoints(deck, 5);
+  if (load_paths.empty()) load_paths = PaperLoadPaths(deck.width);
+}
+
+bool CaseConfig::IsValid(std::string* error) const {
+  if (!deck.IsValid(error)) return false;
+  if (!vehicle.IsValid(error)) return false;
+  if (!road.IsValid(error)) return false;
+  if (!contact.IsValid(error)) return false;
+  if (!solver.IsValid(error)) return false;
+  if (!run.IsValid(error)) return false;
+  const double L = deck.length();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::string f = "points[" + std::to_string(i) + "]";
+    const EvalPoint& p = points[i];
+    if (p.label.empty()) return Fail(error, f + ".label: must not be empty");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (points[j].label == p.label)
+        return Fail(error, f + ".label: \"" + p.label + "\" is used twice");
+    }
+    if (!(p.x > 0 && p.x < L))
+      return Fail(error, f + ".x: must be inside the deck, 0 < x < " + Num(L));
+    double support = 0;
+    for (std::size_t s = 0; s + 1 < deck.spans.size(); ++s) {
+      support += deck.spans[s];
+      if (std::abs(p.x - support) < 1e-6 * L)
+        return Fail(error, f + ".x: lies on the support at x = " + Num(support) + ", where w = 0");
+    }
+    if (!(p.y >= 0 && p.y <= deck.width))
+      return Fail(error, f + ".y: must be on the deck, 0 <= y <= " + Num(deck.width));
+  }
+  if (load_paths.empty()) return Fail(error, "load_paths: must hold at least one path");
+  for (std::size_t i = 0; i < load_paths.size(); ++i) {
+    if (!(load_paths[i].y >= 0 && load_paths[i].y <= deck.width))
+      return Fail(error, "load_paths[" + std::to_string(i) +
+                             "].y: must be on the deck, 0 <= y <= " + Num(deck.width));
+  }
+  if (run.load_case > static_cast<int>(load_paths.size()))
+    return Fail(error, "run.load_case: there are only " + std::to_string(load_paths.size()) +
+                           " load paths");
+  return true;
+}
+
+DeckConfig ReadDeckConfig(const Json& json, const std::string& path) {
+  ObjectReader r(json, path);
+  DeckConfig d;
+  d.spans = r.Numbers("spans");
+  d.width = r.Number("width");
+  d.thickness = r.Number("thickness");
+  d.density = r.Number("density");
+  d.D_x = r.Number("D_x");
+  d.D_y = r.Number("D_y");
+  d.D_xy = r.Number("D_xy");
+  d.nu_xy = r.Number("nu_xy");
+  r.Optional("damping_ratio", &d.damping_ratio);
+  if (r.Has("modes")) ReadModes(r.Object("modes"), &d.modes);
+  if (r.Has("basis")) ReadBasis(r.Object("basis"), &d.basis);
+  r.Finish();
+  std::string error;
+  // IsValid names fields from "deck."; re-root them at `path` for a deck that sits elsewhere.
+  if (!d.IsValid(&error)) {
+    if (path != "deck" && error.rfind("deck.", 0) == 0) error = path + error.substr(4);
+    throw ConfigError(error);
+  }
+  return d;
+}
+
+VehicleConfig ReadVehicleConfig(const Json& json, const std::string& path) {
+  ObjectReader r(json, path);
+  VehicleConfig v;
+  std::string type = "rigid_chassis";
+  r.Optional("type", &type);
+  r.Optional("name", &v.name);
+  r.Optional("gravity", &v.gravity);
+  if (type == "rigid_chassis") {
+    v.type = VehicleType::kRigidChassis;
+    ObjectReader body = r.Object("body");
+    v.body.mass = body.Number("mass");
+    v.body.pitch_inertia = body.Number("pitch_inertia");
+    v.body.roll_inertia = body.Number("roll_inertia");
+    body.Finish();
+    r.Optional("scale_inertia_with_mass", &v.scale_inertia_with_mass);
+    const Json& axles = r.Array("axles");
+    for (std::size_t i = 0; i < axles.size(); ++i)
+      v.axles.push_back(ReadAxle(ObjectReader(axles[i], IndexPath(r.Path("axles"), i))));
+    const Json& sus = r.Array("suspensions");
+    for (std::size_t i = 0; i < sus.size(); ++i)
+      v.suspensions.push_back(
+          ReadSuspension(ObjectReader(sus[i], IndexPath(r.Path("suspensions"), i))));
+  } else if (type == "sprung_mass") {
+    v.type = VehicleType::kSprungMass;
+    v.name = "sprung mass";
+    r.Optional("name", &v.name);
+    ObjectReader s = r.Object("sprung");
+    v.sprung.mass = s.Number("mass");
+    v.sprung.k = s.Number("k");
+    s.Optional("c", &v.sprung.c);
+    s.Optional("y", &v.sprung.y);
+    s.Finish();
+  } else if (type == "moving_force") {
+    v.type = VehicleType::kMovingForce;
+    v.name = "moving force";
+    r.Optional("name", &v.name);
+    const Json& loads = r.Array("loads");
+    for (std::size_t i = 0; i < loads.size(); ++i) {
+      ObjectReader l(loads[i], IndexPath(r.Path("loads"), i));
+      PointLoadConfig p;
+      l.Optional("x", &p.x);
+      l.Optional("y", &p.y);
+      p.force = l.Number("force");
+      l.Finish();
+      v.loads.push_back(p);
+    }
+  } else {
+    throw ConfigError(r.Path("type"),
+                      "must be \"rigid_chassis\", \"sprung_mass\" or \"moving_force\"");
+  }
+  r.Finish();
+  std::string error;
+  if (!v.IsValid(&error)) {
+    if (path != "vehicle" && error.rfind("vehicle.", 0) == 0) error = path + error.substr(7);
+    throw ConfigError(error);
+  }
+  return v;
+}
+
+CaseConfig ReadCaseConfig(const Json& json) {
+  ObjectReader r(json, "");
+  CaseConfig c;
+  r.Optional("description", &c.description);
+  c.deck = ReadDeckConfig(r.Raw("deck"));
+  if (r.Has("vehicle")) c.vehicle = ReadVehicleConfig(r.Raw("vehicle"));
+  if (r.Has("road")) c.road = ReadRoad(r.Object("road"));
+  if (r.Has("contact")) c.contact = ReadContact(r.Object("contact"));
+  if (r.Has("solver")) c.solver = ReadSolver(r.Object("solver"));
+  if (r.Has("points")) c.points = ReadPoints(r.Raw("points"), "points", c.deck);
+  if (r.Has("load_paths")) c.load_paths = ReadLoadPaths(r.Raw("load_paths"), "load_paths");
+  if (r.Has("run")) c.run = ReadRun(r.Object("run"));
+  r.Finish();
+  c.ApplyDefaults();
+  RequireValid(c);
+  return c;
+}
+
+CaseConfig LoadCaseConfig(const std::string& filename) {
+  return ReadCaseConfig(ReadJsonFile(filename));
+}
+
+}  // namespace bridgemc

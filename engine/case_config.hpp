@@ -1,0 +1,64 @@
+// A whole case: deck, vehicle, road, contact, solver, evaluation points, load paths and the run
+// that `bridgemc simulate` makes by default. Read from JSON (see README, "Configuration").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "deck_config.hpp"
+#include "json_reader.hpp"
+#include "road_config.hpp"
+#include "solver_config.hpp"
+#include "vehicle_config.hpp"
+
+namespace bridgemc {
+
+struct EvalPoint {
+  std::string label;  // e.g. "S2G3": span 2, girder 3
+  double x = 0;       // m from the entrance support
+  double y = 0;       // m from the edge y = 0
+};
+
+struct LoadPath {
+  std::string name;  // e.g. "case 3"
+  double y = 0;      // the vehicle centreline (m)
+};
+
+struct RunConfig {
+  // Vehicle speed (km/h).
+  double speed_kmh = 100.0;
+  // Load path: 1-based index into load_paths.
+  int load_case = 3;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct CaseConfig {
+  std::string description;
+  DeckConfig deck;
+  VehicleConfig vehicle = VehicleConfig::PaperTruck();
+  RoadConfig road;
+  ContactConfig contact;
+  SolverConfig solver;
+  // Empty means the default: the middle of each span on five girder lines.
+  std::vector<EvalPoint> points;
+  // Empty means the paper's three load cases: y = b/10, 3b/10, b/2.
+  std::vector<LoadPath> load_paths;
+  RunConfig run;
+
+  // Fills empty points and load paths with their defaults.
+  void ApplyDefaults();
+  bool IsValid(std::string* error) const;
+};
+
+// The middle of each span on `girders` lines y_g = (g - 0.5) b / girders, labelled S{span}G{g}.
+std::vector<EvalPoint> GirderPoints(const DeckConfig& deck, int girders);
+std::vector<LoadPath> PaperLoadPaths(double width);
+
+// Reading: every error is a ConfigError naming the field.
+DeckConfig ReadDeckConfig(const Json& json, const std::string& path = "deck");
+VehicleConfig ReadVehicleConfig(const Json& json, const std::string& path = "vehicle");
+CaseConfig ReadCaseConfig(const Json& json);
+CaseConfig LoadCaseConfig(const std::string& filename);
+
+}  // namespace bridgemc

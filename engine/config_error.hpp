@@ -1,0 +1,34 @@
+// The one error type of configuration input: it names the field (a JSON path such as
+// "vehicle.axles[2].k_tyre") and the reason, and prints as "field: reason".
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace bridgemc {
+
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(const std::string& field, const std::string& reason)
+      : std::runtime_error(field.empty() ? reason : field + ": " + reason),
+        field_(field),
+        reason_(reason) {}
+  // A message that is already "field: reason", as IsValid() writes them.
+  explicit ConfigError(const std::string& message) : std::runtime_error(message) {}
+
+  const std::string& field() const { return field_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string field_;
+  std::string reason_;
+};
+
+// Throws ConfigError with the IsValid() message of `config`, prefixed by `prefix` if given.
+template <typename Config>
+void RequireValid(const Config& config, const std::string& prefix = "") {
+  std::string error;
+  if (!config.IsValid(&error)) throw ConfigError(prefix + error);
+}
+
+}  // namespace bridgemc

@@ -1,0 +1,188 @@
+#include "crossing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "config_error.hpp"
+#include "small_solve.hpp"
+
+namespace bridgemc {
+
+Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, double path_y,
+                   std::vector<EvalPoint> points, SolverConfig solver, ContactConfig contact)
+    : deck_(std::move(deck)),
+      vehicle_(std::move(vehicle)),
+      path_y_(path_y),
+      points_(std::move(points)),
+      solver_(solver),
+      contact_(contact) {
+  RequireValid(solver_);
+  RequireValid(contact_);
+  nm_ = deck_->count();
+  nv_ = vehicle_.dof_count();
+  nc_ = vehicle_.contact_count();
+  np_ = static_cast<int>(points_.size());
+  length_ = deck_->length();
+  const double b = deck_->width();
+
+  // Contacts and the wheel tracks they run on (one ModeTrack per distinct y).
+  std::vector<double> track_y;
+  for (int k = 0; k < nc_; ++k) {
+    const VehicleContact& c = vehicle_.contacts[k];
+    const double y = path_y_ + c.y_offset;
+    if (y < -1e-9 || y > b + 1e-9) {
+      std::ostringstream m;
+      m << "wheel " << c.label << " runs at y = " << y << " m, off the deck (0 <= y <= " << b
+        << "); move the load path or narrow the track";
+      throw ConfigError("load path y = " + std::to_string(path_y_), m.str());
+    }
+    behind_.push_back(c.behind_front);
+    k_.push_back(c.k_tyre);
+    c_.push_back(c.c_tyre);
+    W_.push_back(c.static_load);
+    dof_.push_back(c.dof);
+    left_road_.push_back(c.y_offset >= 0 ? 1 : 0);
+    w_ref_ = std::max(w_ref_, c.static_load);
+    int t = 0;
+    while (t < static_cast<int>(track_y.size()) && std::abs(track_y[t] - y) > 1e-12) ++t;
+    if (t == static_cast<int>(track_y.size())) {
+      track_y.push_back(y);
+      tracks_.push_back(deck_->Track(std::clamp(y, 0.0, b)));
+    }
+    track_of_.push_back(t);
+  }
+
+  point_modes_.assign(static_cast<std::size_t>(np_) * nm_, 0.0);
+  std::vector<double> dx(nm_);
+  for (int p = 0; p < np_; ++p)
+    deck_->Evaluate(points_[p].x, points_[p].y, &point_modes_[static_cast<std::size_t>(p) * nm_],
+                    dx.data());
+
+  // Newmark constants (general gamma, beta; the defaults give the average acceleration rule).
+  const double dt = solver_.dt, g = solver_.newmark_gamma, be = solver_.newmark_beta;
+  a0_ = 1 / (be * dt * dt);
+  a1_ = g / (be * dt);
+  a2_ = 1 / (be * dt);
+  a3_ = 1 / (2 * be) - 1;
+  a4_ = g / be - 1;
+  a5_ = dt / 2 * (g / be - 2);
+  const double xi = deck_->config().damping_ratio;
+  for (int n = 0; n < nm_; ++n) {
+    const double w = deck_->omega()(n);
+    const double c = 2 * xi * w;
+    const double inv = 1 / (w * w + a1_ * c + a0_);
+    omega2_.push_back(w * w);
+    damp_.push_back(c);
+    inv_d_.push_back(inv);
+    pred_q_.push_back((a0_ + a1_ * c) * inv);
+    pred_qd_.push_back((a2_ + a4_ * c) * inv);
+    pred_qdd_.push_back((a3_ + a5_ * c) * inv);
+  }
+
+  const Eigen::MatrixXd E = vehicle_.ContactMap();
+  if (nv_ > 0) {
+    const Eigen::MatrixXd Khat = vehicle_.K + a1_ * vehicle_.C + a0_ * vehicle_.M;
+    Kinv_ = Khat.inverse();
+    B_ = Kinv_ * E;
+    Fv_ = E.transpose() * B_;
+    mass_diag_ = vehicle_.M.diagonal();
+    Cv_ = vehicle_.C;
+    const Eigen::MatrixXd Kt = vehicle_.TyreStiffness().asDiagonal();
+    const Eigen::MatrixXd Ktot = vehicle_.K + E * Kt * E.transpose();
+    S_ = Kt - Kt * E.transpose() * Ktot.ldlt().solve(E * Kt);
+  } else {
+    Fv_ = Eigen::MatrixXd::Zero(nc_, nc_);
+    S_ = Eigen::MatrixXd::Zero(nc_, nc_);
+  }
+  FW_ = Fv_ * Eigen::Map<const Eigen::VectorXd>(W_.data(), nc_);
+  Av_.assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
+  for (int j = 0; j < nc_; ++j) {
+    for (int k = 0; k < nc_; ++k)
+      Av_[j * nc_ + k] = (j == k ? 1.0 : 0.0) + (k_[j] + a1_ * c_[j]) * Fv_(j, k);
+  }
+  ComputeStaticReference();
+}
+
+long Crossing::StepCount(double speed) const {
+  const double distance = length_ + vehicle_.length() + solver_.approach;
+  return static_cast<long>(std::ceil(distance / (speed * solver_.dt) - 1e-9)) +
+         static_cast<long>(std::ceil(solver_.tail / solver_.dt - 1e-9));
+}
+
+void Crossing::StaticDeflection(double front_x, double* w_points) const {
+  // (I + S G) P = W with G_jk = sum_n phi_jn phi_kn / omega_n^2 over the wheels on the deck;
+  // then the deck's static modal coordinates q_n = -sum_k phi_kn P_k / omega_n^2.
+  std::vector<double> phi(static_cast<std::size_t>(nc_) * nm_, 0.0), dphi(nm_);
+  std::vector<int> on;
+  for (int k = 0; k < nc_; ++k) {
+    const double x = front_x - behind_[k];
+    if (x > 0 && x < length_) {
+      tracks_[track_of_[k]].Evaluate(x, &phi[static_cast<std::size_t>(k) * nm_], dphi.data());
+      on.push_back(k);
+    }
+  }
+  std::vector<double> A(static_cast<std::size_t>(nc_) * nc_, 0.0), P(W_);
+  for (int j = 0; j < nc_; ++j) A[j * nc_ + j] = 1.0;
+  for (int j : on) {
+    for (int k : on) {
+      double g = 0;
+      for (int n = 0; n < nm_; ++n) g += phi[j * nm_ + n] * phi[k * nm_ + n] / omega2_[n];
+      for (int i = 0; i < nc_; ++i) A[i * nc_ + k] += S_(i, j) * g;
+    }
+  }
+  SolveSmall(nc_, A.data(), P.data());
+  std::vector<double> q(nm_, 0.0);
+  for (int k : on) {
+    for (int n = 0; n < nm_; ++n) q[n] -= phi[k * nm_ + n] * P[k] / omega2_[n];
+  }
+  for (int p = 0; p < np_; ++p) {
+    double w = 0;
+    for (int n = 0; n < nm_; ++n) w += point_modes_[static_cast<std::size_t>(p) * nm_ + n] * q[n];
+    w_points[p] = w;
+  }
+}
+
+void Crossing::ComputeStaticReference() {
+  static_.step = solver_.static_step;
+  static_.w_max_abs.assign(np_, 0.0);
+  static_.at_front_x.assign(np_, 0.0);
+  const double end = length_ + vehicle_.length();
+  const long count = static_cast<long>(std::ceil(end / static_.step));
+  std::vector<double> w(np_);
+  for (long i = 0; i <= count; ++i) {
+    const double x = std::min(end, i * static_.step);
+    StaticDeflection(x, w.data());
+    for (int p = 0; p < np_; ++p) {
+      if (std::abs(w[p]) > static_.w_max_abs[p]) {
+        static_.w_max_abs[p] = std::abs(w[p]);
+        static_.at_front_x[p] = x;
+      }
+    }
+  }
+}
+
+void CrossingWorkspace::Prepare(const Crossing& c) {
+  if (nm_ == c.nm_ && nv_ == c.nv_ && nc_ == c.nc_ && np_ == c.np_) return;
+  nm_ = c.nm_, nv_ = c.nv_, nc_ = c.nc_, np_ = c.np_;
+  for (auto* v : {&q, &qd, &qdd, &qt, &ud, &qn}) v->assign(nm_, 0.0);
+  for (auto* v : {&Z, &Zd, &Zdd, &Zt, &uv, &rhs, &tmp, &Zn}) v->assign(nv_, 0.0);
+  for (auto* v : {&phi, &psi, &phibar}) v->assign(static_cast<std::size_t>(nc_) * nm_, 0.0);
+  for (auto* v : {&A, &Afull, &G}) v->assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
+  for (auto* v : {&b, &bfull, &P, &Pn, &r, &rp, &xk, &p_max, &p_min, &p_sum, &p_sum2, &w_contact,
+                  &wx_contact, &wt, &wxt, &wu, &zt, &zu})
+    v->assign(nc_, 0.0);
+  for (auto* v : {&w_points, &w_max, &t_max}) v->assign(np_, 0.0);
+  on_deck.assign(nc_, 0);
+  active.assign(nc_, 1);
+  lift.assign(nc_, 0);
+}
+
+std::shared_ptr<Crossing> MakeCrossing(const CaseConfig& config,
+                                       std::shared_ptr<const DeckModes> deck,
+                                       const VehicleConfig& vehicle, double path_y) {
+  return std::make_shared<Crossing>(std::move(deck), BuildVehicle(vehicle), path_y, config.points,
+                                    config.solver, config.contact);
+}
+
+}  // namespace bridgemc

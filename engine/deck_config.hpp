@@ -1,0 +1,57 @@
+// Configuration of the deck: geometry, orthotropic rigidities, damping, which modes to keep and
+// how fine the Rayleigh-Ritz basis is. Units are SI throughout (m, kg, N, s).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace bridgemc {
+
+struct ModeSelection {
+  // Keep the lowest `count` modes (used when fmax_hz <= 0).
+  int count = 25;
+  // Keep every mode up to this frequency (Hz) instead, when > 0.
+  double fmax_hz = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RitzBasis {
+  // Continuous-beam modes along the deck in the Rayleigh-Ritz basis.
+  int beam_modes = 30;
+  // Legendre polynomials across the width in the basis.
+  int transverse_terms = 14;
+  // Cubic Hermite elements per span that discretise the continuous-beam modes.
+  int elements_per_span = 40;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct DeckConfig {
+  // Span lengths l_1..l_n (m), entrance to exit.
+  std::vector<double> spans = {24.0, 30.0, 24.0};
+  // Deck width b (m), between the free long edges.
+  double width = 13.715;
+  // Plate thickness h (m); the mass per area is density * thickness.
+  double thickness = 0.212;
+  // Density rho (kg/m^3).
+  double density = 3265.0;
+  // Flexural rigidity along x (N m).
+  double D_x = 2.41e9;
+  // Flexural rigidity across (N m).
+  double D_y = 2.18e7;
+  // Torsional rigidity (N m).
+  double D_xy = 1.14e8;
+  // Poisson ratio nu_xy; H = nu_xy D_y + 2 D_xy.
+  double nu_xy = 0.3;
+  // Modal damping ratio, the same for every mode (the paper gives none).
+  double damping_ratio = 0.02;
+  ModeSelection modes;
+  RitzBasis basis;
+
+  double length() const;
+  double mass_per_area() const { return density * thickness; }
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace bridgemc

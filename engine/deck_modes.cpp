@@ -1,0 +1,219 @@
+#include "deck_modes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace bridgemc {
+
+namespace {
+
+int KeptModeCount(const DeckConfig& c, const Eigen::VectorXd& hz) {
+  const int available = static_cast<int>(hz.size());
+  if (c.modes.fmax_hz > 0) {
+    int n = 0;
+    while (n < available && hz(n) <= c.modes.fmax_hz) ++n;
+    return std::max(n, 1);
+  }
+  return std::min(c.modes.count, available);
+}
+
+}  // namespace
+
+DeckModes::DeckModes(const DeckConfig& config)
+    : config_(config),
+      beam_(config.spans, config.basis.elements_per_span, config.basis.beam_modes),
+      transverse_(config.width, config.basis.transverse_terms) {
+  std::string error;
+  if (!config.IsValid(&error)) throw std::invalid_argument(error);
+  const int nx = beam_.count();
+  const int ny = transverse_.count();
+  const int n = nx * ny;
+
+  // Stiffness of the Ritz basis from the strain energy density
+  // 1/2 [D_x w_xx^2 + 2 nu_xy D_y w_xx w_yy + D_y w_yy^2 + 4 D_xy w_xy^2].
+  // x-integrals: X_i X_j = delta, X_i'' X_j'' = lambda_i delta, X_i'' X_j = -(X_i' X_j') (the
+  // boundary terms vanish because X = 0 at every support); y-integrals from TransverseBasis.
+  const Eigen::VectorXd& lam = beam_.lambda();
+  const Eigen::MatrixXd& a11 = beam_.slope_gram();
+  const Eigen::MatrixXd& b2 = transverse_.curvature_gram();
+  const Eigen::MatrixXd& b20 = transverse_.curvature_value();
+  const Eigen::MatrixXd& b11 = transverse_.slope_gram();
+  const double nuDy = config.nu_xy * config.D_y;
+  Eigen::MatrixXd K(n, n);
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < nx; ++j) {
+      const double a0 = (i == j) ? 1.0 : 0.0;
+      const double a2 = (i == j) ? lam(i) : 0.0;
+      const double a20 = -a11(i, j);  // X_i'' X_j
+      for (int k = 0; k < ny; ++k) {
+        for (int l = 0; l < ny; ++l) {
+          const double b0 = (k == l) ? 1.0 : 0.0;
+          K(i * ny + k, j * ny + l) = config.D_x * a2 * b0 + config.D_y * a0 * b2(k, l) +
+                                      nuDy * (a20 * b20(l, k) + a20 * b20(k, l)) +
+                                      4 * config.D_xy * a11(i, j) * b11(k, l);
+        }
+      }
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(K);
+  if (eig.info() != Eigen::Success) throw std::runtime_error("DeckModes: eigen solver failed");
+  const double m = config.mass_per_area();
+  const Eigen::VectorXd w2 = (eig.eigenvalues() / m).cwiseMax(0.0);
+  all_hz_ = w2.cwiseSqrt() / (2 * std::numbers::pi);
+  const int kept = KeptModeCount(config, all_hz_);
+  omega_ = w2.head(kept).cwiseSqrt();
+
+  // Mass normalisation: the basis is orthonormal, so phi = c / sqrt(m) for unit-norm c.
+  const Eigen::MatrixXd& nodal = beam_.nodal();
+  const int ndof = static_cast<int>(nodal.rows());
+  shape_.resize(ndof * ny, kept);
+  for (int mode = 0; mode < kept; ++mode) {
+    Eigen::VectorXd c = eig.eigenvectors().col(mode) / std::sqrt(m);
+    Eigen::Index big = 0;
+    c.cwiseAbs().maxCoeff(&big);
+    if (c(big) < 0) c = -c;
+    const Eigen::Map<const Eigen::MatrixXd> C(c.data(), ny, nx);  // C(k, i)
+    const Eigen::MatrixXd S = nodal * C.transpose();              // ndof x ny
+    for (int d = 0; d < ndof; ++d) {
+      for (int k = 0; k < ny; ++k) shape_(d * ny + k, mode) = S(d, k);
+    }
+  }
+}
+
+Eigen::VectorXd DeckModes::frequencies_hz() const { return omega_ / (2 * std::numbers::pi); }
+
+void DeckModes::Evaluate(double x, double y, double* phi, double* dphidx, double* dphidy) const {
+  const int n = count();
+  if (x < 0 || x > length()) {
+    for (int i = 0; i < n; ++i) {
+      phi[i] = 0;
+      if (dphidx) dphidx[i] = 0;
+      if (dphidy) dphidy[i] = 0;
+    }
+    return;
+  }
+  const int ny = transverse_.count();
+  std::vector<double> yv(ny), yd(ny), ydd(ny);
+  transverse_.Evaluate(y, yv.data(), yd.data(), ydd.data());
+  int e;
+  double s;
+  beam_.Locate(x, &e, &s);
+  const HermiteShape h = HermiteShape::At(s, beam_.element_length(e));
+  for (int mode = 0; mode < n; ++mode) {
+    double v = 0, vx = 0, vy = 0;
+    for (int a = 0; a < 4; ++a) {
+      const int d = 2 * e + a;
+      double sy = 0, sdy = 0;
+      for (int k = 0; k < ny; ++k) {
+        sy += shape_(d * ny + k, mode) * yv[k];
+        sdy += shape_(d * ny + k, mode) * yd[k];
+      }
+      v += h.n[a] * sy;
+      vx += h.dn[a] * sy;
+      vy += h.n[a] * sdy;
+    }
+    phi[mode] = v;
+    if (dphidx) dphidx[mode] = vx;
+    if (dphidy) dphidy[mode] = vy;
+  }
+}
+
+double DeckModes::Value(int mode, double x, double y) const {
+  if (x < 0 || x > length()) return 0.0;
+  const int ny = transverse_.count();
+  std::vector<double> yv(ny);
+  transverse_.Evaluate(y, yv.data(), nullptr, nullptr);
+  int e;
+  double s;
+  beam_.Locate(x, &e, &s);
+  const HermiteShape h = HermiteShape::At(s, beam_.element_length(e));
+  double v = 0;
+  for (int a = 0; a < 4; ++a) {
+    const int d = 2 * e + a;
+    double sy = 0;
+    for (int k = 0; k < ny; ++k) sy += shape_(d * ny + k, mode) * yv[k];
+    v += h.n[a] * sy;
+  }
+  return v;
+}
+
+void DeckModes::Curvatures(int mode, double x, double y, double* wxx, double* wyy,
+                           double* wxy) const {
+  const int ny = transverse_.count();
+  std::vector<double> yv(ny), yd(ny), ydd(ny);
+  transverse_.Evaluate(y, yv.data(), yd.data(), ydd.data());
+  int e;
+  double s;
+  beam_.Locate(std::clamp(x, 0.0, length()), &e, &s);
+  const HermiteShape h = HermiteShape::At(s, beam_.element_length(e));
+  double xx = 0, yy = 0, xy = 0;
+  for (int a = 0; a < 4; ++a) {
+    const int d = 2 * e + a;
+    double sy = 0, sdy = 0, sddy = 0;
+    for (int k = 0; k < ny; ++k) {
+      const double c = shape_(d * ny + k, mode);
+      sy += c * yv[k];
+      sdy += c * yd[k];
+      sddy += c * ydd[k];
+    }
+    xx += h.ddn[a] * sy;
+    yy += h.n[a] * sddy;
+    xy += h.dn[a] * sdy;
+  }
+  *wxx = xx;
+  *wyy = yy;
+  *wxy = xy;
+}
+
+ModeTrack DeckModes::Track(double y) const {
+  const int ny = transverse_.count();
+  std::vector<double> yv(ny);
+  transverse_.Evaluate(y, yv.data(), nullptr, nullptr);
+  const int ndof = static_cast<int>(shape_.rows()) / ny;
+  Eigen::MatrixXd dofs(count(), ndof);
+  for (int mode = 0; mode < count(); ++mode) {
+    for (int d = 0; d < ndof; ++d) {
+      double sum = 0;
+      for (int k = 0; k < ny; ++k) sum += shape_(d * ny + k, mode) * yv[k];
+      dofs(mode, d) = sum;
+    }
+  }
+  return ModeTrack(&beam_, std::move(dofs), y);
+}
+
+ModeShapeInfo DeckModes::Describe(int mode) const {
+  // Sample the shape on a grid, find its largest deflection, and count sign changes through it.
+  const int nxs = 400, nys = 60;
+  double best = -1, bx = 0, by = 0;
+  auto w = [&](double x, double y) { return Value(mode, x, y); };
+  for (int i = 0; i <= nxs; ++i) {
+    for (int j = 0; j <= 12; ++j) {
+      const double x = length() * i / nxs, y = width() * j / 12;
+      const double v = std::abs(w(x, y));
+      if (v > best) best = v, bx = x, by = y;
+    }
+  }
+  auto count_changes = [&](auto&& f, int samples) {
+    int changes = 0;
+    double prev = 0;
+    for (int i = 0; i <= samples; ++i) {
+      const double v = f(i);
+      if (std::abs(v) < 1e-6 * best) continue;  // on a node line or a support
+      if (prev != 0 && (v > 0) != (prev > 0)) ++changes;
+      prev = v;
+    }
+    return changes;
+  };
+  ModeShapeInfo info;
+  info.longitudinal_half_waves =
+      1 + count_changes([&](int i) { return w(length() * i / nxs, by); }, nxs);
+  info.transverse_nodal_lines = count_changes([&](int j) { return w(bx, width() * j / nys); }, nys);
+  info.kind = info.transverse_nodal_lines == 0   ? "bending"
+              : info.transverse_nodal_lines == 1 ? "torsion"
+                                                 : "transverse bending";
+  return info;
+}
+
+}  // namespace bridgemc

@@ -1,0 +1,87 @@
+#include "road_config.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace bridgemc {
+
+namespace {
+bool Fail(std::string* error, const std::string& message) {
+  if (error) *error = message;
+  return false;
+}
+}  // namespace
+
+const std::vector<IsoClass>& IsoClasses() {
+  static const std::vector<IsoClass> table = {{'A', 16e-6},    {'B', 64e-6},    {'C', 256e-6},
+                                              {'D', 1024e-6},  {'E', 4096e-6},  {'F', 16384e-6},
+                                              {'G', 65536e-6}, {'H', 262144e-6}};
+  return table;
+}
+
+const IsoClass* IsoClassByName(const std::string& name) {
+  if (name.size() != 1) return nullptr;
+  for (const auto& c : IsoClasses()) {
+    if (c.name == std::toupper(static_cast<unsigned char>(name[0]))) return &c;
+  }
+  return nullptr;
+}
+
+double ArFromGd(double gd) { return 0.02 * std::numbers::pi * std::numbers::pi * gd; }
+double GdFromAr(double ar) { return ar / (0.02 * std::numbers::pi * std::numbers::pi); }
+
+void IsoClassArRange(const IsoClass& c, double* low, double* high) {
+  *low = ArFromGd(c.gd_0_1 / 2);
+  *high = ArFromGd(c.gd_0_1 * 2);
+}
+
+std::string ClassifyAr(double ar) {
+  if (ar <= 0) return "smooth";
+  for (const auto& c : IsoClasses()) {
+    double lo, hi;
+    IsoClassArRange(c, &lo, &hi);
+    if (ar < hi) return std::string(1, c.name);
+  }
+  return "beyond H";
+}
+
+bool RoadConfig::IsValid(std::string* error) const {
+  if (!iso_class.empty() && !IsoClassByName(iso_class))
+    return Fail(error, "road.class: must be one of A, B, C, D, E, F, G, H");
+  if (!std::isfinite(A_r) || A_r < 0) return Fail(error, "road.A_r: must be >= 0");
+  if (terms < 0) return Fail(error, "road.terms: must be >= 0");
+  if (terms == 0 && phases.empty() && !(std::isfinite(n_max) && n_max > 0))
+    return Fail(error, "road.n_max: must be > 0");
+  if (!std::isfinite(period) || period < 0) return Fail(error, "road.period: must be >= 0");
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    if (!std::isfinite(phases[i]))
+      return Fail(error, "road.phases[" + std::to_string(i) + "]: must be finite");
+  }
+  if (!phases.empty()) {
+    const std::size_t per_track = independent_tracks ? phases.size() / 2 : phases.size();
+    if (independent_tracks && phases.size() % 2 != 0)
+      return Fail(error, "road.phases: independent tracks need 2N phases (left track first)");
+    if (terms != 0 && per_track != static_cast<std::size_t>(terms))
+      return Fail(error, "road.phases: must hold road.terms phases per track");
+  }
+  return true;
+}
+
+double RoadConfig::EffectiveAr() const {
+  if (const IsoClass* c = IsoClassByName(iso_class)) return ArFromGd(c->gd_0_1);
+  return A_r;
+}
+
+double RoadConfig::EffectivePeriod(double deck_length) const {
+  return period > 0 ? period : 2 * deck_length;
+}
+
+int RoadConfig::EffectiveTerms(double deck_length) const {
+  if (!phases.empty())
+    return static_cast<int>(independent_tracks ? phases.size() / 2 : phases.size());
+  if (terms > 0) return terms;
+  // Smallest N with N / L_c >= n_max (a hair of tolerance keeps 2.83 * 156 from rounding up).
+  return static_cast<int>(std::ceil(n_max * EffectivePeriod(deck_length) - 1e-9));
+}
+
+}  // namespace bridgemc

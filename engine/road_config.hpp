@@ -1,0 +1,56 @@
+// The random road surface of eq. 5 and its ISO 8608 classes.
+//
+// r(x) = sum_{i=1..N} a_i cos(2 pi n_i x + theta_i), n_i = i / L_c, a_i = sqrt(4 S(n_i) dn),
+// S(n) = A_r (n / n_0)^-2 with n_0 = 1 / (2 pi) cycles/m, two-sided. ISO 8608 gives the
+// one-sided G_d(n) = 2 S(n) with G_d(n) = G_d(0.1) (n / 0.1)^-2, hence A_r = 0.02 pi^2 G_d(0.1).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bridgemc {
+
+struct RoadConfig {
+  // Spectral roughness coefficient A_r (m^3/cycle); 0 is a smooth road.
+  double A_r = 0.0;
+  // ISO 8608 class "A".."H"; when set, A_r is the class's geometric mean and `A_r` is ignored.
+  std::string iso_class;
+  // Number of terms N of the series; 0 means the smallest N with N / L_c >= n_max.
+  int terms = 0;
+  // Highest spatial frequency (cycles/m) that sets N when terms == 0.
+  double n_max = 2.83;
+  // Period L_c of the series (m); 0 means twice the deck length.
+  double period = 0.0;
+  // Seed of the random phases, used when no explicit phases are given.
+  std::uint64_t seed = 1;
+  // Explicit phases theta_i (rad) that replace the random draw: N values, or 2N (left track
+  // first) with independent tracks.
+  std::vector<double> phases;
+  // False: both wheel tracks see one profile (the paper). True: independent profiles.
+  bool independent_tracks = false;
+
+  bool IsValid(std::string* error) const;
+  // A_r in effect (from the class if one is set).
+  double EffectiveAr() const;
+  double EffectivePeriod(double deck_length) const;
+  int EffectiveTerms(double deck_length) const;
+};
+
+struct IsoClass {
+  char name;      // 'A'..'H'
+  double gd_0_1;  // G_d(0.1 cycle/m), geometric mean of the class (m^3)
+};
+
+// The ISO 8608 class table; IsoClassByName returns nullptr for an unknown name.
+const std::vector<IsoClass>& IsoClasses();
+const IsoClass* IsoClassByName(const std::string& name);
+// A_r of a one-sided G_d(0.1) (MODEL.md): A_r = 0.02 pi^2 G_d(0.1).
+double ArFromGd(double gd_0_1);
+double GdFromAr(double A_r);
+// The class's A_r range: a factor 2 either side of its geometric mean in G_d.
+void IsoClassArRange(const IsoClass& c, double* low, double* high);
+// The class whose range holds A_r ("smooth" for 0, "beyond H" above it).
+std::string ClassifyAr(double A_r);
+
+}  // namespace bridgemc

@@ -1,0 +1,98 @@
+#include "run_summary.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+namespace bridgemc {
+
+namespace {
+std::string Format(const char* fmt, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, a);
+  return buf;
+}
+}  // namespace
+
+std::string RunSummary::BriefReport() const {
+  std::ostringstream s;
+  if (!ok) {
+    s << "FAILED: " << error;
+    return s.str();
+  }
+  const PointResult* worst = nullptr;
+  for (const auto& p : points) {
+    if (!worst || p.daf > worst->daf) worst = &p;
+  }
+  s << "ok, " << steps << " steps in " << Format("%.3f", wall_s) << " s";
+  if (worst) s << ", max DAF " << Format("%.4f", worst->daf) << " at " << worst->label;
+  s << ", lift-off in " << lift_off_steps << " steps";
+  return s.str();
+}
+
+std::string RunSummary::FullReport() const {
+  std::ostringstream s;
+  s << "speed " << Format("%.2f", speed_kmh) << " km/h, A_r " << A_r << " m^3/cycle\n";
+  s << BriefReport() << "\n";
+  if (!ok) return s.str();
+  char line[160];
+  s << "\npoint        x (m)    y (m)      DAF   max|w_dyn| (mm)  max|w_sta| (mm)\n";
+  for (const auto& p : points) {
+    std::snprintf(line, sizeof line, "%-8s %8.3f %8.3f %8.4f %16.4f %16.4f\n", p.label.c_str(), p.x,
+                  p.y, p.daf, 1e3 * p.w_dyn_max_abs, 1e3 * p.w_sta_max_abs);
+    s << line;
+  }
+  s << "\nwheel   static (kN)   max (kN)   min (kN)      DLC   lift-off steps\n";
+  for (const auto& w : wheels) {
+    std::snprintf(line, sizeof line, "%-5s %13.3f %10.3f %10.3f %8.4f %16ld\n", w.wheel.c_str(),
+                  1e-3 * w.static_N, 1e-3 * w.max_N, 1e-3 * w.min_N, w.dlc, w.lift_off_steps);
+    s << line;
+  }
+  std::snprintf(line, sizeof line, "\nlargest |w| seen on the deck: %.4f mm\n",
+                1e3 * w_max_abs_deck);
+  s << line;
+  if (mean_iterations > 1.0)
+    s << "mean coupling iterations per step: " << Format("%.2f", mean_iterations) << "\n";
+  return s.str();
+}
+
+Json RunSummary::ToJson() const {
+  Json j;
+  j["ok"] = ok;
+  if (!ok) j["error"] = error;
+  j["speed_kmh"] = speed_kmh;
+  j["A_r"] = A_r;
+  Json pts = Json::array();
+  for (const auto& p : points) {
+    Json q = {{"label", p.label}, {"x", p.x}, {"y", p.y}, {"w_sta_max_abs", p.w_sta_max_abs}};
+    if (ok) {
+      q["daf"] = p.daf;
+      q["w_dyn_max_abs"] = p.w_dyn_max_abs;
+      q["t_at_max"] = p.t_at_max;
+    } else {
+      q["daf"] = nullptr;
+      q["w_dyn_max_abs"] = nullptr;
+    }
+    pts.push_back(q);
+  }
+  j["points"] = pts;
+  Json wh = Json::array();
+  for (const auto& w : wheels) {
+    wh.push_back({{"wheel", w.wheel},
+                  {"static_N", w.static_N},
+                  {"max_N", w.max_N},
+                  {"min_N", w.min_N},
+                  {"dlc", w.dlc},
+                  {"lift_off_steps", w.lift_off_steps}});
+  }
+  j["wheels"] = wh;
+  j["lift_off_steps"] = lift_off_steps;
+  j["steps"] = steps;
+  j["wall_s"] = wall_s;
+  j["w_max_abs_deck"] = w_max_abs_deck;
+  j["max_contact_N"] = max_contact_N;
+  j["mean_iterations"] = mean_iterations;
+  return j;
+}
+
+}  // namespace bridgemc

@@ -1,0 +1,48 @@
+// How a crossing is integrated and how tyres meet the road.
+#pragma once
+
+#include <string>
+
+namespace bridgemc {
+
+enum class Coupling { kDirect, kIterative };
+enum class ContactModel { kLinear, kUnilateral };
+
+struct ContactConfig {
+  // kLinear: the paper's model, P_k may go negative (counted as lift-off). kUnilateral: P_k >= 0,
+  // a wheel whose force would turn negative leaves the road until it lands again.
+  ContactModel model = ContactModel::kLinear;
+  // Tyre patch length (m) over which the road is averaged; 0 is the paper's point contact.
+  double patch_length = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct SolverConfig {
+  // Time step (s).
+  double dt = 1.0e-3;
+  // Newmark parameters; the defaults are the average acceleration rule (unconditionally stable).
+  double newmark_gamma = 0.5;
+  double newmark_beta = 0.25;
+  // kDirect: the coupled step solved at once through the contact forces. kIterative: the paper's
+  // scheme, vehicle and deck in turn until the contact forces converge.
+  Coupling coupling = Coupling::kDirect;
+  // Iterative coupling: converged when max |dP| <= tolerance * (largest static wheel load).
+  double tolerance = 1.0e-10;
+  // Iterative coupling: iterations allowed per step; more is an error, not a silent result.
+  int max_iterations = 50;
+  // Free vibration simulated after the last axle leaves the deck (s).
+  double tail = 0.0;
+  // Road driven before the deck, on which the vehicle's motion develops (m); 0 is the paper's
+  // start with the front axle at x = 0.
+  double approach = 0.0;
+  // Spacing of the vehicle positions of the quasi-static reference (m).
+  double static_step = 0.02;
+
+  bool IsValid(std::string* error) const;
+};
+
+std::string CouplingName(Coupling c);
+std::string ContactModelName(ContactModel m);
+
+}  // namespace bridgemc

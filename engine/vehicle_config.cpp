@@ -1,0 +1,174 @@
+#include "vehicle_config.hpp"
+
+#include <cmath>
+#include <set>
+
+namespace bridgemc {
+
+namespace {
+bool Fail(std::string* error, const std::string& message) {
+  if (error) *error = message;
+  return false;
+}
+bool Positive(double v) { return std::isfinite(v) && v > 0; }
+bool NonNegative(double v) { return std::isfinite(v) && v >= 0; }
+std::string At(const char* list, std::size_t i) {
+  return std::string(list) + "[" + std::to_string(i) + "].";
+}
+}  // namespace
+
+std::string VehicleTypeName(VehicleType type) {
+  switch (type) {
+    case VehicleType::kRigidChassis:
+      return "rigid_chassis";
+    case VehicleType::kSprungMass:
+      return "sprung_mass";
+    case VehicleType::kMovingForce:
+      return "moving_force";
+  }
+  return "?";
+}
+
+bool BodyConfig::IsValid(std::string* error) const {
+  if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!Positive(pitch_inertia)) return Fail(error, "pitch_inertia: must be > 0");
+  if (!Positive(roll_inertia)) return Fail(error, "roll_inertia: must be > 0");
+  return true;
+}
+
+bool AxleConfig::IsValid(std::string* error) const {
+  if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!Positive(track)) return Fail(error, "track: must be > 0");
+  if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!Positive(k_tyre)) return Fail(error, "k_tyre: must be > 0");
+  if (!NonNegative(c_tyre)) return Fail(error, "c_tyre: must be >= 0");
+  return true;
+}
+
+bool SuspensionConfig::IsValid(std::string* error) const {
+  if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!Positive(k)) return Fail(error, "k: must be > 0");
+  if (!NonNegative(c)) return Fail(error, "c: must be >= 0");
+  if (axles.empty()) return Fail(error, "axles: must name at least one axle");
+  if (shares.size() != axles.size()) return Fail(error, "shares: must have one share per axle");
+  double sum = 0;
+  for (std::size_t i = 0; i < shares.size(); ++i) {
+    if (!Positive(shares[i])) return Fail(error, "shares[" + std::to_string(i) + "]: must be > 0");
+    sum += shares[i];
+  }
+  if (std::abs(sum - 1.0) > 1e-9) return Fail(error, "shares: must sum to 1");
+  return true;
+}
+
+bool SprungMassConfig::IsValid(std::string* error) const {
+  if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!Positive(k)) return Fail(error, "k: must be > 0");
+  if (!NonNegative(c)) return Fail(error, "c: must be >= 0");
+  if (!std::isfinite(y)) return Fail(error, "y: must be finite");
+  return true;
+}
+
+bool PointLoadConfig::IsValid(std::string* error) const {
+  if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!std::isfinite(y)) return Fail(error, "y: must be finite");
+  if (!Positive(force)) return Fail(error, "force: must be > 0");
+  return true;
+}
+
+bool VehicleConfig::IsValid(std::string* error) const {
+  std::string sub;
+  if (!Positive(gravity)) return Fail(error, "vehicle.gravity: must be > 0");
+  switch (type) {
+    case VehicleType::kRigidChassis: {
+      if (!body.IsValid(&sub)) return Fail(error, "vehicle.body." + sub);
+      if (axles.empty()) return Fail(error, "vehicle.axles: must hold at least one axle");
+      for (std::size_t i = 0; i < axles.size(); ++i) {
+        if (!axles[i].IsValid(&sub)) return Fail(error, "vehicle." + At("axles", i) + sub);
+      }
+      if (suspensions.empty())
+        return Fail(error, "vehicle.suspensions: must hold at least one suspension");
+      std::set<int> carried;
+      for (std::size_t s = 0; s < suspensions.size(); ++s) {
+        const SuspensionConfig& su = suspensions[s];
+        if (!su.IsValid(&sub)) return Fail(error, "vehicle." + At("suspensions", s) + sub);
+        for (std::size_t j = 0; j < su.axles.size(); ++j) {
+          const int a = su.axles[j];
+          const std::string field =
+              "vehicle." + At("suspensions", s) + "axles[" + std::to_string(j) + "]";
+          if (a < 0 || a >= static_cast<int>(axles.size()))
+            return Fail(error, field + ": no such axle");
+          if (!carried.insert(a).second)
+            return Fail(error, field + ": axle " + std::to_string(a) + " is carried twice");
+          if (axles[a].track != axles[su.axles[0]].track)
+            return Fail(error, field + ": the axles of one suspension must share a track");
+        }
+      }
+      for (std::size_t a = 0; a < axles.size(); ++a) {
+        if (!carried.count(static_cast<int>(a)))
+          return Fail(error, "vehicle." + At("axles", a) + "x: no suspension carries this axle");
+      }
+      break;
+    }
+    case VehicleType::kSprungMass:
+      if (!sprung.IsValid(&sub)) return Fail(error, "vehicle.sprung." + sub);
+      break;
+    case VehicleType::kMovingForce:
+      if (loads.empty()) return Fail(error, "vehicle.loads: must hold at least one load");
+      for (std::size_t i = 0; i < loads.size(); ++i) {
+        if (!loads[i].IsValid(&sub)) return Fail(error, "vehicle." + At("loads", i) + sub);
+      }
+      break;
+  }
+  return true;
+}
+
+double VehicleConfig::ReferenceMass() const {
+  switch (type) {
+    case VehicleType::kRigidChassis:
+      return body.mass;
+    case VehicleType::kSprungMass:
+      return sprung.mass;
+    case VehicleType::kMovingForce: {
+      double total = 0;
+      for (const auto& l : loads) total += l.force;
+      return total / gravity;
+    }
+  }
+  return 0;
+}
+
+VehicleConfig VehicleConfig::WithMass(double mass) const {
+  VehicleConfig v = *this;
+  const double ratio = mass / ReferenceMass();
+  switch (type) {
+    case VehicleType::kRigidChassis:
+      v.body.mass = mass;
+      if (scale_inertia_with_mass) {
+        v.body.pitch_inertia *= ratio;
+        v.body.roll_inertia *= ratio;
+      }
+      break;
+    case VehicleType::kSprungMass:
+      v.sprung.mass = mass;
+      break;
+    case VehicleType::kMovingForce:
+      for (auto& l : v.loads) l.force *= ratio;
+      break;
+  }
+  return v;
+}
+
+VehicleConfig VehicleConfig::PaperTruck() {
+  VehicleConfig v;
+  // Geometry of MODEL.md: centre of gravity 3.9405 m behind the front axle and 1.6095 m ahead of
+  // the tandem centre; tandem axles 0.9 m either side of it; track 1.8 m.
+  const double front = 3.9405, tandem = -1.6095;
+  v.axles = {AxleConfig{front, 1.8, 800.0, 2.0e6, 4000.0},
+             AxleConfig{tandem + 0.9, 1.8, 1200.0, 4.0e6, 6928.0},
+             AxleConfig{tandem - 0.9, 1.8, 1200.0, 4.0e6, 6928.0}};
+  v.suspensions = {SuspensionConfig{front, 520000.0, 12194.0, {0}, {1.0}},
+                   SuspensionConfig{tandem, 2348000.0, 40715.0, {1, 2}, {0.5, 0.5}}};
+  return v;
+}
+
+}  // namespace bridgemc

@@ -1,0 +1,41 @@
+// What every subcommand of the command-line program shares: exit codes, option parsing and the
+// loading of a case with its command-line overrides.
+#pragma once
+
+#include <boost/program_options.hpp>
+#include <string>
+#include <vector>
+
+#include "case_config.hpp"
+
+namespace bridgemc::cli {
+
+namespace po = boost::program_options;
+
+// Exit codes: 0 done, 1 a run or study failed, 2 bad input (usage, configuration), 3 I/O.
+enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2, kIoError = 3 };
+
+// A usage or input error: printed as "bridgemc <cmd>: message", exit code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Parses args (after the subcommand) with `options` and `positional`; --help prints `usage`.
+// Returns false when help was printed.
+bool Parse(const std::vector<std::string>& args, const po::options_description& options,
+           const po::positional_options_description& positional, const std::string& usage,
+           po::variables_map* vm);
+
+// Deck-level overrides shared by modes, simulate and bench.
+void AddModeOptions(po::options_description* o);
+void ApplyModeOptions(const po::variables_map& vm, CaseConfig* c);
+
+// Writes a JSON value to stdout, indented.
+void PrintJson(const nlohmann::json& j);
+
+using Command = int (*)(const std::vector<std::string>& args);
+int RunModes(const std::vector<std::string>& args);
+int RunSimulate(const std::vector<std::string>& args);
+int RunBench(const std::vector<std::string>& args);
+
+}  // namespace bridgemc::cli

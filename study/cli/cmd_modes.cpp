@@ -1,0 +1,59 @@
+// bridgemc modes CONFIG [--modes N | --fmax HZ] [--json]
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "deck_modes.hpp"
+
+namespace bridgemc::cli {
+
+int RunModes(const std::vector<std::string>& args) {
+  po::options_description o("modes options");
+  o.add_options()("config", po::value<std::string>()->required(), "case configuration (JSON)")(
+      "json", "print JSON instead of a table");
+  AddModeOptions(&o);
+  po::positional_options_description pos;
+  pos.add("config", 1);
+  po::variables_map vm;
+  if (!Parse(args, o, pos, "bridgemc modes CONFIG [--modes N | --fmax HZ] [--json]", &vm))
+    return kOk;
+
+  CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
+  ApplyModeOptions(vm, &config);
+  RequireValid(config.deck);
+  const DeckModes modes(config.deck);
+  const Eigen::VectorXd f = modes.frequencies_hz();
+
+  if (vm.count("json")) {
+    Json j;
+    j["frequencies_hz"] = std::vector<double>(f.data(), f.data() + f.size());
+    Json list = Json::array();
+    for (int m = 0; m < modes.count(); ++m) {
+      const ModeShapeInfo d = modes.Describe(m);
+      list.push_back({{"mode", m + 1},
+                      {"frequency_hz", f(m)},
+                      {"longitudinal_half_waves", d.longitudinal_half_waves},
+                      {"transverse_nodal_lines", d.transverse_nodal_lines},
+                      {"kind", d.kind}});
+    }
+    j["modes"] = list;
+    j["basis"] = {{"beam_modes", config.deck.basis.beam_modes},
+                  {"transverse_terms", config.deck.basis.transverse_terms},
+                  {"elements_per_span", config.deck.basis.elements_per_span}};
+    PrintJson(j);
+    return kOk;
+  }
+  std::printf(
+      "deck: %zu spans, L = %.3f m, b = %.3f m; Ritz basis %d beam modes x %d transverse terms\n",
+      config.deck.spans.size(), config.deck.length(), config.deck.width,
+      config.deck.basis.beam_modes, config.deck.basis.transverse_terms);
+  std::printf("\n mode     f (Hz)   half-waves along x   nodal lines across   shape\n");
+  for (int m = 0; m < modes.count(); ++m) {
+    const ModeShapeInfo d = modes.Describe(m);
+    std::printf("%5d %10.4f %20d %20d   %s\n", m + 1, f(m), d.longitudinal_half_waves,
+                d.transverse_nodal_lines, d.kind.c_str());
+  }
+  return kOk;
+}
+
+}  // namespace bridgemc::cli

@@ -1,0 +1,68 @@
+// bridgemc simulate CONFIG [overrides] [--json] [--history FILE.csv]
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "case_runner.hpp"
+#include "cli_common.hpp"
+#include "history_recorder.hpp"
+#include "run_overrides.hpp"
+
+namespace bridgemc::cli {
+
+int RunSimulate(const std::vector<std::string>& args) {
+  po::options_description o("simulate options");
+  o.add_options()("config", po::value<std::string>()->required(), "case configuration (JSON)")(
+      "json", "print one JSON object instead of tables")("history", po::value<std::string>(),
+                                                         "write the time history to FILE.csv");
+  AddModeOptions(&o);
+  AddRunOptions(&o);
+  po::positional_options_description pos;
+  pos.add("config", 1);
+  po::variables_map vm;
+  const char* usage =
+      "bridgemc simulate CONFIG [--speed KMH] [--path Y_M | --load-case K] [--modes N | --fmax "
+      "HZ]\n"
+      "  [--dt S] [--damping XI] [--mass KG] [--ar AR | --road-class C] [--seed S] [--phases "
+      "FILE]\n"
+      "  [--terms N] [--coupling iterative|direct] [--contact linear|unilateral] [--patch M]\n"
+      "  [--json] [--history FILE.csv]";
+  if (!Parse(args, o, pos, usage, &vm)) return kOk;
+
+  CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
+  ApplyModeOptions(vm, &config);
+  const RunChoice choice = ApplyRunOptions(vm, &config);
+
+  CaseRunner runner(config);
+  const auto crossing = runner.MakeCrossingFor(choice.mass, choice.path_y);
+  const SampleRandom random(config.road.seed, 0, 0);
+  const RoadSample road =
+      DrawRoadSample(config.road, runner.terms(), config.road.EffectiveAr(), random);
+  RunWorkspace ws;
+  HistoryRecorder history(config.points, crossing->vehicle());
+  RunSummary result = runner.Run(*crossing, config.run.speed_kmh, road, &ws,
+                                 vm.count("history") ? &history : nullptr);
+  if (vm.count("history")) history.WriteCsv(vm["history"].as<std::string>());
+
+  if (vm.count("json")) {
+    Json j = result.ToJson();
+    j["load_path_y"] = choice.path_y;
+    j["vehicle_mass_kg"] =
+        config.vehicle.WithMass(choice.mass > 0 ? choice.mass : config.vehicle.ReferenceMass())
+            .ReferenceMass();
+    j["modes"] = runner.modes()->count();
+    j["road_terms"] = runner.terms();
+    j["coupling"] = CouplingName(config.solver.coupling);
+    j["contact"] = ContactModelName(config.contact.model);
+    PrintJson(j);
+  } else {
+    std::printf("%s on a %d-span deck, load path y = %.4f m, %d modes, dt = %g s, %s coupling\n",
+                crossing->vehicle().name.c_str(), static_cast<int>(config.deck.spans.size()),
+                choice.path_y, runner.modes()->count(), config.solver.dt,
+                CouplingName(config.solver.coupling).c_str());
+    std::cout << result.FullReport();
+  }
+  return result.ok ? kOk : kFailed;
+}
+
+}  // namespace bridgemc::cli

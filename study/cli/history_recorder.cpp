@@ -1,0 +1,43 @@
+#include "history_recorder.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace bridgemc::cli {
+
+HistoryRecorder::HistoryRecorder(const std::vector<EvalPoint>& points,
+                                 const VehicleModel& vehicle) {
+  header_ = {"t_s", "front_x_m"};
+  for (const auto& p : points) header_.push_back("w_" + p.label + "_m");
+  for (const auto& c : vehicle.contacts) header_.push_back("P_" + c.label + "_N");
+}
+
+void HistoryRecorder::Begin(long steps, int points, int contacts) {
+  points_ = points;
+  contacts_ = contacts;
+  rows_.clear();
+  rows_.reserve(static_cast<std::size_t>(steps) * (2 + points + contacts));
+}
+
+void HistoryRecorder::Step(double t, double front_x, const double* w, const double* f) {
+  rows_.push_back(t);
+  rows_.push_back(front_x);
+  rows_.insert(rows_.end(), w, w + points_);
+  rows_.insert(rows_.end(), f, f + contacts_);
+}
+
+void HistoryRecorder::WriteCsv(const std::string& filename) const {
+  std::FILE* out = std::fopen(filename.c_str(), "w");
+  if (!out) throw std::runtime_error(filename + ": cannot open for writing");
+  for (std::size_t i = 0; i < header_.size(); ++i)
+    std::fprintf(out, "%s%s", i ? "," : "", header_[i].c_str());
+  std::fprintf(out, "\n");
+  const std::size_t cols = header_.size();
+  for (std::size_t r = 0; r + cols <= rows_.size(); r += cols) {
+    for (std::size_t i = 0; i < cols; ++i) std::fprintf(out, "%s%.9g", i ? "," : "", rows_[r + i]);
+    std::fprintf(out, "\n");
+  }
+  if (std::fclose(out) != 0) throw std::runtime_error(filename + ": write failed");
+}
+
+}  // namespace bridgemc::cli

@@ -1,0 +1,51 @@
+// bridgemc: dynamic amplification of bridge decks under trucks on rough roads.
+// Dispatches to one subcommand; every error ends here with a message and its exit code.
+#include <cstring>
+#include <iostream>
+#include <map>
+
+#include "cli_common.hpp"
+#include "config_error.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: bridgemc <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  modes CONFIG      natural frequencies and mode shapes of the deck\n"
+    "  simulate CONFIG   one coupled crossing: DAF at every point, wheel forces\n"
+    "  bench [CONFIG]    speed of the engine: sims/s and ns per time step\n"
+    "\n"
+    "bridgemc <command> --help shows a command's options.";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace bridgemc::cli;
+  const std::map<std::string, Command> commands = {
+      {"modes", RunModes}, {"simulate", RunSimulate}, {"bench", RunBench}};
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    std::cout << kUsage << std::endl;
+    return argc < 2 ? kBadInput : kOk;
+  }
+  const std::string name = argv[1];
+  auto it = commands.find(name);
+  if (it == commands.end()) {
+    std::cerr << "bridgemc: unknown command '" << name << "'\n" << kUsage << std::endl;
+    return kBadInput;
+  }
+  std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    return it->second(args);
+  } catch (const bridgemc::ConfigError& e) {
+    std::cerr << "bridgemc " << name << ": " << e.what() << std::endl;
+    return kBadInput;
+  } catch (const UsageError& e) {
+    std::cerr << "bridgemc " << name << ": " << e.what() << std::endl;
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "bridgemc " << name << ": error: " << e.what() << std::endl;
+    return kFailed;
+  }
+}

@@ -1,0 +1,85 @@
+#include "run_overrides.hpp"
+
+#include "config_error.hpp"
+
+namespace bridgemc::cli {
+
+void AddRunOptions(po::options_description* o) {
+  o->add_options()("speed", po::value<double>(), "vehicle speed (km/h)")(
+      "path", po::value<double>(), "load path: the vehicle centreline at y (m)")(
+      "load-case", po::value<int>(), "load path K of the configuration (1-based)")(
+      "dt", po::value<double>(), "time step (s)")(
+      "damping", po::value<double>(), "modal damping ratio")("mass", po::value<double>(),
+                                                             "vehicle body mass (kg)")(
+      "ar", po::value<double>(), "road roughness A_r (m^3/cycle), 0 for smooth")(
+      "road-class", po::value<std::string>(), "ISO 8608 road class A..H")(
+      "seed", po::value<std::uint64_t>(), "seed of the random phases")(
+      "phases", po::value<std::string>(), "JSON file with an array of phases (rad)")(
+      "terms", po::value<int>(), "number of terms N of the road series")(
+      "coupling", po::value<std::string>(), "direct or iterative")(
+      "contact", po::value<std::string>(), "linear or unilateral")(
+      "patch", po::value<double>(), "tyre patch length (m), 0 for a point contact");
+}
+
+RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* c) {
+  if (vm.count("path") && vm.count("load-case"))
+    throw UsageError("--path and --load-case exclude each other");
+  if (vm.count("ar") && vm.count("road-class"))
+    throw UsageError("--ar and --road-class exclude each other");
+  if (vm.count("speed")) {
+    c->run.speed_kmh = vm["speed"].as<double>();
+    if (!(c->run.speed_kmh > 0)) throw UsageError("--speed: must be > 0");
+  }
+  if (vm.count("load-case")) c->run.load_case = vm["load-case"].as<int>();
+  if (vm.count("dt")) c->solver.dt = vm["dt"].as<double>();
+  if (vm.count("damping")) c->deck.damping_ratio = vm["damping"].as<double>();
+  if (vm.count("ar")) {
+    c->road.A_r = vm["ar"].as<double>();
+    c->road.iso_class.clear();
+  }
+  if (vm.count("road-class")) c->road.iso_class = vm["road-class"].as<std::string>();
+  if (vm.count("seed")) c->road.seed = vm["seed"].as<std::uint64_t>();
+  if (vm.count("terms")) c->road.terms = vm["terms"].as<int>();
+  if (vm.count("phases")) {
+    const std::string file = vm["phases"].as<std::string>();
+    const Json j = ReadJsonFile(file);
+    if (!j.is_array() || j.empty())
+      throw ConfigError(file, "must be a non-empty JSON array of phases");
+    c->road.phases.clear();
+    for (std::size_t i = 0; i < j.size(); ++i)
+      c->road.phases.push_back(AsNumber(j[i], IndexPath(file, i)));
+    if (!vm.count("terms")) c->road.terms = 0;
+  }
+  if (vm.count("coupling")) {
+    const std::string s = vm["coupling"].as<std::string>();
+    if (s == "direct")
+      c->solver.coupling = Coupling::kDirect;
+    else if (s == "iterative")
+      c->solver.coupling = Coupling::kIterative;
+    else
+      throw UsageError("--coupling: must be direct or iterative");
+  }
+  if (vm.count("contact")) {
+    const std::string s = vm["contact"].as<std::string>();
+    if (s == "linear")
+      c->contact.model = ContactModel::kLinear;
+    else if (s == "unilateral")
+      c->contact.model = ContactModel::kUnilateral;
+    else
+      throw UsageError("--contact: must be linear or unilateral");
+  }
+  if (vm.count("patch")) c->contact.patch_length = vm["patch"].as<double>();
+  RunChoice choice;
+  if (vm.count("mass")) {
+    choice.mass = vm["mass"].as<double>();
+    if (!(choice.mass > 0)) throw UsageError("--mass: must be > 0");
+  }
+  RequireValid(*c);
+  choice.path_y =
+      vm.count("path") ? vm["path"].as<double>() : c->load_paths[c->run.load_case - 1].y;
+  if (!(choice.path_y >= 0 && choice.path_y <= c->deck.width))
+    throw UsageError("--path: must be on the deck, 0 <= y <= " + std::to_string(c->deck.width));
+  return choice;
+}
+
+}  // namespace bridgemc::cli

@@ -1,0 +1,18 @@
+// Command-line overrides of a case's run: speed, path, step, damping, mass, road, coupling.
+#pragma once
+
+#include "case_config.hpp"
+#include "cli_common.hpp"
+
+namespace bridgemc::cli {
+
+struct RunChoice {
+  double path_y = 0;  // the load path's centreline (m)
+  double mass = 0;    // vehicle mass (kg); 0 keeps the configured one
+};
+
+void AddRunOptions(po::options_description* o);
+// Applies the overrides to `config` (validating each, naming the option) and resolves the path.
+RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* config);
+
+}  // namespace bridgemc::cli
