@@ -8,6 +8,7 @@ add_library(bridgemc_engine STATIC
   deck_modes.cpp
   json_reader.cpp
   road_config.cpp
+  residual_coupling.cpp
   road_phases.cpp
   road_sample.cpp
   case_runner.cpp

@@ -13,6 +13,14 @@
 
 namespace bridgemc {
 
+// Where a point stands on the element mesh: its element and the Hermite shape values there
+// (n multiply the element's (w_a, w'_a, w_b, w'_b), dn are their x-derivatives).
+struct MeshPoint {
+  int element = 0;
+  double n[4] = {0, 0, 0, 0};
+  double dn[4] = {0, 0, 0, 0};
+};
+
 class BeamBasis {
  public:
   // spans: span lengths (m); elements_per_span: elements in each span; count: modes kept.
@@ -45,6 +53,7 @@ class BeamBasis {
     *s = f < 0 ? 0.0 : (f > 1 ? 1.0 : f);
   }
   double element_length(int element) const { return node_x_[element + 1] - node_x_[element]; }
+  inline MeshPoint At(double x) const;
 
  private:
   std::vector<double> node_x_;
@@ -81,5 +90,14 @@ struct HermiteShape {
     return r;
   }
 };
+
+inline MeshPoint BeamBasis::At(double x) const {
+  MeshPoint p;
+  double s;
+  Locate(x, &p.element, &s);
+  const HermiteShape h = HermiteShape::At(s, element_length(p.element));
+  for (int a = 0; a < 4; ++a) p.n[a] = h.n[a], p.dn[a] = h.dn[a];
+  return p;
+}
 
 }  // namespace bridgemc

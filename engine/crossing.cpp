@@ -30,13 +30,14 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
   std::vector<double> track_y;
   for (int k = 0; k < nc_; ++k) {
     const VehicleContact& c = vehicle_.contacts[k];
-    const double y = path_y_ + c.y_offset;
-    if (y < -1e-9 || y > b + 1e-9) {
+    const double y_wheel = path_y_ + c.y_offset;
+    if (y_wheel < -1e-9 || y_wheel > b + 1e-9) {
       std::ostringstream m;
-      m << "wheel " << c.label << " runs at y = " << y << " m, off the deck (0 <= y <= " << b
+      m << "wheel " << c.label << " runs at y = " << y_wheel << " m, off the deck (0 <= y <= " << b
         << "); move the load path or narrow the track";
       throw ConfigError("load path y = " + std::to_string(path_y_), m.str());
     }
+    const double y = std::clamp(y_wheel, 0.0, b);
     behind_.push_back(c.behind_front);
     k_.push_back(c.k_tyre);
     c_.push_back(c.c_tyre);
@@ -48,10 +49,15 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
     while (t < static_cast<int>(track_y.size()) && std::abs(track_y[t] - y) > 1e-12) ++t;
     if (t == static_cast<int>(track_y.size())) {
       track_y.push_back(y);
-      tracks_.push_back(deck_->Track(std::clamp(y, 0.0, b)));
+      tracks_.push_back(deck_->Track(y));
+      std::vector<std::pair<double, double>> at;
+      for (const auto& p : points_) at.emplace_back(p.x, p.y);
+      residual_tracks_.push_back(deck_->ResidualTrack(at, y));
     }
     track_of_.push_back(t);
   }
+
+  contact_residual_ = ResidualCoupling(*deck_, track_y);
 
   point_modes_.assign(static_cast<std::size_t>(np_) * nm_, 0.0);
   std::vector<double> dx(nm_);
@@ -115,10 +121,12 @@ void Crossing::StaticDeflection(double front_x, double* w_points) const {
   // then the deck's static modal coordinates q_n = -sum_k phi_kn P_k / omega_n^2.
   std::vector<double> phi(static_cast<std::size_t>(nc_) * nm_, 0.0), dphi(nm_);
   std::vector<int> on;
+  std::vector<MeshPoint> mesh(nc_);
   for (int k = 0; k < nc_; ++k) {
     const double x = front_x - behind_[k];
     if (x > 0 && x < length_) {
-      tracks_[track_of_[k]].Evaluate(x, &phi[static_cast<std::size_t>(k) * nm_], dphi.data());
+      mesh[k] = deck_->beam().At(x);
+      tracks_[track_of_[k]].Evaluate(mesh[k], &phi[static_cast<std::size_t>(k) * nm_], dphi.data());
       on.push_back(k);
     }
   }
@@ -126,7 +134,8 @@ void Crossing::StaticDeflection(double front_x, double* w_points) const {
   for (int j = 0; j < nc_; ++j) A[j * nc_ + j] = 1.0;
   for (int j : on) {
     for (int k : on) {
-      double g = 0;
+      // Full static flexibility between the wheels: kept modes plus the residual.
+      double g = contact_residual_.Evaluate(track_of_[j], mesh[j], track_of_[k], mesh[k]);
       for (int n = 0; n < nm_; ++n) g += phi[j * nm_ + n] * phi[k * nm_ + n] / omega2_[n];
       for (int i = 0; i < nc_; ++i) A[i * nc_ + k] += S_(i, j) * g;
     }
@@ -140,6 +149,11 @@ void Crossing::StaticDeflection(double front_x, double* w_points) const {
     double w = 0;
     for (int n = 0; n < nm_; ++n) w += point_modes_[static_cast<std::size_t>(p) * nm_ + n] * q[n];
     w_points[p] = w;
+  }
+  std::vector<double> res(np_);
+  for (int k : on) {
+    residual_tracks_[track_of_[k]].EvaluateValues(mesh[k], res.data());
+    for (int p = 0; p < np_; ++p) w_points[p] -= res[p] * P[k];
   }
 }
 
@@ -168,6 +182,10 @@ void CrossingWorkspace::Prepare(const Crossing& c) {
   for (auto* v : {&q, &qd, &qdd, &qt, &ud, &qn}) v->assign(nm_, 0.0);
   for (auto* v : {&Z, &Zd, &Zdd, &Zt, &uv, &rhs, &tmp, &Zn}) v->assign(nv_, 0.0);
   for (auto* v : {&phi, &psi, &phibar}) v->assign(static_cast<std::size_t>(nc_) * nm_, 0.0);
+  residual.assign(static_cast<std::size_t>(nc_) * np_, 0.0);
+  mesh.assign(nc_, MeshPoint{});
+  R.assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
+  w_res.assign(nc_, 0.0);
   for (auto* v : {&A, &Afull, &G}) v->assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
   for (auto* v : {&b, &bfull, &P, &Pn, &r, &rp, &xk, &p_max, &p_min, &p_sum, &p_sum2, &w_contact,
                   &wx_contact, &wt, &wxt, &wu, &zt, &zu})

@@ -10,6 +10,10 @@
 //  - at t = 0 every DOF is zero with zero velocity, the foremost contact at x = -approach;
 //  - contact forces follow eq. 6: P_k = W_k + k (w + r - z) + c (dw/dt + v w_x + v r' - dz/dt),
 //    the deck carries -P_k at the wheel, a wheel off the deck sees w = 0;
+//  - deflections at the evaluation points and under the wheels are the modal response plus the
+//    static correction of the truncated modes (the full-basis static flexibility minus its
+//    kept-mode part), in the outputs and in the contact law alike, so the quasi-static part of
+//    every result is exact whatever the number of modes;
 //  - the time loop neither allocates nor locks;
 //  - the result depends only on (crossing, speed, road), never on the workspace's history.
 #pragma once
@@ -20,6 +24,7 @@
 
 #include "case_config.hpp"
 #include "deck_modes.hpp"
+#include "residual_coupling.hpp"
 #include "road_profile.hpp"
 #include "run_summary.hpp"
 #include "solver_config.hpp"
@@ -89,6 +94,11 @@ class Crossing {
   std::vector<double> behind_, k_, c_, W_;
   std::vector<int> dof_, track_of_, left_road_;
   std::vector<ModeTrack> tracks_;
+  // Per track, the residual static flexibility of every evaluation point (rows = points).
+  std::vector<ModeTrack> residual_tracks_;
+  // Residual static flexibility between every pair of wheels: the static correction at the
+  // contacts, so that the tyres meet a deck as flexible as the full basis makes it.
+  ResidualCoupling contact_residual_;
   double w_ref_ = 0;  // largest static wheel load: the scale of contact-force tolerances
   // Modes at the evaluation points, row-major np x nm.
   std::vector<double> point_modes_;
@@ -121,6 +131,10 @@ class CrossingWorkspace {
   std::vector<double> q, qd, qdd, qt, ud, qn;
   std::vector<double> Z, Zd, Zdd, Zt, uv, rhs, tmp, Zn;
   std::vector<double> phi, psi, phibar;  // nc x nm, row per contact
+  std::vector<double> residual;          // nc x np: residual flexibility of each point
+  std::vector<MeshPoint> mesh;           // where each wheel stands on the element mesh
+  std::vector<double> R;                 // nc x nc residual flexibility between wheels
+  std::vector<double> w_res;             // residual deflection under each wheel
   std::vector<double> A, Afull, G, b, bfull, P, Pn;
   std::vector<double> r, rp, xk, w_points, w_contact, wx_contact, wt, wxt, wu, zt, zu;
   std::vector<int> on_deck, active;

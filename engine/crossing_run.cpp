@@ -10,6 +10,13 @@
 //       iterative: the deck is solved for P, then the vehicle (with its tyres) for that deck
 //                  motion, giving new P, until max |dP| <= tolerance * W_max;
 //  4. Newmark update of both, then the outputs (points, wheel statistics, lift-off).
+//
+// The static correction (residual flexibility R of the truncated modes) enters the contact law
+// in the tyre spring only: w under wheel j gains -sum_k R_jk P_k, so (direct) A gains k_j R_jk.
+// Its rate is left out of the tyre dashpot on purpose: the truncated modes carry mass and the
+// static correction does not, and a dashpot on a massless residual spring is a Maxwell element
+// with time constant c R ~ 35 us that no practical step resolves. Left in, DAFs drift by ~1 %
+// as dt shrinks; left out, 25 corrected modes match 188 plain modes (see README, convergence).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -136,7 +143,28 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
       (left_road_[j] ? left : right).Evaluate(x, &ws.r[j], &ws.rp[j]);
       const bool on = x > 0 && x < length_;
       ws.on_deck[j] = on;
-      if (on) tracks_[track_of_[j]].Evaluate(x, &ws.phi[j * nm], &ws.psi[j * nm]);
+      if (on) {
+        ws.mesh[j] = deck_->beam().At(x);
+        tracks_[track_of_[j]].Evaluate(ws.mesh[j], &ws.phi[j * nm], &ws.psi[j * nm]);
+        residual_tracks_[track_of_[j]].EvaluateValues(ws.mesh[j], &ws.residual[j * np]);
+      }
+    }
+    for (int j = 0; j < nc; ++j) {
+      for (int k = j; k < nc; ++k) {
+        const double R =
+            ws.on_deck[j] && ws.on_deck[k]
+                ? contact_residual_.Evaluate(track_of_[j], ws.mesh[j], track_of_[k], ws.mesh[k])
+                : 0.0;
+        ws.R[j * nc + k] = ws.R[k * nc + j] = R;
+      }
+    }
+  };
+  // The residual (static-correction) deflection under each wheel for forces P.
+  auto residual_deflection = [&](const double* P, double* w_res) {
+    for (int j = 0; j < nc; ++j) {
+      double w = 0;
+      for (int k = 0; k < nc; ++k) w -= ws.R[j * nc + k] * P[k];
+      w_res[j] = w;
     }
   };
 
@@ -145,9 +173,16 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
   // Outputs of the state at time t; false (with out.error) when the run has diverged.
   auto record = [&](double t, double xf) -> bool {
     double w_abs = 0;
+    for (int p = 0; p < np; ++p)
+      ws.w_points[p] = Dot(&point_modes_[static_cast<std::size_t>(p) * nm], ws.q.data(), nm);
+    for (int j = 0; j < nc; ++j) {
+      if (!ws.on_deck[j]) continue;
+      const double* res = &ws.residual[j * np];
+      const double Pj = ws.P[j];
+      for (int p = 0; p < np; ++p) ws.w_points[p] -= res[p] * Pj;
+    }
     for (int p = 0; p < np; ++p) {
-      const double w = Dot(&point_modes_[static_cast<std::size_t>(p) * nm], ws.q.data(), nm);
-      ws.w_points[p] = w;
+      const double w = ws.w_points[p];
       const double a = std::abs(w);
       if (a > ws.w_max[p]) ws.w_max[p] = a, ws.t_max[p] = t;
       w_abs = std::max(w_abs, a);
@@ -203,6 +238,7 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
     if (dof_[j] >= 0) ws.Zdd[dof_[j]] += (ws.P[j] - W_[j]) / mass_diag_(dof_[j]);
   }
   std::fill(ws.w_contact.begin(), ws.w_contact.end(), 0.0);
+  std::fill(ws.w_res.begin(), ws.w_res.end(), 0.0);
   bool ok = record(0.0, x0);
 
   for (long s = 1; ok && s <= steps; ++s) {
@@ -266,7 +302,7 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
           const Eigen::Map<const Eigen::VectorXd> pb(&ws.phibar[k * nm], nm);
           const double g = ph.dot(pb);
           ws.G[j * nc + k] = g;
-          ws.Afull[j * nc + k] += kh * g + cv * ps.dot(pb);
+          ws.Afull[j * nc + k] += kh * g + cv * ps.dot(pb) + k_[j] * ws.R[j * nc + k];
         }
       }
       if (!SolveContacts(ws, unilateral, &error)) {
@@ -297,15 +333,16 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
           const double Pk = ws.P[k];
           for (int n = 0; n < nm; ++n) ws.qn[n] -= pb[n] * Pk;
         }
-        // Vehicle with its tyres, for that deck motion.
+        // Vehicle with its tyres, for that deck motion (modal part and static correction).
         std::copy(Av_.begin(), Av_.end(), ws.Afull.begin());
+        residual_deflection(ws.P.data(), ws.w_res.data());
         for (int j = 0; j < nc; ++j) {
           double w = 0, wx = 0;
           if (ws.on_deck[j]) {
             w = Dot(&ws.phi[j * nm], ws.qn.data(), nm);
             wx = Dot(&ws.psi[j * nm], ws.qn.data(), nm);
           }
-          ws.bfull[j] = ws.b[j] + (k_[j] + a1_ * c_[j]) * w + c_[j] * v * wx;
+          ws.bfull[j] = ws.b[j] + (k_[j] + a1_ * c_[j]) * w + c_[j] * v * wx + k_[j] * ws.w_res[j];
         }
         std::copy(ws.P.begin(), ws.P.end(), ws.Pn.begin());
         if (!SolveContacts(ws, unilateral, &error)) break;

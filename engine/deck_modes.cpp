@@ -57,6 +57,9 @@ DeckModes::DeckModes(const DeckConfig& config)
       }
     }
   }
+  stiffness_.compute(K);
+  if (stiffness_.info() != Eigen::Success)
+    throw std::runtime_error("DeckModes: stiffness is not positive definite");
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(K);
   if (eig.info() != Eigen::Success) throw std::runtime_error("DeckModes: eigen solver failed");
   const double m = config.mass_per_area();
@@ -64,6 +67,9 @@ DeckModes::DeckModes(const DeckConfig& config)
   all_hz_ = w2.cwiseSqrt() / (2 * std::numbers::pi);
   const int kept = KeptModeCount(config, all_hz_);
   omega_ = w2.head(kept).cwiseSqrt();
+
+  kept_vectors_.resize(n, kept);
+  kept_lambda_ = eig.eigenvalues().head(kept);
 
   // Mass normalisation: the basis is orthonormal, so phi = c / sqrt(m) for unit-norm c.
   const Eigen::MatrixXd& nodal = beam_.nodal();
@@ -74,6 +80,7 @@ DeckModes::DeckModes(const DeckConfig& config)
     Eigen::Index big = 0;
     c.cwiseAbs().maxCoeff(&big);
     if (c(big) < 0) c = -c;
+    kept_vectors_.col(mode) = c * std::sqrt(m);
     const Eigen::Map<const Eigen::MatrixXd> C(c.data(), ny, nx);  // C(k, i)
     const Eigen::MatrixXd S = nodal * C.transpose();              // ndof x ny
     for (int d = 0; d < ndof; ++d) {
@@ -181,6 +188,80 @@ ModeTrack DeckModes::Track(double y) const {
     }
   }
   return ModeTrack(&beam_, std::move(dofs), y);
+}
+
+Eigen::VectorXd DeckModes::LoadVector(double x, double y) const {
+  const int nx = beam_.count(), ny = transverse_.count();
+  std::vector<double> yv(ny);
+  transverse_.Evaluate(y, yv.data(), nullptr, nullptr);
+  int e;
+  double s;
+  beam_.Locate(std::clamp(x, 0.0, length()), &e, &s);
+  const HermiteShape h = HermiteShape::At(s, beam_.element_length(e));
+  Eigen::VectorXd f(nx * ny);
+  for (int i = 0; i < nx; ++i) {
+    double X = 0;
+    for (int a = 0; a < 4; ++a) X += h.n[a] * beam_.nodal()(2 * e + a, i);
+    for (int k = 0; k < ny; ++k) f(i * ny + k) = X * yv[k];
+  }
+  return f;
+}
+
+Eigen::VectorXd DeckModes::ResidualResponse(double x, double y) const {
+  // With the Ritz mass m I: sum_kept phi phi^T / omega^2 = V V^T / Lambda in Ritz coordinates.
+  const Eigen::VectorXd f = LoadVector(x, y);
+  Eigen::VectorXd u = stiffness_.solve(f);
+  u -= kept_vectors_ * ((kept_vectors_.transpose() * f).cwiseQuotient(kept_lambda_));
+  return u;
+}
+
+ModeTrack DeckModes::ResidualTrack(const std::vector<std::pair<double, double>>& points,
+                                   double track_y) const {
+  const int nx = beam_.count(), ny = transverse_.count();
+  std::vector<double> yv(ny);
+  transverse_.Evaluate(track_y, yv.data(), nullptr, nullptr);
+  const Eigen::MatrixXd& nodal = beam_.nodal();
+  const int ndof = static_cast<int>(nodal.rows());
+  Eigen::MatrixXd dofs(static_cast<int>(points.size()), ndof);
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    // Maxwell-Betti: the deflection at P under a force at (x, y) is the deflection at (x, y)
+    // under a force at P, so one solve per point gives the whole track.
+    const Eigen::VectorXd u = ResidualResponse(points[p].first, points[p].second);
+    Eigen::VectorXd along(nx);  // sum_k u_ik Y_k(track_y)
+    for (int i = 0; i < nx; ++i) {
+      double sum = 0;
+      for (int k = 0; k < ny; ++k) sum += u(i * ny + k) * yv[k];
+      along(i) = sum;
+    }
+    dofs.row(static_cast<int>(p)) = (nodal * along).transpose();
+  }
+  return ModeTrack(&beam_, std::move(dofs), track_y);
+}
+
+Eigen::MatrixXd DeckModes::DofLoads(double y) const {
+  const int nx = beam_.count(), ny = transverse_.count();
+  std::vector<double> yv(ny);
+  transverse_.Evaluate(y, yv.data(), nullptr, nullptr);
+  const Eigen::MatrixXd& nodal = beam_.nodal();
+  Eigen::MatrixXd F(nx * ny, nodal.rows());
+  for (int d = 0; d < nodal.rows(); ++d) {
+    for (int i = 0; i < nx; ++i) {
+      for (int k = 0; k < ny; ++k) F(i * ny + k, d) = nodal(d, i) * yv[k];
+    }
+  }
+  return F;
+}
+
+Eigen::MatrixXd DeckModes::ResidualPair(double ya, double yb) const {
+  const Eigen::MatrixXd Fa = DofLoads(ya), Fb = ya == yb ? Fa : DofLoads(yb);
+  Eigen::MatrixXd U = stiffness_.solve(Fb);
+  U -=
+      kept_vectors_ * (kept_lambda_.cwiseInverse().asDiagonal() * (kept_vectors_.transpose() * Fb));
+  return Fa.transpose() * U;
+}
+
+double DeckModes::StaticFlexibility(double px, double py, double qx, double qy) const {
+  return LoadVector(qx, qy).dot(stiffness_.solve(LoadVector(px, py)));
 }
 
 ModeShapeInfo DeckModes::Describe(int mode) const {

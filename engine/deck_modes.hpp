@@ -30,7 +30,8 @@ struct ModeShapeInfo {
 };
 
 // Mode values along one straight line y = const, in Hermite form on the beam's element mesh:
-// exact for the Ritz shapes, and two cache lines per wheel and element for 25 modes.
+// exact for the Ritz shapes, and two cache lines per wheel and element for 25 modes. The rows
+// are the modes (DeckModes::Track) or evaluation points (DeckModes::ResidualTrack).
 class ModeTrack {
  public:
   ModeTrack() = default;
@@ -39,25 +40,33 @@ class ModeTrack {
 
   int mode_count() const { return static_cast<int>(dofs_.rows()); }
   double y() const { return y_; }
-  // phi[n] and dphi/dx[n] for every mode at x, for 0 <= x <= L (callers skip wheels off the deck).
-  void Evaluate(double x, double* __restrict phi, double* __restrict dphidx) const {
+
+  // Value and x-slope of every row at a mesh point (callers skip wheels off the deck).
+  void Evaluate(const MeshPoint& p, double* __restrict phi, double* __restrict dphidx) const {
     const int n = mode_count();
-    int e;
-    double s;
-    beam_->Locate(x, &e, &s);
-    const HermiteShape h = HermiteShape::At(s, beam_->element_length(e));
-    const double* __restrict c = dofs_.data() + static_cast<std::ptrdiff_t>(2 * e) * n;
+    const double* __restrict c = dofs_.data() + static_cast<std::ptrdiff_t>(2 * p.element) * n;
     for (int m = 0; m < n; ++m) {
-      phi[m] = h.n[0] * c[m] + h.n[1] * c[n + m] + h.n[2] * c[2 * n + m] + h.n[3] * c[3 * n + m];
+      phi[m] = p.n[0] * c[m] + p.n[1] * c[n + m] + p.n[2] * c[2 * n + m] + p.n[3] * c[3 * n + m];
       dphidx[m] =
-          h.dn[0] * c[m] + h.dn[1] * c[n + m] + h.dn[2] * c[2 * n + m] + h.dn[3] * c[3 * n + m];
+          p.dn[0] * c[m] + p.dn[1] * c[n + m] + p.dn[2] * c[2 * n + m] + p.dn[3] * c[3 * n + m];
     }
   }
+  void Evaluate(double x, double* phi, double* dphidx) const {
+    Evaluate(beam_->At(x), phi, dphidx);
+  }
+  // Values only.
+  void EvaluateValues(const MeshPoint& p, double* __restrict value) const {
+    const int n = mode_count();
+    const double* __restrict c = dofs_.data() + static_cast<std::ptrdiff_t>(2 * p.element) * n;
+    for (int m = 0; m < n; ++m)
+      value[m] = p.n[0] * c[m] + p.n[1] * c[n + m] + p.n[2] * c[2 * n + m] + p.n[3] * c[3 * n + m];
+  }
+  void EvaluateValues(double x, double* value) const { EvaluateValues(beam_->At(x), value); }
 
  private:
   const BeamBasis* beam_ = nullptr;
-  // dofs_(n, 2*node) = phi_n(node), dofs_(n, 2*node + 1) = dphi_n/dx(node); column-major, so the
-  // modes of one node are contiguous.
+  // dofs_(row, 2*node) = value at the node, dofs_(row, 2*node + 1) = x-slope there;
+  // column-major, so the rows of one node are contiguous.
   Eigen::MatrixXd dofs_;
   double y_ = 0;
 };
@@ -65,6 +74,9 @@ class ModeTrack {
 class DeckModes {
  public:
   explicit DeckModes(const DeckConfig& config);
+  // Tracks point into the object: it is neither copied nor moved (share it by pointer).
+  DeckModes(const DeckModes&) = delete;
+  DeckModes& operator=(const DeckModes&) = delete;
 
   int count() const { return static_cast<int>(omega_.size()); }
   double length() const { return beam_.length(); }
@@ -87,6 +99,22 @@ class DeckModes {
   ModeTrack Track(double y) const;
   ModeShapeInfo Describe(int mode) const;
 
+  // Residual static flexibility: row p is, as a function of x along the line y = track_y, the
+  // deflection at points[p] under a unit upward force at (x, track_y) that the kept modes miss,
+  // i.e. the full-basis static response minus sum_kept phi_n(P) phi_n(x, y) / omega_n^2.
+  // Added to the modal response it makes the quasi-static part of a run exact whatever the
+  // truncation (the static correction, or mode-acceleration method).
+  ModeTrack ResidualTrack(const std::vector<std::pair<double, double>>& points,
+                          double track_y) const;
+  // Residual static flexibility between two lines y = ya and y = yb in bicubic Hermite form:
+  // R(xa, xb) = sum_{d,d'} N_d(xa) N_d'(xb) Q(d, d'), the deflection at (xa, ya) under a unit
+  // upward force at (xb, yb) that the kept modes miss. Q is exact for the Ritz basis.
+  Eigen::MatrixXd ResidualPair(double ya, double yb) const;
+  // The full-basis static deflection at P under a unit upward force at Q (for tests).
+  double StaticFlexibility(double px, double py, double qx, double qy) const;
+  // The mesh the Hermite forms live on (for callers that evaluate them directly).
+  const BeamBasis& beam() const { return beam_; }
+
  private:
   DeckConfig config_;
   BeamBasis beam_;
@@ -95,6 +123,18 @@ class DeckModes {
   Eigen::VectorXd all_hz_;
   // shape_(d * Ny + k, n): coefficient of (Hermite DOF d) x Y_k in mode n, mass-normalised.
   Eigen::MatrixXd shape_;
+  // The Ritz stiffness (factored) and the kept eigenvectors in Ritz coordinates (unit norm)
+  // with their eigenvalues: what the static correction needs.
+  Eigen::LLT<Eigen::MatrixXd> stiffness_;
+  Eigen::MatrixXd kept_vectors_;
+  Eigen::VectorXd kept_lambda_;
+
+  // Ritz load vector of a unit force at (x, y): X_i(x) Y_k(y).
+  Eigen::VectorXd LoadVector(double x, double y) const;
+  // Full-basis static response minus its kept-mode part, in Ritz coordinates.
+  Eigen::VectorXd ResidualResponse(double x, double y) const;
+  // Ritz load vectors of the Hermite DOFs along the line y: column d is X_i(dof d) Y_k(y).
+  Eigen::MatrixXd DofLoads(double y) const;
 };
 
 }  // namespace bridgemc

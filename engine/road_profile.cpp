@@ -43,16 +43,16 @@ void RoadProfile::Build(double A_r, const double* phases) {
   const double scale = std::sqrt(A_r);
   std::fill(spectrum_.begin(), spectrum_.end(), std::complex<double>(0.0, 0.0));
   // r + i r' is a complex signal whose spectrum at +k is (X_k + i Y_k) / 2 and at -k is
-  // (conj X_k + i conj Y_k) / 2, with X_k = a_k e^{i theta_k} and Y_k = i 2 pi n_k X_k: one
-  // inverse FFT gives both the profile (real part) and its slope (imaginary part).
-  const std::complex<double> I(0.0, 1.0);
+  // (conj X_k + i conj Y_k) / 2, with X_k = a_k e^{i theta_k} and Y_k = i K_k X_k (K_k = 2 pi n_k):
+  // i Y_k = -K_k X_k and i conj Y_k = K_k conj X_k, so the two bins are real multiples of X_k and
+  // its conjugate. One inverse FFT gives the profile (real part) and its slope (imaginary part).
   for (int i = 1; i <= terms_; ++i) {
     const double a = scale * unit_amplitude_[i - 1];
     amplitude_[i - 1] = a;
-    const std::complex<double> X = std::polar(a, phases[i - 1]);
-    const std::complex<double> Y = I * (2 * std::numbers::pi * i / period_) * X;
-    spectrum_[i] += 0.5 * (X + I * Y);
-    spectrum_[grid_ - i] += 0.5 * (std::conj(X) + I * std::conj(Y));
+    const double K = 2 * std::numbers::pi * i / period_;
+    const double re = a * std::cos(phases[i - 1]), im = a * std::sin(phases[i - 1]);
+    spectrum_[i] += std::complex<double>(0.5 * (1 - K) * re, 0.5 * (1 - K) * im);
+    spectrum_[grid_ - i] += std::complex<double>(0.5 * (1 + K) * re, -0.5 * (1 + K) * im);
   }
   fft_.inv(signal_.data(), spectrum_.data(), grid_);  // Eigen's inverse divides by grid_
   for (int j = 0; j < grid_; ++j) {

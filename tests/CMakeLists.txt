@@ -12,6 +12,12 @@ add_executable(bridgemc_tests
   test_deck_paper.cpp
   test_config.cpp
   test_cli.cpp
+  test_vehicle.cpp
+  test_road.cpp
+  test_moving_loads.cpp
+  test_paper_case.cpp
+  test_alloc.cpp
+  test_coupling_reference.cpp
 )
 target_link_libraries(bridgemc_tests PRIVATE bridgemc_engine Catch2::Catch2)
 target_compile_definitions(bridgemc_tests PRIVATE

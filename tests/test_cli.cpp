@@ -39,3 +39,96 @@ TEST_CASE("bad configurations stop with exit code 2 and the field's name", "[cli
         2);
   CHECK(Run(Exe() + " frobnicate").exit_code == 2);
 }
+
+TEST_CASE("bridgemc simulate --json carries the documented fields", "[cli]") {
+  const std::string cfg = testutil::Source("examples/paper.json");
+  const auto r =
+      Run(Exe() + " simulate " + cfg + " --json --speed 90 --load-case 1 --road-class B --seed 4");
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  for (const char* key : {"points", "wheels", "lift_off_steps", "steps", "wall_s"})
+    CHECK(j.contains(key));
+  REQUIRE(j["points"].size() == 15);
+  for (const char* key : {"label", "x", "y", "daf", "w_dyn_max_abs", "w_sta_max_abs"})
+    CHECK(j["points"][0].contains(key));
+  REQUIRE(j["wheels"].size() == 6);
+  for (const char* key : {"wheel", "static_N", "max_N", "min_N", "dlc"})
+    CHECK(j["wheels"][0].contains(key));
+  CHECK(j["load_path_y"].get<double>() == Approx(1.3715));
+  CHECK(j["speed_kmh"].get<double>() == Approx(90.0));
+  CHECK(j["steps"].get<long>() == 3378);  // 84.45 m / (25 m/s * 1 ms): the last axle leaves at 3378
+  // Same inputs, same numbers.
+  const json again = json::parse(
+      Run(Exe() + " simulate " + cfg + " --json --speed 90 --load-case 1 --road-class B --seed 4")
+          .out);
+  CHECK(again["points"] == j["points"]);
+}
+
+TEST_CASE("bridgemc simulate --history writes every step, --phases replays a road", "[cli]") {
+  testutil::TempDir dir;
+  const std::string cfg = testutil::Source("examples/paper.json");
+  const auto r = Run(Exe() + " simulate " + cfg + " --history " + dir.File("h.csv"));
+  REQUIRE(r.exit_code == 0);
+  std::ifstream in(dir.File("h.csv"));
+  std::string header, line;
+  std::getline(in, header);
+  CHECK_THAT(header,
+             Catch::StartsWith("t_s,front_x_m,w_S1G1_m,") && Catch::EndsWith(",P_5_N,P_6_N"));
+  long rows = 0;
+  while (std::getline(in, line)) ++rows;
+  CHECK(rows == 3042);  // t = 0 and 3041 steps
+
+  std::vector<double> phases(120);
+  for (std::size_t i = 0; i < phases.size(); ++i)
+    phases[i] = 0.37 * static_cast<double>(i * i % 17);
+  testutil::WriteJson(dir.File("phases.json"), phases);
+  const auto a = Run(Exe() + " simulate " + cfg + " --json --phases " + dir.File("phases.json"));
+  const auto b = Run(Exe() + " simulate " + cfg + " --json --phases " + dir.File("phases.json") +
+                     " --seed 99");
+  REQUIRE(a.exit_code == 0);
+  const json ja = json::parse(a.out), jb = json::parse(b.out);
+  CHECK(ja["road_terms"] == 120);
+  CHECK(ja["points"] == jb["points"]);  // explicit phases make the seed irrelevant
+}
+
+TEST_CASE("bridgemc simulate refuses bad input with exit code 2 and names it", "[cli]") {
+  const std::string sim = Exe() + " simulate " + testutil::Source("examples/paper.json");
+  auto check = [&](const std::string& args, const std::string& message) {
+    const auto r = Run(sim + " " + args);
+    INFO(args << " -> " << r.out);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.out, Catch::Contains(message));
+  };
+  check("--speed -5", "--speed: must be > 0");
+  check("--load-case 4", "run.load_case: there are only 3 load paths");
+  check("--road-class Q", "road.class: must be one of A, B, C, D, E, F, G, H");
+  check("--coupling fast", "--coupling: must be direct or iterative");
+  check("--path 20", "--path: must be on the deck");
+  check("--path 0.2", "wheel 4 runs at y = -0.7 m, off the deck");
+  check("--dt 0", "solver.dt: must be > 0");
+  check("--damping 1.5", "deck.damping_ratio: must be in [0, 1)");
+  check("--ar 1e-4 --road-class C", "--ar and --road-class exclude each other");
+  check("--terms 10 --phases /nonexistent.json", "/nonexistent.json: cannot open file");
+}
+
+TEST_CASE("a run that fails exits 1 and prints no number for it", "[cli]") {
+  const auto r =
+      Run(Exe() + " simulate " + testutil::Source("examples/paper.json") + " --ar 1e250 --json");
+  CHECK(r.exit_code == 1);
+  const json j = json::parse(r.out);
+  CHECK(j["ok"] == false);
+  CHECK_THAT(j["error"].get<std::string>(),
+             Catch::Contains("non-finite") || Catch::Contains("diverged"));
+  CHECK(j["points"][0]["daf"].is_null());
+}
+
+TEST_CASE("bridgemc bench reports sims/s and ns per step", "[cli]") {
+  const auto r = Run(Exe() + " bench --seconds 0.3 --json");
+  REQUIRE(r.exit_code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["sims_per_s"].get<double>() > 0);
+  CHECK(j["ns_per_step"].get<double>() > 0);
+  CHECK(j["modes"] == 25);
+  CHECK(j["failed"] == 0);
+  CHECK(j["steps_per_sim"].get<double>() == 3041.0);
+}

@@ -1,0 +1,175 @@
+// The paper's case: convergence in time and modes, the quasi-static limit, symmetry, the two
+// couplings, unilateral contact, and failures reported as failures.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "engine_cases.hpp"
+
+using namespace bridgemc;
+using testcase::MaxRelativeDafChange;
+
+TEST_CASE("paper case, smooth road: halving dt or adding modes above 30 Hz moves no DAF 0.3 %",
+          "[physics]") {
+  // Measured: <= 0.04 % for both. The static correction makes the truncated modes' quasi-static
+  // part exact, so 25 modes (all those below 30 Hz) suffice.
+  CaseConfig c = testcase::Paper();
+  c.road = RoadConfig{};
+  for (int lc : {1, 3}) {
+    c.run.load_case = lc;
+    testcase::Runner base(c);
+    CaseConfig half = c;
+    half.solver.dt = 0.5e-3;
+    testcase::Runner fine_dt(half);
+    CaseConfig more = c;
+    more.deck.modes = {0, 60.0};
+    testcase::Runner more_modes(more);
+    for (double v : {100.0, 133.0}) {
+      const RunSummary a = base.Run(v), b = fine_dt.Run(v), m = more_modes.Run(v);
+      INFO("load case " << lc << ", " << v << " km/h: dt/2 " << MaxRelativeDafChange(a, b)
+                        << ", modes to 60 Hz " << MaxRelativeDafChange(a, m));
+      CHECK(MaxRelativeDafChange(a, b) < 3e-3);
+      CHECK(MaxRelativeDafChange(a, m) < 3e-3);
+    }
+  }
+}
+
+TEST_CASE("paper case, class C road: the convergence a rough road allows", "[physics]") {
+  // A point contact passes road content up to 2.83 cycles/m (79 Hz at 100 km/h) into the deck,
+  // so modes above 30 Hz respond dynamically: 25 modes stay within 1.5 % of 120 Hz at dt/2, and
+  // 60 Hz within 0.7 % (measured 1.3 % and 0.6 % at worst); dt/2 moves them by < 0.4 %.
+  CaseConfig c = testcase::Paper();
+  c.run.load_case = 1;
+  CaseConfig ref = c;
+  ref.deck.modes = {0, 120.0};
+  ref.solver.dt = 0.5e-3;
+  CaseConfig m60 = c;
+  m60.deck.modes = {0, 60.0};
+  CaseConfig half = c;
+  half.solver.dt = 0.5e-3;
+  testcase::Runner a(c), r(ref), b(m60), h(half);
+  for (std::uint64_t seed : {1, 7}) {
+    const RunSummary s25 = a.Run(133.0, seed), s60 = b.Run(133.0, seed), sref = r.Run(133.0, seed),
+                     sh = h.Run(133.0, seed);
+    INFO("seed " << seed << ": 25 modes " << MaxRelativeDafChange(sref, s25) << ", 60 Hz "
+                 << MaxRelativeDafChange(sref, s60) << ", dt/2 " << MaxRelativeDafChange(s25, sh));
+    CHECK(MaxRelativeDafChange(sref, s25) < 0.015);
+    CHECK(MaxRelativeDafChange(sref, s60) < 0.007);
+    CHECK(MaxRelativeDafChange(s25, sh) < 0.004);
+  }
+}
+
+TEST_CASE("the quasi-static reference equals a crawl, and DAF -> 1 as speed -> 0", "[physics]") {
+  // Crawling at 0.5 m/s on a smooth road the truck is in static equilibrium at every instant up
+  // to transients of relative size ~(v / (f L))^2: DAF within 0.5 % of 1 (measured 2e-5), and
+  // within 1e-4 at 0.1 m/s.
+  CaseConfig c = testcase::Paper();
+  c.road = RoadConfig{};
+  for (int lc : {1, 3}) {
+    c.run.load_case = lc;
+    testcase::Runner run(c);
+    const RunSummary crawl = run.Run(0.5 * 3.6);
+    REQUIRE(crawl.ok);
+    for (const auto& p : crawl.points) {
+      INFO(p.label << ": " << p.daf);
+      CHECK(p.daf == Approx(1.0).epsilon(5e-3));
+      CHECK(p.daf == Approx(1.0).epsilon(1e-4));
+    }
+  }
+  c.run.load_case = 3;
+  testcase::Runner slow(c);
+  for (const auto& p : slow.Run(0.1 * 3.6).points) CHECK(p.daf == Approx(1.0).epsilon(1e-4));
+}
+
+TEST_CASE("a symmetric load path gives DAFs symmetric about the centreline", "[physics]") {
+  // Load case 3 runs on the centreline; the truck is symmetric and both tracks share the road.
+  CaseConfig c = testcase::Paper();
+  c.run.load_case = 3;
+  testcase::Runner run(c);
+  for (std::uint64_t seed : {1, 2}) {
+    const auto d = testcase::Dafs(run.Run(100.0, seed));
+    for (int s = 1; s <= 3; ++s) {
+      for (int g = 1; g <= 2; ++g) {
+        std::string a = "S", b = "S";  // appended: GCC 12 warns falsely on "S" + std::string&&
+        a += std::to_string(s) + "G" + std::to_string(g);
+        b += std::to_string(s) + "G" + std::to_string(6 - g);
+        CHECK(std::abs(d.at(a) - d.at(b)) < 1e-6);
+      }
+    }
+  }
+}
+
+TEST_CASE("iterative and direct coupling agree to 1e-6 on every DAF", "[physics]") {
+  for (ContactModel contact : {ContactModel::kLinear, ContactModel::kUnilateral}) {
+    CaseConfig c = testcase::Paper();
+    c.run.load_case = 1;
+    c.contact.model = contact;
+    CaseConfig it = c;
+    it.solver.coupling = Coupling::kIterative;
+    testcase::Runner direct(c), iterative(it);
+    const RunSummary a = direct.Run(100.0, 3), b = iterative.Run(100.0, 3);
+    REQUIRE(a.ok);
+    REQUIRE(b.ok);
+    CHECK(a.lift_off_steps > 0);  // a rough road that makes wheels lift: the hard case
+    CHECK(a.lift_off_steps == b.lift_off_steps);
+    CHECK(b.mean_iterations > 2.0);
+    for (std::size_t i = 0; i < a.points.size(); ++i)
+      CHECK(std::abs(a.points[i].daf - b.points[i].daf) < 1e-6);
+    for (std::size_t k = 0; k < a.wheels.size(); ++k)
+      CHECK(a.wheels[k].max_N == Approx(b.wheels[k].max_N).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("linear contact reports lift-off, unilateral contact never pulls", "[physics]") {
+  // MODEL.md: on class C at 100 km/h the tandem wheels lose contact in nearly every run.
+  CaseConfig c = testcase::Paper();
+  testcase::Runner linear(c);
+  c.contact.model = ContactModel::kUnilateral;
+  testcase::Runner unilateral(c);
+  const RunSummary a = linear.Run(100.0, 5), b = unilateral.Run(100.0, 5);
+  REQUIRE(a.ok);
+  REQUIRE(b.ok);
+  double min_linear = 1e30, min_unilateral = 1e30;
+  for (const auto& w : a.wheels) min_linear = std::min(min_linear, w.min_N);
+  for (const auto& w : b.wheels) min_unilateral = std::min(min_unilateral, w.min_N);
+  CHECK(min_linear < 0);
+  CHECK(min_unilateral == 0.0);
+  CHECK(a.lift_off_steps > 0);
+  CHECK(b.lift_off_steps > 0);
+  // Wheels 2, 3, 5, 6 (the tandem) lift; every wheel's DLC is positive and finite.
+  CHECK(a.wheels[1].lift_off_steps > 0);
+  for (const auto& w : a.wheels) CHECK((w.dlc > 0 && std::isfinite(w.dlc)));
+}
+
+TEST_CASE("a smooth road, point contact: the truck's own statics hold under way", "[physics]") {
+  // Mean contact force over a crossing equals the static load within the DLC's sampling noise.
+  CaseConfig c = testcase::Paper();
+  c.road = RoadConfig{};
+  testcase::Runner run(c);
+  const RunSummary s = run.Run(80.0);
+  REQUIRE(s.ok);
+  CHECK(s.lift_off_steps == 0);
+  for (const auto& w : s.wheels) {
+    CHECK(w.min_N > 0.5 * w.static_N);
+    CHECK(w.max_N < 1.5 * w.static_N);
+  }
+}
+
+TEST_CASE("a run that blows up is a failure with its reason, never a number", "[unit]") {
+  CaseConfig c = testcase::Paper();
+  c.road.iso_class.clear();
+  c.road.A_r = 1e250;  // finite input, non-finite forces
+  testcase::Runner run(c);
+  const RunSummary s = run.Run(100.0);
+  CHECK_FALSE(s.ok);
+  CHECK_THAT(s.error, Catch::Contains("non-finite") || Catch::Contains("diverged"));
+  for (const auto& p : s.points) CHECK(p.daf == 0.0);
+  CHECK(s.ToJson()["points"][0]["daf"].is_null());
+
+  CaseConfig it = testcase::Paper();
+  it.solver.coupling = Coupling::kIterative;
+  it.solver.max_iterations = 1;
+  testcase::Runner strict(it);
+  const RunSummary f = strict.Run(100.0);
+  CHECK_FALSE(f.ok);
+  CHECK_THAT(f.error, Catch::Contains("did not converge in 1 iterations"));
+}
