@@ -1,13 +1,30 @@
-# The command-line program.
+# The study service (Monte Carlo driver) and the command-line program.
+find_package(Boost 1.74 REQUIRED)  # Boost.Math, header-only
+
+add_library(bridgemc_study STATIC
+  cell_stopper.cpp
+  daf_statistics.cpp
+  progress_display.cpp
+  result_writer.cpp
+  run_lock.cpp
+  study_config.cpp
+  study_runner.cpp
+)
+target_include_directories(bridgemc_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bridgemc_study PUBLIC bridgemc_engine bridgemc_storage Boost::boost OpenMP::OpenMP_CXX
+                                     Threads::Threads)
+target_compile_definitions(bridgemc_study PRIVATE BRIDGEMC_VERSION="${PROJECT_VERSION}")
+
 add_executable(bridgemc
   cli/main.cpp
   cli/cli_common.cpp
   cli/cmd_modes.cpp
   cli/cmd_simulate.cpp
   cli/cmd_bench.cpp
+  cli/cmd_study.cpp
   cli/run_overrides.cpp
   cli/history_recorder.cpp
 )
-target_link_libraries(bridgemc PRIVATE bridgemc_engine Boost::program_options OpenMP::OpenMP_CXX)
+target_link_libraries(bridgemc PRIVATE bridgemc_study Boost::program_options)
 # The program lands at build/bridgemc, where the README and the tests look for it.
 set_target_properties(bridgemc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

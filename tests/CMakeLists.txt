@@ -1,9 +1,8 @@
 # The test suite: Catch2 (Debian's v2, header only), one ctest test per test case.
 # Labels: "unit" (fast checks of one part), "physics" (model against an independent result),
-# "cli" (the program as a user runs it), "long" (long checks; CI runs them in a short form unless
+# "study" (the study service and its file), "cli" (the program as a user runs it), "long" (long checks; CI runs them in a short form unless
 # BRIDGEMC_LONG=1 is set, which the README explains).
 find_package(Catch2 2 REQUIRED)
-include(Catch)
 
 add_executable(bridgemc_tests
   test_main.cpp
@@ -18,12 +17,24 @@ add_executable(bridgemc_tests
   test_paper_case.cpp
   test_alloc.cpp
   test_coupling_reference.cpp
+  test_statistics.cpp
+  test_study_store.cpp
+  test_study_cli.cpp
+  fault_vfs.cpp
 )
-target_link_libraries(bridgemc_tests PRIVATE bridgemc_engine Catch2::Catch2)
+target_link_libraries(bridgemc_tests PRIVATE bridgemc_study Catch2::Catch2)
 target_compile_definitions(bridgemc_tests PRIVATE
   BRIDGEMC_EXE="$<TARGET_FILE:bridgemc>"
   BRIDGEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bridgemc_tests bridgemc)
 
-# Tags in brackets become ctest labels: [unit], [physics], [cli], [long].
-catch_discover_tests(bridgemc_tests ADD_TAGS_AS_LABELS PROPERTIES TIMEOUT 300)
+# Each test case becomes a ctest test, its tags ([unit], [physics], [study], [cli], [long])
+# its labels: ctest -L physics runs the physics checks alone.
+set(ctest_file "${CMAKE_CURRENT_BINARY_DIR}/bridgemc_tests_list.cmake")
+add_custom_command(TARGET bridgemc_tests POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:bridgemc_tests> -D CTEST_FILE=${ctest_file}
+          -D TEST_LABELS=unit,physics,study,cli,long -D TEST_TIMEOUT=600
+          -P ${PROJECT_SOURCE_DIR}/cmake/CatchTestsWithLabels.cmake
+  BYPRODUCTS ${ctest_file}
+  VERBATIM)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${ctest_file})

@@ -7,13 +7,16 @@
 #include <vector>
 
 #include "case_config.hpp"
+#include "case_runner.hpp"
 
 namespace bridgemc::cli {
 
 namespace po = boost::program_options;
 
-// Exit codes: 0 done, 1 a run or study failed, 2 bad input (usage, configuration), 3 I/O.
-enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2, kIoError = 3 };
+// Exit codes: 0 done, 1 a run failed, 2 bad input (usage, configuration; nothing written),
+// 3 the study file cannot be read or written, 4 the study is being run by another process,
+// 130 the study was interrupted (SIGINT or SIGTERM) and can be resumed.
+enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2, kIoError = 3, kBusy = 4, kInterrupted = 130 };
 
 // A usage or input error: printed as "bridgemc <cmd>: message", exit code 2.
 struct UsageError : std::runtime_error {
@@ -37,5 +40,6 @@ using Command = int (*)(const std::vector<std::string>& args);
 int RunModes(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);
 int RunBench(const std::vector<std::string>& args);
+int RunStudyCommand(const std::vector<std::string>& args);
 
 }  // namespace bridgemc::cli

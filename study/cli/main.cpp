@@ -16,6 +16,8 @@ const char* kUsage =
     "  modes CONFIG      natural frequencies and mode shapes of the deck\n"
     "  simulate CONFIG   one coupled crossing: DAF at every point, wheel forces\n"
     "  bench [CONFIG]    speed of the engine: sims/s and ns per time step\n"
+    "  study run|resume|status|report\n"
+    "                    Monte Carlo studies over random roads, stored in SQLite\n"
     "\n"
     "bridgemc <command> --help shows a command's options.";
 
@@ -23,8 +25,10 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   using namespace bridgemc::cli;
-  const std::map<std::string, Command> commands = {
-      {"modes", RunModes}, {"simulate", RunSimulate}, {"bench", RunBench}};
+  const std::map<std::string, Command> commands = {{"modes", RunModes},
+                                                   {"simulate", RunSimulate},
+                                                   {"bench", RunBench},
+                                                   {"study", RunStudyCommand}};
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::cout << kUsage << std::endl;
     return argc < 2 ? kBadInput : kOk;

@@ -1,0 +1,50 @@
+# Registers every Catch2 (v2) test case of TEST_EXECUTABLE with ctest, one ctest test per case,
+# with its tags as ctest labels. Debian's Catch2 v2 discovery has no labels, and the README's
+# test groups (unit, physics, study, cli, long) are labels. Run after each build of the tests.
+#
+# Inputs: TEST_EXECUTABLE, CTEST_FILE (the script to write), TEST_LABELS (the tags to map),
+# TEST_TIMEOUT (seconds). Test names must not contain ';' (a CMake list separator).
+
+function(list_names spec out)
+  execute_process(COMMAND "${TEST_EXECUTABLE}" ${spec} --list-test-names-only
+                  OUTPUT_VARIABLE text RESULT_VARIABLE rc)
+  if(rc LESS 0)
+    message(FATAL_ERROR "cannot list the tests of ${TEST_EXECUTABLE}: ${text}")
+  endif()
+  if(text MATCHES ";")
+    message(FATAL_ERROR "a test name in ${TEST_EXECUTABLE} contains ';', which ctest cannot register")
+  endif()
+  string(REPLACE "\n" ";" lines "${text}")
+  set(names "")
+  foreach(line IN LISTS lines)
+    string(STRIP "${line}" line)
+    if(NOT line STREQUAL "")
+      list(APPEND names "${line}")
+    endif()
+  endforeach()
+  set(${out} "${names}" PARENT_SCOPE)
+endfunction()
+
+list_names("" all)
+string(REPLACE "," ";" labels "${TEST_LABELS}")
+foreach(label IN LISTS labels)
+  list_names("[${label}]" tagged)
+  foreach(name IN LISTS tagged)
+    string(MD5 key "${name}")
+    list(APPEND labels_${key} ${label})
+  endforeach()
+endforeach()
+
+set(script "")
+foreach(name IN LISTS all)
+  set(spec "${name}")
+  foreach(char , [ ])
+    string(REPLACE "${char}" "\\${char}" spec "${spec}")
+  endforeach()
+  string(MD5 key "${name}")
+  set(test_labels "${labels_${key}}")
+  # --warn NoTests: a spec that matches no test case fails instead of passing quietly.
+  string(APPEND script "add_test([==[${name}]==] [==[${TEST_EXECUTABLE}]==] [==[${spec}]==] --warn NoTests)\n")
+  string(APPEND script "set_tests_properties([==[${name}]==] PROPERTIES TIMEOUT ${TEST_TIMEOUT} LABELS [==[${test_labels}]==])\n")
+endforeach()
+file(WRITE "${CTEST_FILE}" "${script}")

@@ -1,0 +1,8 @@
+# The study file: SQLite schema, connection and the study's reads and writes.
+add_library(bridgemc_storage STATIC
+  schema.cpp
+  sqlite_db.cpp
+  study_store.cpp
+)
+target_include_directories(bridgemc_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bridgemc_storage PUBLIC SQLite::SQLite3)

@@ -1,0 +1,133 @@
+#include "schema.hpp"
+
+namespace bridgemc::storage {
+
+const std::string& SchemaSql() {
+  static const std::string sql = R"sql(
+CREATE TABLE studies (
+  id              INTEGER PRIMARY KEY,
+  name            TEXT NOT NULL,
+  config_json     TEXT NOT NULL,            -- the whole study, base case inlined
+  master_seed     INTEGER NOT NULL,
+  program_version TEXT NOT NULL,
+  state           TEXT NOT NULL CHECK (state IN ('pending', 'running', 'interrupted', 'complete')),
+  samples_budget  INTEGER NOT NULL,         -- cells x samples per cell
+  created_at      TEXT NOT NULL,            -- UTC, ISO 8601
+  started_at      TEXT,
+  finished_at     TEXT,
+  runner_pid      INTEGER,
+  runner_host     TEXT,
+  last_error      TEXT
+);
+
+CREATE TABLE cells (
+  id              INTEGER PRIMARY KEY,
+  study_id        INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  cell_index      INTEGER NOT NULL,
+  road_class      TEXT NOT NULL,            -- 'A'..'H', 'smooth', or 'A_r=<value>'
+  A_r_nominal     REAL NOT NULL,            -- m^3/cycle
+  speed_kmh       REAL NOT NULL,
+  load_path       TEXT NOT NULL,
+  load_path_y     REAL NOT NULL,
+  vehicle_mass_kg REAL NOT NULL,
+  samples_budget  INTEGER NOT NULL,
+  state           TEXT NOT NULL DEFAULT 'open' CHECK (state IN ('open', 'stopped')),
+  n_used          INTEGER,                  -- samples 0..n_used-1 when stopped
+  UNIQUE (study_id, cell_index)
+);
+
+CREATE TABLE points (
+  id          INTEGER PRIMARY KEY,
+  study_id    INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  point_index INTEGER NOT NULL,
+  label       TEXT NOT NULL,
+  x           REAL NOT NULL,
+  y           REAL NOT NULL,
+  UNIQUE (study_id, point_index)
+);
+
+CREATE TABLE samples (
+  id             INTEGER PRIMARY KEY,
+  cell_id        INTEGER NOT NULL REFERENCES cells(id) ON DELETE CASCADE,
+  sample_index   INTEGER NOT NULL,
+  A_r            REAL NOT NULL,             -- the roughness this sample used
+  status         TEXT NOT NULL CHECK (status IN ('ok', 'failed')),
+  error          TEXT,                      -- why a failed sample failed
+  lift_off_steps INTEGER NOT NULL,
+  max_contact_N  REAL,
+  w_max_abs_deck REAL,
+  steps          INTEGER NOT NULL,
+  wall_s         REAL NOT NULL,
+  UNIQUE (cell_id, sample_index)
+);
+
+CREATE TABLE sample_points (
+  sample_id     INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
+  point_id      INTEGER NOT NULL REFERENCES points(id) ON DELETE CASCADE,
+  daf           REAL NOT NULL,
+  w_dyn_max_abs REAL NOT NULL,              -- m
+  w_sta_max_abs REAL NOT NULL,              -- m
+  PRIMARY KEY (sample_id, point_id)
+) WITHOUT ROWID;
+
+CREATE TABLE cell_point_stats (
+  cell_id   INTEGER NOT NULL REFERENCES cells(id) ON DELETE CASCADE,
+  point_id  INTEGER NOT NULL REFERENCES points(id) ON DELETE CASCADE,
+  n         INTEGER NOT NULL,               -- successful samples summarised
+  mean      REAL,
+  std       REAL,                           -- sample standard deviation (n - 1)
+  ci95_low  REAL,                           -- mean -+ t(0.975, n-1) std / sqrt(n)
+  ci95_high REAL,
+  p50 REAL, p90 REAL, p95 REAL, p99 REAL,   -- quantiles, linear interpolation (type 7)
+  max       REAL,
+  PRIMARY KEY (cell_id, point_id)
+) WITHOUT ROWID;
+
+CREATE TABLE commits (
+  study_id     INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  at_unix      REAL NOT NULL,               -- seconds since the epoch
+  samples_done INTEGER NOT NULL
+);
+
+CREATE INDEX samples_by_cell ON samples (cell_id, sample_index);
+CREATE INDEX commits_by_study ON commits (study_id, at_unix);
+
+CREATE VIEW daf_stats AS
+SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg, p.label AS point,
+       s.n, s.mean, s.std, s.ci95_low, s.ci95_high, s.p50, s.p90, s.p95, s.p99, s.max
+FROM cell_point_stats s
+JOIN cells c ON c.id = s.cell_id
+JOIN points p ON p.id = s.point_id;
+
+CREATE VIEW daf_envelope AS
+WITH ranked AS (
+  SELECT *,
+    ROW_NUMBER() OVER (PARTITION BY study_id, road_class, point ORDER BY mean DESC, speed_kmh) AS r_mean,
+    ROW_NUMBER() OVER (PARTITION BY study_id, road_class, point ORDER BY p95 DESC, speed_kmh) AS r_p95,
+    ROW_NUMBER() OVER (PARTITION BY study_id, road_class, point ORDER BY max DESC, speed_kmh) AS r_max
+  FROM daf_stats WHERE n > 0
+)
+SELECT m.study_id, m.road_class, m.point,
+       m.mean AS max_mean, m.speed_kmh AS speed_at_max_mean,
+       q.p95 AS max_p95, q.speed_kmh AS speed_at_max_p95,
+       x.max AS max_daf, x.speed_kmh AS speed_at_max_daf
+FROM ranked m
+JOIN ranked q ON q.study_id = m.study_id AND q.road_class = m.road_class AND q.point = m.point AND q.r_p95 = 1
+JOIN ranked x ON x.study_id = m.study_id AND x.road_class = m.road_class AND x.point = m.point AND x.r_max = 1
+WHERE m.r_mean = 1;
+
+CREATE VIEW cell_summary AS
+SELECT c.study_id, c.cell_index, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg, c.state,
+       c.samples_budget,
+       COUNT(s.id) AS samples_done,
+       SUM(s.status = 'ok') AS samples_ok,
+       SUM(s.status = 'failed') AS samples_failed,
+       AVG(s.lift_off_steps > 0) AS lift_off_share,
+       AVG(s.max_contact_N) AS mean_max_contact_N
+FROM cells c LEFT JOIN samples s ON s.cell_id = c.id
+GROUP BY c.id;
+)sql";
+  return sql;
+}
+
+}  // namespace bridgemc::storage

@@ -1,0 +1,119 @@
+#include "sqlite_db.hpp"
+
+namespace bridgemc::storage {
+
+namespace {
+[[noreturn]] void Throw(sqlite3* db, int rc, const std::string& what) {
+  const char* msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+  throw SqliteError(db ? sqlite3_extended_errcode(db) : rc,
+                    what + ": " + (msg ? msg : sqlite3_errstr(rc)));
+}
+}  // namespace
+
+Statement::Statement(sqlite3* db, const std::string& sql) : db_(db), sql_(sql) {
+  const int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr);
+  if (rc != SQLITE_OK) Throw(db, rc, "preparing \"" + sql.substr(0, 60) + "\"");
+}
+
+Statement::~Statement() { sqlite3_finalize(stmt_); }
+
+void Statement::Check(int rc, const char* what) const {
+  if (rc != SQLITE_OK) Throw(db_, rc, std::string(what) + " for \"" + sql_.substr(0, 60) + "\"");
+}
+
+Statement& Statement::Bind(int i, double v) {
+  Check(sqlite3_bind_double(stmt_, i, v), "binding");
+  return *this;
+}
+Statement& Statement::Bind(int i, std::int64_t v) {
+  Check(sqlite3_bind_int64(stmt_, i, v), "binding");
+  return *this;
+}
+Statement& Statement::Bind(int i, const std::string& v) {
+  Check(sqlite3_bind_text(stmt_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT),
+        "binding");
+  return *this;
+}
+Statement& Statement::BindNull(int i) {
+  Check(sqlite3_bind_null(stmt_, i), "binding");
+  return *this;
+}
+
+bool Statement::Step() {
+  const int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  Throw(db_, rc, "running \"" + sql_.substr(0, 60) + "\"");
+}
+
+void Statement::Run() {
+  while (Step()) {
+  }
+  Reset();
+}
+
+void Statement::Reset() {
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+}
+
+std::string Statement::Text(int col) const {
+  const unsigned char* t = sqlite3_column_text(stmt_, col);
+  return t ? reinterpret_cast<const char*>(t) : "";
+}
+
+Database::Database(const std::string& path, Mode mode, const char* vfs) : path_(path) {
+  int flags = SQLITE_OPEN_FULLMUTEX;
+  switch (mode) {
+    case Mode::kReadWriteCreate:
+      flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+      break;
+    case Mode::kReadWrite:
+      flags |= SQLITE_OPEN_READWRITE;
+      break;
+    case Mode::kReadOnly:
+      flags |= SQLITE_OPEN_READONLY;
+      break;
+  }
+  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, vfs);
+  if (rc != SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+    const int code = db_ ? sqlite3_extended_errcode(db_) : rc;
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw SqliteError(code, path + ": " + msg);
+  }
+  sqlite3_extended_result_codes(db_, 1);
+  sqlite3_busy_timeout(db_, 10000);
+}
+
+Database::~Database() { sqlite3_close_v2(db_); }
+
+void Database::Exec(const std::string& sql) {
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err);
+  if (rc != SQLITE_OK) {
+    const std::string msg = err ? err : sqlite3_errstr(rc);
+    sqlite3_free(err);
+    throw SqliteError(sqlite3_extended_errcode(db_), path_ + ": " + msg);
+  }
+}
+
+std::optional<std::int64_t> Database::QueryInt(const std::string& sql) {
+  Statement s = Prepare(sql);
+  if (!s.Step() || s.IsNull(0)) return std::nullopt;
+  return s.Int(0);
+}
+
+Transaction::Transaction(Database& db) : db_(db) { db_.Exec("BEGIN IMMEDIATE"); }
+
+Transaction::~Transaction() {
+  if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+void Transaction::Commit() {
+  db_.Exec("COMMIT");
+  done_ = true;
+}
+
+}  // namespace bridgemc::storage

@@ -1,0 +1,97 @@
+// A thin RAII layer over the SQLite C API: a connection, prepared statements, transactions.
+// Every failure throws SqliteError carrying SQLite's result code and what was being done, so
+// callers can tell a full disk or a read-only file from a bug.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace bridgemc::storage {
+
+class SqliteError : public std::runtime_error {
+ public:
+  SqliteError(int code, const std::string& what) : std::runtime_error(what), code_(code) {}
+  int code() const { return code_; }
+  // Primary result codes for the conditions a study must stop cleanly on.
+  bool disk_full() const { return (code_ & 0xff) == SQLITE_FULL; }
+  bool read_only() const { return (code_ & 0xff) == SQLITE_READONLY; }
+  bool io_error() const { return (code_ & 0xff) == SQLITE_IOERR; }
+  bool not_a_database() const { return (code_ & 0xff) == SQLITE_NOTADB; }
+
+ private:
+  int code_;
+};
+
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql);
+  ~Statement();
+  Statement(Statement&& o) noexcept : db_(o.db_), stmt_(o.stmt_), sql_(std::move(o.sql_)) {
+    o.stmt_ = nullptr;
+  }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  // Bind by 1-based index; returns *this for chaining.
+  Statement& Bind(int i, double v);
+  Statement& Bind(int i, std::int64_t v);
+  Statement& Bind(int i, int v) { return Bind(i, static_cast<std::int64_t>(v)); }
+  Statement& Bind(int i, const std::string& v);
+  Statement& BindNull(int i);
+  // Steps once: true while a row is available, false when done. Throws on error.
+  bool Step();
+  // Runs a statement that returns no rows, then resets it for reuse.
+  void Run();
+  void Reset();
+
+  double Double(int col) const { return sqlite3_column_double(stmt_, col); }
+  std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
+  std::string Text(int col) const;
+  bool IsNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+
+ private:
+  void Check(int rc, const char* what) const;
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+  std::string sql_;
+};
+
+class Database {
+ public:
+  enum class Mode { kReadWriteCreate, kReadWrite, kReadOnly };
+  // vfs: the name of a registered SQLite VFS (tests inject faults through one), or null.
+  Database(const std::string& path, Mode mode, const char* vfs = nullptr);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  void Exec(const std::string& sql);
+  Statement Prepare(const std::string& sql) { return Statement(db_, sql); }
+  // The single value of a one-row query, or nullopt when there is no row.
+  std::optional<std::int64_t> QueryInt(const std::string& sql);
+  std::int64_t LastInsertId() const { return sqlite3_last_insert_rowid(db_); }
+  sqlite3* handle() const { return db_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+// BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed uncommitted (an exception on the way).
+class Transaction {
+ public:
+  explicit Transaction(Database& db);
+  ~Transaction();
+  void Commit();
+
+ private:
+  Database& db_;
+  bool done_ = false;
+};
+
+}  // namespace bridgemc::storage

@@ -1,0 +1,50 @@
+#include "cell_stopper.hpp"
+
+#include <cmath>
+
+#include "daf_statistics.hpp"
+
+namespace bridgemc::study {
+
+CellStopper::CellStopper(const StoppingRule& rule, int budget, int points)
+    : rule_(rule), budget_(budget), sum_(points, 0.0), sum2_(points, 0.0) {}
+
+bool CellStopper::Add(int index, bool ok, const std::vector<double>& daf) {
+  if (stopped() || index < prefix_) return false;
+  pending_[index] = Pending{ok, daf};
+  // Consume the prefix as far as it is contiguous, checking the rule at every checkpoint.
+  while (!stopped()) {
+    auto it = pending_.find(prefix_);
+    if (it == pending_.end()) break;
+    if (it->second.ok) {
+      ++ok_;
+      for (std::size_t p = 0; p < sum_.size(); ++p) {
+        sum_[p] += it->second.daf[p];
+        sum2_[p] += it->second.daf[p] * it->second.daf[p];
+      }
+    }
+    pending_.erase(it);
+    ++prefix_;
+    if (CheckpointMet()) {
+      n_used_ = prefix_;
+      pending_.clear();
+      return true;
+    }
+  }
+  return false;
+}
+
+bool CellStopper::CheckpointMet() const {
+  if (!rule_.enabled() || prefix_ < rule_.min_samples) return false;
+  if ((prefix_ - rule_.min_samples) % rule_.check_every != 0) return false;
+  if (ok_ < 2) return false;
+  const double n = static_cast<double>(ok_);
+  const double t = StudentT975(ok_ - 1);
+  for (std::size_t p = 0; p < sum_.size(); ++p) {
+    const double var = std::max(0.0, (sum2_[p] - sum_[p] * sum_[p] / n) / (n - 1));
+    if (t * std::sqrt(var / n) > rule_.ci95_half_width) return false;
+  }
+  return true;
+}
+
+}  // namespace bridgemc::study

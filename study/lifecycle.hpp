@@ -1,0 +1,53 @@
+// The lifecycle of a study, as a state machine. The state lives in studies.state; the process
+// that runs a study holds an exclusive lock (run_lock.hpp) for as long as it runs.
+//
+//              study run                          every needed sample stored
+//   pending ---------------> running ---------------------------------------> complete
+//                             |    ^
+//      SIGINT / SIGTERM,      |    |  study resume (the lock is free)
+//      a storage error        v    |
+//                          interrupted
+//
+// A process that dies without a word (kill -9, power loss) leaves the file saying "running"
+// with nobody holding the lock: that state is "running, stale", which behaves as interrupted
+// (`study status` says so, `study resume` takes it up). While the lock is held, `study run` and
+// `study resume` are refused; `study status` and `study report` only read and work at any time.
+// `study resume` on a complete study does nothing and says so.
+#pragma once
+
+#include <string>
+
+namespace bridgemc::study {
+
+enum class StudyState { kPending, kRunning, kInterrupted, kComplete };
+
+inline std::string StateName(StudyState s) {
+  switch (s) {
+    case StudyState::kPending:
+      return "pending";
+    case StudyState::kRunning:
+      return "running";
+    case StudyState::kInterrupted:
+      return "interrupted";
+    case StudyState::kComplete:
+      return "complete";
+  }
+  return "?";
+}
+
+inline StudyState ParseState(const std::string& s) {
+  if (s == "running") return StudyState::kRunning;
+  if (s == "interrupted") return StudyState::kInterrupted;
+  if (s == "complete") return StudyState::kComplete;
+  return StudyState::kPending;
+}
+
+// What a user sees: the stored state, corrected by whether anybody holds the lock.
+inline std::string DisplayedState(StudyState stored, bool lock_held) {
+  if (stored == StudyState::kRunning && !lock_held)
+    return "interrupted (stale: its process ended without closing it)";
+  if (stored != StudyState::kRunning && lock_held) return "running";
+  return StateName(stored);
+}
+
+}  // namespace bridgemc::study

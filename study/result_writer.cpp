@@ -1,0 +1,104 @@
+#include "result_writer.hpp"
+
+#include <chrono>
+
+namespace bridgemc::study {
+
+ResultWriter::ResultWriter(storage::StudyStore& store, const WriterConfig& config,
+                           std::vector<CellStopper> stoppers, std::function<void(long)> on_tick)
+    : store_(store),
+      config_(config),
+      stoppers_(std::move(stoppers)),
+      n_used_(new std::atomic<int>[stoppers_.size()]),
+      on_tick_(std::move(on_tick)) {
+  for (std::size_t c = 0; c < stoppers_.size(); ++c) n_used_[c].store(stoppers_[c].n_used());
+}
+
+ResultWriter::~ResultWriter() {
+  if (thread_.joinable()) Finish();
+}
+
+void ResultWriter::Start() {
+  thread_ = std::thread([this] { Loop(); });
+}
+
+bool ResultWriter::Needed(int cell, int index) const {
+  const int n = n_used_[cell].load(std::memory_order_relaxed);
+  return n < 0 || index < n;
+}
+
+void ResultWriter::Submit(storage::SampleRecord record) {
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.push_back(std::move(record));
+    wake = static_cast<int>(queue_.size()) >= config_.batch_samples;
+  }
+  ++submitted_;
+  if (wake) cv_.notify_one();
+}
+
+void ResultWriter::Finish() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    finishing_ = true;
+  }
+  cv_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
+
+void ResultWriter::Loop() {
+  using clock = std::chrono::steady_clock;
+  auto last_commit = clock::now();
+  const auto period = std::chrono::duration<double>(config_.batch_seconds);
+  std::vector<storage::SampleRecord> batch;
+  for (;;) {
+    bool finishing;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait_for(lock, std::chrono::milliseconds(200), [&] {
+        return finishing_ || static_cast<int>(queue_.size()) >= config_.batch_samples;
+      });
+      finishing = finishing_;
+      const bool due = clock::now() - last_commit >= period;
+      if (finishing || due || static_cast<int>(queue_.size()) >= config_.batch_samples)
+        batch.swap(queue_);
+    }
+    if (!batch.empty() && !failed_) {
+      CommitPending(&batch);
+      last_commit = clock::now();
+    }
+    batch.clear();
+    if (on_tick_) on_tick_(submitted_.load());
+    if (finishing) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (queue_.empty() || failed_) return;
+    }
+  }
+}
+
+void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch) {
+  // Stopping decisions first, on the samples in hand; then keep only what a cell still uses.
+  std::vector<storage::StopDecision> stops;
+  for (const auto& r : *batch) {
+    CellStopper& s = stoppers_[r.cell_index];
+    if (s.Add(r.sample_index, r.ok, r.daf)) stops.push_back({r.cell_index, s.n_used()});
+  }
+  std::vector<storage::SampleRecord> kept;
+  kept.reserve(batch->size());
+  for (auto& r : *batch) {
+    if (stoppers_[r.cell_index].Needs(r.sample_index)) kept.push_back(std::move(r));
+  }
+  try {
+    store_.CommitBatch(kept, stops);
+  } catch (const storage::SqliteError& e) {
+    storage_condition_ = e.disk_full() || e.read_only() || e.io_error();
+    error_ = e.what();
+    failed_ = true;
+    return;
+  }
+  committed_ += static_cast<long>(kept.size());
+  for (const auto& s : stops) n_used_[s.cell_index].store(s.n_used);
+}
+
+}  // namespace bridgemc::study

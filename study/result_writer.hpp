@@ -1,0 +1,70 @@
+// The one writer of a study: takes finished samples from any number of producers (the worker
+// threads now; workers on other machines later, through the same Submit), applies the stopping
+// rule, and commits them to the study file in batched transactions.
+//
+// Invariants: a sample is committed with all its points or not at all; a cell's stop decision is
+// committed in the same transaction as the samples that triggered it; after a storage error
+// nothing more is written and failed() says why, the committed samples stay as they are.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cell_stopper.hpp"
+#include "sample_record.hpp"
+#include "study_config.hpp"
+#include "study_store.hpp"
+
+namespace bridgemc::study {
+
+class ResultWriter {
+ public:
+  // stoppers: one per cell (by cell index), already fed with the samples the file holds.
+  // on_tick: called from the writer thread a few times a second with the samples submitted.
+  ResultWriter(storage::StudyStore& store, const WriterConfig& config,
+               std::vector<CellStopper> stoppers, std::function<void(long)> on_tick);
+  ~ResultWriter();
+
+  void Start();
+  // Thread-safe; a sample of a cell that no longer needs it is dropped.
+  void Submit(storage::SampleRecord record);
+  // Whether sample `index` of `cell` is still wanted (lock-free, for producers).
+  bool Needed(int cell, int index) const;
+  // Commits what is left and joins the thread.
+  void Finish();
+
+  bool failed() const { return failed_.load(); }
+  const std::string& error() const { return error_; }  // valid once failed() and Finish()
+  bool disk_full_or_read_only() const { return storage_condition_; }
+  long submitted() const { return submitted_.load(); }
+  long committed() const { return committed_.load(); }
+
+ private:
+  void Loop();
+  void CommitPending(std::vector<storage::SampleRecord>* batch);
+
+  storage::StudyStore& store_;
+  WriterConfig config_;
+  std::vector<CellStopper> stoppers_;           // writer thread only
+  std::unique_ptr<std::atomic<int>[]> n_used_;  // per cell: -1 open, else n_used
+  std::function<void(long)> on_tick_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<storage::SampleRecord> queue_;
+  bool finishing_ = false;
+  std::thread thread_;
+
+  std::atomic<bool> failed_{false};
+  bool storage_condition_ = false;
+  std::string error_;
+  std::atomic<long> submitted_{0}, committed_{0};
+};
+
+}  // namespace bridgemc::study

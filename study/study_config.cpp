@@ -1,0 +1,212 @@
+#include "study_config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "road_config.hpp"
+#include "road_phases.hpp"
+
+namespace bridgemc::study {
+
+namespace {
+
+bool Fail(std::string* error, const std::string& message) {
+  if (error) *error = message;
+  return false;
+}
+
+std::string ArLabel(double ar) {
+  if (ar == 0) return "smooth";
+  std::ostringstream s;
+  s << "A_r=" << ar;
+  return s.str();
+}
+
+}  // namespace
+
+bool StoppingRule::IsValid(std::string* error) const {
+  if (!std::isfinite(ci95_half_width) || ci95_half_width < 0)
+    return Fail(error, "stopping.ci95_half_width: must be >= 0");
+  if (min_samples < 2) return Fail(error, "stopping.min_samples: must be >= 2");
+  if (check_every < 1) return Fail(error, "stopping.check_every: must be >= 1");
+  return true;
+}
+
+bool WriterConfig::IsValid(std::string* error) const {
+  if (batch_samples < 1) return Fail(error, "writer.batch_samples: must be >= 1");
+  if (!std::isfinite(batch_seconds) || batch_seconds <= 0)
+    return Fail(error, "writer.batch_seconds: must be > 0");
+  return true;
+}
+
+bool StudyConfig::IsValid(std::string* error) const {
+  std::string sub;
+  if (name.empty()) return Fail(error, "name: must not be empty");
+  if (!base.IsValid(&sub)) return Fail(error, "base." + sub);
+  if (roads.empty()) return Fail(error, "grid: needs at least one road (road_classes or A_r)");
+  for (std::size_t i = 0; i < roads.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (roads[i].label == roads[j].label)
+        return Fail(error, "grid: road " + roads[i].label + " is listed twice");
+    }
+  }
+  if (speeds_kmh.empty()) return Fail(error, "grid.speeds_kmh: must hold at least one speed");
+  for (std::size_t i = 0; i < speeds_kmh.size(); ++i) {
+    if (!(speeds_kmh[i] > 0) || !std::isfinite(speeds_kmh[i]))
+      return Fail(error, "grid.speeds_kmh[" + std::to_string(i) + "]: must be > 0");
+  }
+  if (load_cases.empty()) return Fail(error, "grid.load_cases: must hold at least one load case");
+  for (std::size_t i = 0; i < load_cases.size(); ++i) {
+    if (load_cases[i] < 1 || load_cases[i] > static_cast<int>(base.load_paths.size()))
+      return Fail(error, "grid.load_cases[" + std::to_string(i) +
+                             "]: the base case has load paths 1.." +
+                             std::to_string(base.load_paths.size()));
+  }
+  for (std::size_t i = 0; i < vehicle_masses_kg.size(); ++i) {
+    if (!(vehicle_masses_kg[i] > 0) || !std::isfinite(vehicle_masses_kg[i]))
+      return Fail(error, "grid.vehicle_masses_kg[" + std::to_string(i) + "]: must be > 0");
+  }
+  if (samples_per_cell < 1) return Fail(error, "samples_per_cell: must be >= 1");
+  if (!stopping.IsValid(error)) return false;
+  if (stopping.enabled() && stopping.min_samples > samples_per_cell)
+    return Fail(error, "stopping.min_samples: must not exceed samples_per_cell");
+  if (!writer.IsValid(error)) return false;
+  return true;
+}
+
+int StudyConfig::cell_count() const {
+  const std::size_t masses = vehicle_masses_kg.empty() ? 1 : vehicle_masses_kg.size();
+  return static_cast<int>(roads.size() * speeds_kmh.size() * load_cases.size() * masses);
+}
+
+std::vector<Cell> EnumerateCells(const StudyConfig& c) {
+  std::vector<Cell> cells;
+  const int masses = c.vehicle_masses_kg.empty() ? 1 : static_cast<int>(c.vehicle_masses_kg.size());
+  for (int r = 0; r < static_cast<int>(c.roads.size()); ++r) {
+    for (int s = 0; s < static_cast<int>(c.speeds_kmh.size()); ++s) {
+      for (int p = 0; p < static_cast<int>(c.load_cases.size()); ++p) {
+        for (int m = 0; m < masses; ++m) {
+          Cell cell;
+          cell.index = static_cast<int>(cells.size());
+          cell.road = r, cell.speed = s, cell.path = p, cell.mass = m;
+          cell.road_label = c.roads[r].label;
+          cell.A_r_nominal = c.roads[r].A_r;
+          cell.speed_kmh = c.speeds_kmh[s];
+          const LoadPath& path = c.base.load_paths[c.load_cases[p] - 1];
+          cell.load_path = path.name;
+          cell.load_path_y = path.y;
+          cell.vehicle_mass_kg =
+              c.vehicle_masses_kg.empty() ? c.base.vehicle.ReferenceMass() : c.vehicle_masses_kg[m];
+          cells.push_back(cell);
+        }
+      }
+    }
+  }
+  return cells;
+}
+
+double SampleAr(const StudyConfig& config, const Cell& cell, std::uint32_t sample) {
+  const RoadEntry& road = config.roads[cell.road];
+  if (config.roughness != RoughnessSampling::kLogUniform || road.iso == 0) return road.A_r;
+  double lo, hi;
+  IsoClassArRange(*IsoClassByName(std::string(1, road.iso)), &lo, &hi);
+  const double u = SampleRandom(config.master_seed, static_cast<std::uint32_t>(cell.index), sample)
+                       .Uniform(SampleRandom::kRoughness, 0);
+  return std::exp(std::log(lo) + u * (std::log(hi) - std::log(lo)));
+}
+
+Json ResolveStudyJson(const Json& study, const std::string& base_dir) {
+  if (!study.is_object()) throw ConfigError("study", "must be an object");
+  Json resolved = study;
+  auto it = study.find("base");
+  if (it == study.end()) throw ConfigError("base", "missing field");
+  if (it->is_string()) {
+    std::filesystem::path p(it->get<std::string>());
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    resolved["base"] = ReadJsonFile(p.string());
+  } else if (!it->is_object()) {
+    throw ConfigError("base", "must be a case configuration (object) or the path of one (string)");
+  }
+  return resolved;
+}
+
+StudyConfig ParseStudyConfig(const Json& resolved) {
+  ObjectReader r(resolved, "");
+  StudyConfig c;
+  r.Optional("name", &c.name);
+  try {
+    c.base = ReadCaseConfig(r.Raw("base"));
+  } catch (const ConfigError& e) {
+    throw ConfigError("base." + std::string(e.what()));
+  }
+  ObjectReader g = r.Object("grid");
+  if (g.Has("road_classes")) {
+    const Json& a = g.Array("road_classes");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string name = AsString(a[i], IndexPath(g.Path("road_classes"), i));
+      const IsoClass* iso = IsoClassByName(name);
+      if (!iso)
+        throw ConfigError(IndexPath(g.Path("road_classes"), i),
+                          "must be one of A, B, C, D, E, F, G, H");
+      c.roads.push_back({std::string(1, iso->name), ArFromGd(iso->gd_0_1), iso->name});
+    }
+  }
+  if (g.Has("A_r")) {
+    const std::vector<double> ars = g.Numbers("A_r");
+    for (std::size_t i = 0; i < ars.size(); ++i) {
+      if (ars[i] < 0) throw ConfigError(IndexPath(g.Path("A_r"), i), "must be >= 0");
+      c.roads.push_back({ArLabel(ars[i]), ars[i], 0});
+    }
+  }
+  c.speeds_kmh = g.Numbers("speeds_kmh");
+  if (g.Has("load_cases")) {
+    const Json& a = g.Array("load_cases");
+    for (std::size_t i = 0; i < a.size(); ++i)
+      c.load_cases.push_back(AsInteger(a[i], IndexPath(g.Path("load_cases"), i)));
+  } else {
+    c.load_cases = {c.base.run.load_case};
+  }
+  g.Optional("vehicle_masses_kg", &c.vehicle_masses_kg);
+  g.Finish();
+  c.samples_per_cell = r.Integer("samples_per_cell");
+  r.Optional("master_seed", &c.master_seed);
+  std::string roughness = "class_mean";
+  r.Optional("roughness", &roughness);
+  if (roughness == "class_mean") {
+    c.roughness = RoughnessSampling::kClassMean;
+  } else if (roughness == "log_uniform") {
+    c.roughness = RoughnessSampling::kLogUniform;
+  } else {
+    throw ConfigError("roughness", "must be \"class_mean\" or \"log_uniform\"");
+  }
+  if (r.Has("stopping")) {
+    ObjectReader s = r.Object("stopping");
+    c.stopping.ci95_half_width = s.Number("ci95_half_width");
+    s.Optional("min_samples", &c.stopping.min_samples);
+    s.Optional("check_every", &c.stopping.check_every);
+    s.Finish();
+  }
+  if (r.Has("writer")) {
+    ObjectReader w = r.Object("writer");
+    w.Optional("batch_samples", &c.writer.batch_samples);
+    w.Optional("batch_seconds", &c.writer.batch_seconds);
+    w.Finish();
+  }
+  r.Finish();
+  RequireValid(c);
+  return c;
+}
+
+StudyConfig LoadStudyConfig(const std::string& filename, Json* resolved) {
+  const Json raw = ReadJsonFile(filename);
+  const std::string dir = std::filesystem::path(filename).parent_path().string();
+  try {
+    *resolved = ResolveStudyJson(raw, dir.empty() ? "." : dir);
+    return ParseStudyConfig(*resolved);
+  } catch (const ConfigError& e) {
+    throw ConfigError(filename + ": " + e.what());
+  }
+}
+
+}  // namespace bridgemc::study

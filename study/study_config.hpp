@@ -1,0 +1,97 @@
+// A study: a base case, a grid of roads x speeds x load paths x vehicle masses (the cells), a
+// number of random samples per cell, a master seed, how a sample's roughness is chosen, and an
+// optional stopping rule. Read from JSON (README, "Studies"); every error names its field.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "case_config.hpp"
+#include "json_reader.hpp"
+
+namespace bridgemc::study {
+
+enum class RoughnessSampling {
+  kClassMean,   // every sample of a class uses the class's geometric-mean A_r
+  kLogUniform,  // A_r drawn log-uniformly within the class (a factor 2 either side in G_d)
+};
+
+struct StoppingRule {
+  // Stop a cell once the 95 % confidence half-width of its mean DAF is below this at every
+  // point; 0 switches the rule off (every cell runs its full budget).
+  double ci95_half_width = 0.0;
+  // Samples a cell must have before the rule is first checked.
+  int min_samples = 32;
+  // After that, the rule is checked every this many samples (on the first n samples of the
+  // cell in index order, so the decision does not depend on timing).
+  int check_every = 16;
+
+  bool enabled() const { return ci95_half_width > 0; }
+  bool IsValid(std::string* error) const;
+};
+
+struct WriterConfig {
+  // A transaction commits after this many samples ...
+  int batch_samples = 64;
+  // ... or after this many seconds, whichever comes first.
+  double batch_seconds = 1.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct RoadEntry {
+  std::string label;  // "A".."H", "smooth" or "A_r=<value>"
+  double A_r = 0;     // nominal: the class's geometric mean, or the given value
+  char iso = 0;       // the ISO class, 0 for an explicit A_r
+};
+
+struct StudyConfig {
+  // A name for reports.
+  std::string name = "study";
+  // The base case every cell varies; its road section only contributes N, L_c and the tracks.
+  CaseConfig base;
+  // The grid; the cells are its product, in this order: road, speed, load path, mass.
+  std::vector<RoadEntry> roads;
+  std::vector<double> speeds_kmh;
+  std::vector<int> load_cases;            // 1-based into base.load_paths
+  std::vector<double> vehicle_masses_kg;  // empty: the base vehicle's
+  // Random road profiles per cell (the budget when a stopping rule is on).
+  int samples_per_cell = 100;
+  // The seed of every random number of the study.
+  std::uint64_t master_seed = 1;
+  RoughnessSampling roughness = RoughnessSampling::kClassMean;
+  StoppingRule stopping;
+  WriterConfig writer;
+
+  bool IsValid(std::string* error) const;
+  int cell_count() const;
+  long samples_budget() const { return static_cast<long>(cell_count()) * samples_per_cell; }
+};
+
+struct Cell {
+  int index = 0;
+  int road = 0, speed = 0, path = 0, mass = 0;  // indexes into the grid
+  std::string road_label;                       // the road's label ("C", "A_r=0.00015", "smooth")
+  double A_r_nominal = 0;                       // m^3/cycle
+  double speed_kmh = 0;
+  std::string load_path;
+  double load_path_y = 0;
+  double vehicle_mass_kg = 0;
+};
+
+// The cells in their canonical order.
+std::vector<Cell> EnumerateCells(const StudyConfig& config);
+
+// The roughness of sample `sample` of `cell`: nominal, or drawn within the ISO class.
+double SampleAr(const StudyConfig& config, const Cell& cell, std::uint32_t sample);
+
+// The study JSON with a base case given by path (relative to `base_dir`) read and inlined: the
+// full configuration, which the study file stores and `study resume` reads back.
+Json ResolveStudyJson(const Json& study, const std::string& base_dir);
+// Parses a resolved study; every error is a ConfigError naming its field.
+StudyConfig ParseStudyConfig(const Json& resolved);
+// Reads, resolves and parses a study file; *resolved receives the full configuration.
+StudyConfig LoadStudyConfig(const std::string& filename, Json* resolved);
+
+}  // namespace bridgemc::study

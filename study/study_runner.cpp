@@ -1,0 +1,237 @@
+#include "study_runner.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <map>
+#include <sstream>
+
+#include "case_runner.hpp"
+#include "daf_statistics.hpp"
+#include "progress_display.hpp"
+#include "result_writer.hpp"
+
+namespace bridgemc::study {
+
+namespace {
+
+std::atomic<int> g_signal{0};
+
+extern "C" void OnSignal(int sig) {
+  if (g_signal.exchange(sig) != 0) _exit(128 + sig);  // a second signal: leave now
+}
+
+// SIGINT and SIGTERM ask the run to stop taking new samples; restored on destruction.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = OnSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
+
+struct Task {
+  int cell, sample;
+};
+
+storage::SampleRecord ToRecord(const Cell& cell, int sample, double ar, const RunSummary& s) {
+  storage::SampleRecord r;
+  r.cell_index = cell.index;
+  r.sample_index = sample;
+  r.A_r = ar;
+  r.ok = s.ok;
+  r.error = s.error;
+  r.lift_off_steps = s.lift_off_steps;
+  r.max_contact_N = s.max_contact_N;
+  r.w_max_abs_deck = s.w_max_abs_deck;
+  r.steps = s.steps;
+  r.wall_s = s.wall_s;
+  if (s.ok) {
+    for (const auto& p : s.points) {
+      r.daf.push_back(p.daf);
+      r.w_dyn_max_abs.push_back(p.w_dyn_max_abs);
+      r.w_sta_max_abs.push_back(p.w_sta_max_abs);
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+storage::NewStudy DescribeNewStudy(const StudyConfig& config, const std::string& config_json) {
+  storage::NewStudy s;
+  s.name = config.name;
+  s.config_json = config_json;
+  s.master_seed = static_cast<std::int64_t>(config.master_seed);
+  s.program_version = BRIDGEMC_VERSION;
+  for (const Cell& c : EnumerateCells(config)) {
+    storage::CellRow row;
+    row.cell_index = c.index;
+    row.road_class = c.road_label;
+    row.A_r_nominal = c.A_r_nominal;
+    row.speed_kmh = c.speed_kmh;
+    row.load_path = c.load_path;
+    row.load_path_y = c.load_path_y;
+    row.vehicle_mass_kg = c.vehicle_mass_kg;
+    row.samples_budget = config.samples_per_cell;
+    s.cells.push_back(row);
+  }
+  for (std::size_t i = 0; i < config.base.points.size(); ++i) {
+    const EvalPoint& p = config.base.points[i];
+    s.points.push_back({0, static_cast<int>(i), p.label, p.x, p.y});
+  }
+  return s;
+}
+
+void UpdateStatistics(storage::StudyStore& store) {
+  const std::size_t np = store.Points().size();
+  std::vector<storage::StatsRow> rows;
+  const auto samples = store.LoadSamples();
+  for (const auto& cell : store.Cells()) {
+    std::vector<std::vector<double>> values(np);
+    auto it = samples.find(cell.cell_index);
+    if (it != samples.end()) {
+      for (const auto& s : it->second) {
+        if (!s.ok || (cell.n_used >= 0 && s.index >= cell.n_used)) continue;
+        for (std::size_t p = 0; p < np; ++p) values[p].push_back(s.daf[p]);
+      }
+    }
+    for (std::size_t p = 0; p < np; ++p) {
+      const DafSummary d = Summarise(values[p]);
+      rows.push_back({cell.cell_index, static_cast<int>(p), d.n, d.mean, d.std, d.ci95_low,
+                      d.ci95_high, d.p50, d.p90, d.p95, d.p99, d.max});
+    }
+  }
+  store.ReplaceStatistics(rows);
+}
+
+RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
+                   const RunOptions& options) {
+  std::ostream& out = *options.out;
+  const std::vector<Cell> cells = EnumerateCells(config);
+  const int np = static_cast<int>(config.base.points.size());
+
+  // What the file holds decides what is left: replay it through the stopping rule.
+  const auto stored = store.LoadSamples();
+  std::vector<CellStopper> stoppers;
+  std::vector<std::vector<bool>> have(cells.size(),
+                                      std::vector<bool>(config.samples_per_cell, false));
+  for (const Cell& c : cells) {
+    stoppers.emplace_back(config.stopping, config.samples_per_cell, np);
+    auto it = stored.find(c.index);
+    if (it == stored.end()) continue;
+    for (const auto& s : it->second) {
+      if (s.index < config.samples_per_cell) have[c.index][s.index] = true;
+      stoppers.back().Add(s.index, s.ok, s.daf);
+    }
+  }
+  // Interleaved by sample index, so every cell's statistics grow together.
+  std::vector<Task> tasks;
+  for (int s = 0; s < config.samples_per_cell; ++s) {
+    for (const Cell& c : cells) {
+      if (!have[c.index][s] && stoppers[c.index].Needs(s)) tasks.push_back({c.index, s});
+    }
+  }
+
+  // The engine: one deck, one crossing per (vehicle mass, load path), shared by all threads.
+  const CaseRunner runner(config.base);
+  std::map<std::pair<int, int>, std::shared_ptr<Crossing>> crossings;
+  for (const Cell& c : cells) {
+    auto key = std::make_pair(c.mass, c.path);
+    if (!crossings.count(key))
+      crossings[key] = runner.MakeCrossingFor(c.vehicle_mass_kg, c.load_path_y);
+  }
+  std::vector<const Crossing*> crossing_of(cells.size());
+  for (const Cell& c : cells) crossing_of[c.index] = crossings.at({c.mass, c.path}).get();
+
+  ProgressDisplay progress(out, static_cast<long>(tasks.size()), options.tty);
+  ResultWriter writer(store, config.writer, std::move(stoppers),
+                      [&](long done) { progress.Update(done); });
+  SignalGuard signals;
+  writer.Start();
+  const auto start = std::chrono::steady_clock::now();
+  const long ntasks = static_cast<long>(tasks.size());
+
+#pragma omp parallel num_threads(options.threads)
+  {
+    RunWorkspace ws;
+#pragma omp for schedule(dynamic, 1)
+    for (long t = 0; t < ntasks; ++t) {
+      if (g_signal.load(std::memory_order_relaxed) != 0 || writer.failed()) continue;
+      const Task task = tasks[t];
+      if (!writer.Needed(task.cell, task.sample)) continue;
+      const Cell& cell = cells[task.cell];
+      storage::SampleRecord record;
+      try {
+        const auto sample = static_cast<std::uint32_t>(task.sample);
+        const double ar = SampleAr(config, cell, sample);
+        const SampleRandom random(config.master_seed, static_cast<std::uint32_t>(cell.index),
+                                  sample);
+        const RoadSample road = DrawRoadSample(config.base.road, runner.terms(), ar, random);
+        record = ToRecord(cell, task.sample, ar,
+                          runner.Run(*crossing_of[cell.index], cell.speed_kmh, road, &ws));
+      } catch (const std::exception& e) {
+        record.cell_index = cell.index;
+        record.sample_index = task.sample;
+        record.ok = false;
+        record.error = std::string("exception: ") + e.what();
+      }
+      writer.Submit(std::move(record));
+    }
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  writer.Finish();
+  progress.Finish(writer.submitted());
+
+  RunReport report;
+  report.samples_run = writer.submitted();
+  report.wall_s = wall;
+  report.sims_per_s = wall > 0 ? report.samples_run / wall : 0;
+  std::ostringstream msg;
+  if (writer.failed()) {
+    report.outcome = RunReport::kStorageError;
+    report.storage_condition = writer.disk_full_or_read_only();
+    msg << "the study file cannot be written: " << writer.error()
+        << "\nno committed sample is lost; when the file is "
+        << "writable again, resume with: " << options.resume_command;
+    try {
+      store.MarkState("interrupted", writer.error());
+    } catch (const storage::SqliteError&) {
+      // The file is not writable: its state stays "running" with no lock holder, which status
+      // and resume read as interrupted (lifecycle.hpp).
+    }
+  } else if (g_signal != 0) {
+    report.outcome = RunReport::kInterrupted;
+    UpdateStatistics(store);
+    store.MarkState("interrupted", "stopped by signal " + std::to_string(g_signal.load()));
+    msg << "interrupted: " << store.SamplesDone()
+        << " samples are in the file; resume with: " << options.resume_command;
+  } else {
+    report.outcome = RunReport::kComplete;
+    UpdateStatistics(store);
+    store.MarkState("complete");
+    msg << "study complete: " << report.samples_run << " samples in " << wall << " s ("
+        << report.sims_per_s << " sims/s on " << options.threads << " thread"
+        << (options.threads > 1 ? "s" : "") << ")";
+  }
+  report.message = msg.str();
+  return report;
+}
+
+}  // namespace bridgemc::study

@@ -1,0 +1,87 @@
+// The statistics daf_stats shows, and the stopping rule's independence from arrival order.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "cell_stopper.hpp"
+#include "daf_statistics.hpp"
+
+using namespace bridgemc::study;
+
+TEST_CASE("quantiles interpolate linearly between order statistics (type 7)", "[unit]") {
+  const std::vector<double> v = {1, 2, 3, 4};
+  CHECK(Quantile(v, 0.0) == 1.0);
+  CHECK(Quantile(v, 0.5) == 2.5);
+  CHECK(Quantile(v, 0.9) == Approx(3.7));  // h = 2.7: 3 + 0.7 (4 - 3)
+  CHECK(Quantile(v, 1.0) == 4.0);
+  CHECK(Quantile({5.0}, 0.95) == 5.0);
+  // numpy.percentile([3, 1, 4, 1, 5, 9, 2, 6], [50, 90, 95, 99]) = 3.5, 6.9, 7.95, 8.79
+  const DafSummary s = Summarise({3, 1, 4, 1, 5, 9, 2, 6});
+  CHECK(s.p50 == Approx(3.5));
+  CHECK(s.p90 == Approx(6.9));
+  CHECK(s.p95 == Approx(7.95));
+  CHECK(s.p99 == Approx(8.79));
+  CHECK(s.max == 9.0);
+  CHECK(s.mean == Approx(3.875));
+  CHECK(s.std == Approx(2.748376).epsilon(1e-6));  // sample std, divisor n - 1
+}
+
+TEST_CASE("the confidence interval uses Student's t", "[unit]") {
+  // Tables: t(0.975, 1) = 12.7062, (10) 2.22814, (30) 2.04227, (63) 1.99834, (1000) 1.96234.
+  CHECK(StudentT975(1) == Approx(12.7062).epsilon(1e-5));
+  CHECK(StudentT975(10) == Approx(2.22814).epsilon(1e-5));
+  CHECK(StudentT975(30) == Approx(2.04227).epsilon(1e-5));
+  CHECK(StudentT975(63) == Approx(1.99834).epsilon(1e-5));
+  CHECK(StudentT975(1000) == Approx(1.96234).epsilon(1e-5));
+  const DafSummary s = Summarise({1.1, 1.3, 1.2, 1.4});
+  const double half = 3.18245 * s.std / 2;  // t(0.975, 3) s / sqrt(4)
+  CHECK(s.ci95_high - s.mean == Approx(half).epsilon(1e-5));
+  CHECK(s.mean - s.ci95_low == Approx(half).epsilon(1e-5));
+  CHECK(std::isnan(Summarise({1.0}).std));
+  CHECK(Summarise({}).n == 0);
+}
+
+TEST_CASE("the stopping rule decides on the prefix, whatever the arrival order", "[unit]") {
+  StoppingRule rule;
+  rule.ci95_half_width = 0.02;
+  rule.min_samples = 16;
+  rule.check_every = 8;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> daf(1.2, 0.08);
+  std::vector<std::vector<double>> values(200);
+  for (auto& v : values) v = {daf(rng), daf(rng)};
+  std::vector<bool> ok(200, true);
+  ok[7] = ok[30] = false;  // failed samples count in the prefix, not in the statistics
+
+  CellStopper in_order(rule, 200, 2);
+  int stop_at = -1;
+  for (int i = 0; i < 200 && stop_at < 0; ++i) {
+    if (in_order.Add(i, ok[i], ok[i] ? values[i] : std::vector<double>{}))
+      stop_at = in_order.n_used();
+  }
+  REQUIRE(stop_at > 0);
+  CHECK((stop_at - 16) % 8 == 0);
+  // Independently: at n_used the half-width is below the target at both points, and at the
+  // checkpoint before it is not.
+  auto half_width = [&](int n, int point) {
+    std::vector<double> x;
+    for (int i = 0; i < n; ++i)
+      if (ok[i]) x.push_back(values[i][point]);
+    const DafSummary s = Summarise(x);
+    return s.ci95_high - s.mean;
+  };
+  CHECK(std::max(half_width(stop_at, 0), half_width(stop_at, 1)) <= 0.02);
+  CHECK(std::max(half_width(stop_at - 8, 0), half_width(stop_at - 8, 1)) > 0.02);
+
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<int> order(200);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    CellStopper shuffled(rule, 200, 2);
+    for (int i : order) shuffled.Add(i, ok[i], ok[i] ? values[i] : std::vector<double>{});
+    CHECK(shuffled.n_used() == stop_at);
+    CHECK_FALSE(shuffled.Needs(stop_at));
+    CHECK(shuffled.Needs(stop_at - 1));
+  }
+}

@@ -1,0 +1,217 @@
+// The study service as a user drives it, from other processes: crashes (SIGKILL) and resumes,
+// signals, concurrent runs, status while running, and input that must write nothing.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <random>
+#include <thread>
+
+#include "study_helpers.hpp"
+
+using nlohmann::json;
+using testutil::Exe;
+using testutil::Run;
+
+namespace {
+
+// A study of `samples` runs at 100 km/h on class C (about 2 ms each on one core).
+std::string WriteStudy(const testutil::TempDir& dir, int samples,
+                       const std::string& name = "study.json") {
+  json j;
+  j["name"] = "cli test study";
+  j["base"] = testutil::Source("examples/paper.json");
+  j["grid"] = {{"road_classes", {"B", "C"}}, {"speeds_kmh", {100}}, {"load_cases", {3}}};
+  j["samples_per_cell"] = samples / 2;
+  j["master_seed"] = 7;
+  j["writer"] = {{"batch_samples", 16}, {"batch_seconds", 0.1}};
+  testutil::WriteJson(dir.File(name), j);
+  return dir.File(name);
+}
+
+void Sleep(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+bool LongForm() {
+  const char* v = std::getenv("BRIDGEMC_LONG");
+  return v && std::string(v) == "1";
+}
+
+}  // namespace
+
+TEST_CASE("SIGKILL at random moments, resumed each time: statistics identical to the last bit",
+          "[study][long]") {
+  // Short form: 3 kills; BRIDGEMC_LONG=1: 10 kills, alternating 1 and 2 threads on resume.
+  testutil::TempDir dir;
+  const std::string study = WriteStudy(dir, 800);
+  const std::string log = dir.File("log.txt");
+  REQUIRE(Run(Exe() + " study run " + study + " --db " + dir.File("ref2.sqlite") + " --threads 2")
+              .exit_code == 0);
+  REQUIRE(Run(Exe() + " study run " + study + " --db " + dir.File("ref1.sqlite") + " --threads 1")
+              .exit_code == 0);
+  const auto ref = studytest::DafStats(dir.File("ref2.sqlite"));
+  CHECK(studytest::Identical(ref, studytest::DafStats(dir.File("ref1.sqlite"))));
+
+  const std::string db = dir.File("killed.sqlite");
+  const int kills = LongForm() ? 10 : 3;
+  std::random_device rd;
+  std::mt19937 rng(rd());
+  std::uniform_real_distribution<double> when(0.05, 1.0);
+  int killed_mid_run = 0;
+  for (int k = 0; k <= kills; ++k) {
+    const std::string threads = (LongForm() && k % 2) ? "1" : "2";
+    const std::vector<std::string> args =
+        k == 0 ? std::vector<std::string>{"study", "run", study, "--db", db, "--threads", threads}
+               : std::vector<std::string>{"study", "resume", "--db", db, "--threads", threads};
+    const pid_t pid = testutil::Spawn(args, log);
+    if (k == kills) {
+      CHECK(testutil::Wait(pid) == 0);  // the last resume completes
+      break;
+    }
+    const double t = when(rng);
+    INFO("kill " << k + 1 << " after " << t << " s");
+    Sleep(t);
+    kill(pid, SIGKILL);
+    const int code = testutil::Wait(pid);
+    if (code == 128 + SIGKILL) ++killed_mid_run;
+  }
+  CHECK(killed_mid_run >= 1);
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  CHECK(store->Study().state == "complete");
+  CHECK(store->SamplesDone() == 800);  // every sample exactly once (and UNIQUE forbids twice)
+  CHECK(studytest::Identical(studytest::DafStats(db), ref));
+}
+
+TEST_CASE("a second run or resume of a running study is refused", "[study][cli]") {
+  testutil::TempDir dir;
+  const std::string study = WriteStudy(dir, 1000);
+  const std::string db = dir.File("s.sqlite");
+  const pid_t pid =
+      testutil::Spawn({"study", "run", study, "--db", db, "--threads", "1"}, dir.File("log.txt"));
+  Sleep(0.6);
+  const auto resume = Run(Exe() + " study resume --db " + db);
+  CHECK(resume.exit_code == 4);
+  CHECK_THAT(resume.out, Catch::Contains("is being run already (pid " + std::to_string(pid)));
+  const auto again = Run(Exe() + " study run " + study + " --db " + db + " --replace");
+  CHECK(again.exit_code == 4);
+  // status works meanwhile, from this other process
+  const auto status = Run(Exe() + " study status --db " + db + " --json");
+  REQUIRE(status.exit_code == 0);
+  const json j = json::parse(status.out);
+  CHECK(j["state"] == "running");
+  CHECK(j["running"] == true);
+  CHECK(j["samples_needed"] == 1000);
+  CHECK(j["samples_done"].get<long>() < 1000);
+  kill(pid, SIGKILL);
+  testutil::Wait(pid);
+  const json after = json::parse(Run(Exe() + " study status --db " + db + " --json").out);
+  CHECK(after["running"] == false);
+  CHECK_THAT(after["state"].get<std::string>(), Catch::StartsWith("interrupted (stale"));
+}
+
+TEST_CASE("SIGTERM finishes the samples in flight, commits, and says how to resume",
+          "[study][cli]") {
+  testutil::TempDir dir;
+  const std::string study = WriteStudy(dir, 1000);
+  const std::string db = dir.File("s.sqlite");
+  const std::string log = dir.File("log.txt");
+  const pid_t pid = testutil::Spawn({"study", "run", study, "--db", db, "--threads", "2"}, log);
+  Sleep(0.7);
+  kill(pid, SIGTERM);
+  CHECK(testutil::Wait(pid) == 130);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("interrupted: ") &&
+                       Catch::Contains("resume with: bridgemc study resume --db " + db));
+  CHECK_THAT(text, Catch::Contains("progress: "));  // not a terminal: plain progress lines
+  {
+    auto store = bridgemc::storage::StudyStore::Open(db, true);
+    CHECK(store->Study().state == "interrupted");
+    CHECK(store->SamplesDone() > 0);
+    CHECK(store->SamplesDone() < 1000);
+  }
+  CHECK(Run(Exe() + " study resume --db " + db + " --threads 2").exit_code == 0);
+  CHECK(bridgemc::storage::StudyStore::Open(db, true)->SamplesDone() == 1000);
+  const auto done = Run(Exe() + " study resume --db " + db);
+  CHECK(done.exit_code == 0);
+  CHECK_THAT(done.out, Catch::Contains("complete already"));
+}
+
+TEST_CASE("an invalid study file writes nothing, and an existing study is not overwritten",
+          "[study][cli]") {
+  testutil::TempDir dir;
+  json bad;
+  bad["name"] = "bad";
+  bad["base"] = testutil::Source("examples/paper.json");
+  bad["grid"] = {{"road_classes", {"C", "Q"}}, {"speeds_kmh", {100}}};
+  bad["samples_per_cell"] = 4;
+  testutil::WriteJson(dir.File("bad.json"), bad);
+  const auto r =
+      Run(Exe() + " study run " + dir.File("bad.json") + " --db " + dir.File("x.sqlite"));
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Catch::Contains("grid.road_classes[1]: must be one of A, B, C, D, E, F, G, H"));
+  CHECK_FALSE(std::filesystem::exists(dir.File("x.sqlite")));
+  bad["grid"]["road_classes"] = {"C"};
+  bad["base"] = {{"deck", {{"spans", {24, -30}}}}};
+  testutil::WriteJson(dir.File("bad2.json"), bad);
+  const auto r2 =
+      Run(Exe() + " study run " + dir.File("bad2.json") + " --db " + dir.File("x.sqlite"));
+  CHECK(r2.exit_code == 2);
+  CHECK_THAT(r2.out, Catch::Contains("base.deck."));
+  CHECK_FALSE(std::filesystem::exists(dir.File("x.sqlite")));
+
+  const std::string study = WriteStudy(dir, 8);
+  REQUIRE(Run(Exe() + " study run " + study + " --db " + dir.File("s.sqlite")).exit_code == 0);
+  const auto before = std::filesystem::last_write_time(dir.File("s.sqlite"));
+  const auto again = Run(Exe() + " study run " + study + " --db " + dir.File("s.sqlite"));
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.out, Catch::Contains("already") && Catch::Contains("--replace"));
+  CHECK(std::filesystem::last_write_time(dir.File("s.sqlite")) == before);
+  CHECK(Run(Exe() + " study run " + study + " --db " + dir.File("s.sqlite") + " --replace")
+            .exit_code == 0);
+  // Another program's file is neither resumed nor replaced.
+  std::ofstream(dir.File("notes.sqlite")) << "somebody's notes, not a database";
+  CHECK(Run(Exe() + " study resume --db " + dir.File("notes.sqlite")).exit_code == 3);
+  CHECK(Run(Exe() + " study run " + study + " --db " + dir.File("notes.sqlite") + " --replace")
+            .exit_code == 2);
+  CHECK(std::filesystem::file_size(dir.File("notes.sqlite")) > 0);
+}
+
+TEST_CASE("a read-only study file stops resume with a clear error", "[study][cli]") {
+  if (geteuid() == 0) {
+    WARN(
+        "running as root: file permissions do not bind; the fault-injection test covers read-only "
+        "files");
+    return;
+  }
+  testutil::TempDir dir;
+  const std::string db = dir.File("s.sqlite");
+  const pid_t pid =
+      testutil::Spawn({"study", "run", WriteStudy(dir, 400), "--db", db}, dir.File("log.txt"));
+  Sleep(0.5);
+  kill(pid, SIGKILL);
+  testutil::Wait(pid);
+  std::filesystem::permissions(db, std::filesystem::perms::owner_read);
+  const auto r = Run(Exe() + " study resume --db " + db);
+  CHECK(r.exit_code == 3);
+  CHECK_THAT(r.out, Catch::Contains("readonly") || Catch::Contains("read-only"));
+}
+
+TEST_CASE("study report prints the envelope per road class, and --csv for machines",
+          "[study][cli]") {
+  testutil::TempDir dir;
+  const std::string db = dir.File("s.sqlite");
+  REQUIRE(
+      Run(Exe() + " study run " + WriteStudy(dir, 40) + " --db " + db + " --threads 2").exit_code ==
+      0);
+  const auto table = Run(Exe() + " study report --db " + db);
+  REQUIRE(table.exit_code == 0);
+  CHECK_THAT(table.out, Catch::Contains("road B (A_r = 1.26e-05 m^3/cycle): 20 samples") &&
+                            Catch::Contains("road C (A_r = 5.05e-05") && Catch::Contains("S2G3") &&
+                            Catch::Contains("lift-off share by speed"));
+  const auto csv = Run(Exe() + " study report --db " + db + " --csv");
+  REQUIRE(csv.exit_code == 0);
+  CHECK_THAT(csv.out, Catch::StartsWith("road_class,point,max_mean,"));
+  CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 1 + 2 * 15);
+  const auto status = Run(Exe() + " study status --db " + db);
+  CHECK_THAT(status.out,
+             Catch::Contains("state: complete") && Catch::Contains("samples: 40 of 40"));
+}

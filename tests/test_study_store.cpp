@@ -1,0 +1,244 @@
+// The study file: statistics against an independent computation, failed samples, the stopping
+// rule, refusing foreign files, and storage failures injected after N writes.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <map>
+
+#include "fault_vfs.hpp"
+#include "schema.hpp"
+#include "study_helpers.hpp"
+
+using namespace bridgemc;
+using studytest::json;
+
+namespace {
+
+// Checks the file's invariants: every ok sample has all its points, no failed one has any, the
+// commit log agrees with the samples, and no (cell, sample) is there twice.
+void CheckInvariants(const std::string& db, long points) {
+  auto store = storage::StudyStore::Open(db, true);
+  auto& sql = store->db();
+  CHECK(sql.QueryInt("SELECT COUNT(*) FROM samples s WHERE s.status = 'ok' AND (SELECT COUNT(*) "
+                     "FROM sample_points "
+                     "p WHERE p.sample_id = s.id) != " +
+                     std::to_string(points))
+            .value() == 0);
+  CHECK(sql.QueryInt("SELECT COUNT(*) FROM sample_points p JOIN samples s ON s.id = p.sample_id "
+                     "WHERE s.status = 'failed'")
+            .value() == 0);
+  CHECK(
+      sql.QueryInt("SELECT COUNT(*) FROM (SELECT cell_id, sample_index FROM samples GROUP BY 1, 2 "
+                   "HAVING COUNT(*) > 1)")
+          .value() == 0);
+  const long done = store->SamplesDone();
+  const auto logged = sql.QueryInt("SELECT samples_done FROM commits ORDER BY rowid DESC LIMIT 1");
+  CHECK(done == logged.value_or(0));
+}
+
+}  // namespace
+
+TEST_CASE("daf_stats agrees with an independent computation from sample_points", "[study]") {
+  testutil::TempDir dir;
+  const std::string db = dir.File("s.sqlite");
+  const auto r = studytest::RunInProcess(db, studytest::Study(41, {"B", "C"}, {80.0, 120.0}), 2);
+  REQUIRE(r.outcome == study::RunReport::kComplete);
+  auto store = storage::StudyStore::Open(db, true);
+  auto& sql = store->db();
+  // Independently: gather per (cell, point) with SQL, then nth_element quantiles, Welford std.
+  auto q = sql.Prepare(
+      "SELECT c.cell_index, p.label, sp.daf FROM sample_points sp JOIN samples s ON s.id = "
+      "sp.sample_id "
+      "JOIN cells c ON c.id = s.cell_id JOIN points p ON p.id = sp.point_id ORDER BY "
+      "s.sample_index DESC");
+  std::map<std::pair<int, std::string>, std::vector<double>> values;
+  while (q.Step()) values[{static_cast<int>(q.Int(0)), q.Text(1)}].push_back(q.Double(2));
+  auto stats = sql.Prepare(
+      "SELECT c.cell_index, d.point, d.n, d.mean, d.std, d.ci95_low, d.p50, d.p90, d.p95, d.p99, "
+      "d.max FROM daf_stats d "
+      "JOIN cells c ON c.road_class = d.road_class AND c.speed_kmh = d.speed_kmh");
+  int rows = 0;
+  auto quantile = [](std::vector<double> v, double p) {  // type 7 by selection
+    const double h = (v.size() - 1) * p;
+    const std::size_t j = static_cast<std::size_t>(h);
+    std::nth_element(v.begin(), v.begin() + j, v.end());
+    const double lo = v[j];
+    if (j + 1 >= v.size()) return lo;
+    const double hi = *std::min_element(v.begin() + j + 1, v.end());
+    return lo + (h - j) * (hi - lo);
+  };
+  while (stats.Step()) {
+    const auto& v = values.at({static_cast<int>(stats.Int(0)), stats.Text(1)});
+    double mean = 0, m2 = 0;
+    long k = 0;
+    for (double x : v) {  // Welford
+      ++k;
+      const double d = x - mean;
+      mean += d / k;
+      m2 += d * (x - mean);
+    }
+    const double sd = std::sqrt(m2 / (k - 1));
+    CHECK(stats.Int(2) == static_cast<long>(v.size()));
+    CHECK(stats.Double(3) == Approx(mean).epsilon(1e-12));
+    CHECK(stats.Double(4) == Approx(sd).epsilon(1e-9));
+    CHECK(stats.Double(5) ==
+          Approx(mean - 2.02108 * sd / std::sqrt(41.0)).epsilon(1e-6));  // t(0.975, 40)
+    CHECK(stats.Double(6) == Approx(quantile(v, 0.50)).epsilon(1e-14));
+    CHECK(stats.Double(7) == Approx(quantile(v, 0.90)).epsilon(1e-14));
+    CHECK(stats.Double(8) == Approx(quantile(v, 0.95)).epsilon(1e-14));
+    CHECK(stats.Double(9) == Approx(quantile(v, 0.99)).epsilon(1e-14));
+    CHECK(stats.Double(10) == *std::max_element(v.begin(), v.end()));
+    ++rows;
+  }
+  CHECK(rows == 4 * 15);
+  // The envelope takes the larger of the two speeds at every point, and names it.
+  CHECK(sql.QueryInt("SELECT COUNT(*) FROM daf_envelope").value() == 2 * 15);
+  CHECK(sql.QueryInt("SELECT COUNT(*) FROM daf_envelope e WHERE e.max_p95 < (SELECT MAX(p95) FROM "
+                     "daf_stats d WHERE "
+                     "d.road_class = e.road_class AND d.point = e.point)")
+            .value() == 0);
+  CheckInvariants(db, 15);
+}
+
+TEST_CASE("one thread and two give bit-identical statistics", "[study]") {
+  testutil::TempDir dir;
+  const json s = studytest::Study(24, {"A", "C"}, {90.0});
+  CHECK(studytest::SameOnOneAndTwoThreads(dir, s));
+}
+
+TEST_CASE("a run that fails is stored as failed with its reason, and the study goes on",
+          "[study]") {
+  testutil::TempDir dir;
+  json s = studytest::Study(6);
+  s["grid"].erase("road_classes");
+  s["grid"]["A_r"] = {5e-5, 1e250};  // the second blows up: forces beyond any physical scale
+  const auto r = studytest::RunInProcess(dir.File("f.sqlite"), s, 2);
+  REQUIRE(r.outcome == study::RunReport::kComplete);
+  auto store = storage::StudyStore::Open(dir.File("f.sqlite"), true);
+  auto& sql = store->db();
+  CHECK(
+      sql.QueryInt(
+             "SELECT COUNT(*) FROM samples WHERE status = 'failed' AND (error LIKE '%diverged%' OR "
+             "error LIKE '%non-finite%')")
+          .value() == 6);
+  CHECK(sql.QueryInt("SELECT COUNT(*) FROM samples WHERE status = 'ok'").value() == 6);
+  CHECK(sql.QueryInt("SELECT MIN(n) FROM daf_stats WHERE road_class = 'A_r=1e+250'").value() == 0);
+  CHECK(
+      sql.QueryInt(
+             "SELECT COUNT(*) FROM daf_stats WHERE road_class = 'A_r=1e+250' AND mean IS NOT NULL")
+          .value() == 0);
+  CheckInvariants(dir.File("f.sqlite"), 15);
+}
+
+TEST_CASE("the stopping rule stops cells at the same sample whatever the threads", "[study]") {
+  testutil::TempDir dir;
+  json s = studytest::Study(96, {"A", "B"}, {100.0});
+  s["stopping"] = {{"ci95_half_width", 0.02}, {"min_samples", 16}, {"check_every", 8}};
+  CHECK(studytest::SameOnOneAndTwoThreads(dir, s));
+  auto store = storage::StudyStore::Open(dir.File("two.sqlite"), true);
+  int stopped = 0;
+  for (const auto& c : store->Cells()) {
+    if (c.n_used < 0) continue;
+    ++stopped;
+    CHECK((c.n_used - 16) % 8 == 0);
+    auto& sql = store->db();
+    CHECK(sql.QueryInt("SELECT COUNT(*) FROM samples WHERE cell_id = " + std::to_string(c.id))
+              .value() == c.n_used);
+    CHECK(sql.QueryInt("SELECT MAX(sample_index) FROM samples WHERE cell_id = " +
+                       std::to_string(c.id))
+              .value() == c.n_used - 1);
+    // At the stop, every point's 95 % half-width is within the target.
+    CHECK(sql.QueryInt("SELECT COUNT(*) FROM daf_stats WHERE road_class = '" + c.road_class +
+                       "' AND ci95_high - mean > 0.02")
+              .value() == 0);
+  }
+  CHECK(stopped >= 1);  // class A converges within the budget
+}
+
+TEST_CASE("log-uniform roughness stays within its ISO class", "[study]") {
+  testutil::TempDir dir;
+  json s = studytest::Study(30, {"C"}, {100.0});
+  s["roughness"] = "log_uniform";
+  REQUIRE(studytest::RunInProcess(dir.File("l.sqlite"), s, 2).outcome ==
+          study::RunReport::kComplete);
+  auto store = storage::StudyStore::Open(dir.File("l.sqlite"), true);
+  auto q = store->db().Prepare("SELECT MIN(A_r), MAX(A_r), COUNT(DISTINCT A_r) FROM samples");
+  q.Step();
+  const double gm = ArFromGd(256e-6);
+  CHECK(q.Double(0) >= gm / 2);
+  CHECK(q.Double(1) <= gm * 2);
+  CHECK(q.Int(2) == 30);
+  CHECK(q.Double(1) / q.Double(0) > 2.0);  // 30 draws spread over the factor-4 range
+}
+
+TEST_CASE("files that are not bridgemc studies of this schema are refused", "[study]") {
+  testutil::TempDir dir;
+  {
+    storage::Database other(dir.File("other.sqlite"), storage::Database::Mode::kReadWriteCreate);
+    other.Exec("CREATE TABLE t (x); INSERT INTO t VALUES (1)");
+  }
+  CHECK_THROWS_WITH(storage::StudyStore::Open(dir.File("other.sqlite"), false),
+                    Catch::Contains("not a bridgemc study file"));
+  std::ofstream(dir.File("text.sqlite"))
+      << "this is not a database at all, just text that is long enough";
+  CHECK_THROWS_WITH(storage::StudyStore::Open(dir.File("text.sqlite"), false),
+                    Catch::Contains("not a bridgemc study file"));
+  REQUIRE(studytest::RunInProcess(dir.File("v.sqlite"), studytest::Study(2), 1).outcome ==
+          study::RunReport::kComplete);
+  {
+    storage::Database db(dir.File("v.sqlite"), storage::Database::Mode::kReadWrite);
+    db.Exec("PRAGMA user_version = 7");
+  }
+  CHECK_THROWS_WITH(storage::StudyStore::Open(dir.File("v.sqlite"), false),
+                    Catch::Contains("schema version 7"));
+}
+
+TEST_CASE("a full disk or a read-only file stops the study, and nothing committed is lost",
+          "[study]") {
+  // fmt-style fault injection: the k-th write and every one after it fail. For several k the
+  // study must stop with a storage error, leave a consistent file, and complete on resume with
+  // exactly the statistics of an undisturbed run.
+  testutil::TempDir dir;
+  const json s = studytest::Study(40, {"C"}, {100.0});
+  REQUIRE(studytest::RunInProcess(dir.File("base.sqlite"), s, 2).outcome ==
+          study::RunReport::kComplete);
+  const auto baseline = studytest::DafStats(dir.File("base.sqlite"));
+  const char* vfs = faultvfs::Name();
+  for (int code : {SQLITE_FULL, SQLITE_READONLY, SQLITE_IOERR_WRITE}) {
+    for (long after : {3L, 17L, 40L, 90L}) {
+      INFO("code " << code << ", failing after " << after << " writes");
+      std::string name = "f";  // appended: GCC 12 warns falsely (-Wrestrict) on "f" + std::string&&
+      name += std::to_string(code) + "_" + std::to_string(after) + ".sqlite";
+      const std::string db = dir.File(name);
+      // Create the file cleanly, then let writes fail while the study runs.
+      const auto config = study::ParseStudyConfig(s);
+      storage::StudyStore::Create(db, study::DescribeNewStudy(config, s.dump()));
+      const auto r =
+          studytest::RunInProcess(db, s, 2, vfs, false, [&] { faultvfs::FailAfter(after, code); });
+      faultvfs::Disarm();
+      CHECK(r.outcome == study::RunReport::kStorageError);
+      CHECK(r.storage_condition);
+      CHECK_THAT(r.message, Catch::Contains("cannot be written") &&
+                                Catch::Contains("no committed sample is lost"));
+      CheckInvariants(db, 15);
+      const auto resumed = studytest::RunInProcess(db, s, 2, nullptr, false);
+      CHECK(resumed.outcome == study::RunReport::kComplete);
+      CheckInvariants(db, 15);
+      CHECK(studytest::Identical(studytest::DafStats(db), baseline));
+    }
+  }
+}
+
+TEST_CASE("a study file is created whole or not at all", "[study]") {
+  testutil::TempDir dir;
+  const json s = studytest::Study(4);
+  const auto config = study::ParseStudyConfig(s);
+  for (long after : {0L, 1L, 5L}) {
+    faultvfs::FailAfter(after, SQLITE_FULL);
+    CHECK_THROWS_AS(
+        storage::StudyStore::Create(dir.File("c.sqlite"), study::DescribeNewStudy(config, s.dump()),
+                                    faultvfs::Name()),
+        storage::SqliteError);
+    faultvfs::Disarm();
+    CHECK_FALSE(std::filesystem::exists(dir.File("c.sqlite")));
+  }
+}
