@@ -32,8 +32,11 @@ class RoadProfile {
   void Evaluate(double x, double* r, double* drdx) const {
     double u = x * inv_step_;
     u -= static_cast<double>(grid_) * std::floor(u * inv_grid_);
+    // Rounding can leave u == grid_ for x a hair below a multiple of the period (-1e-16, say):
+    // wrap u itself, not only the index, or s would be grid_ and the cubic explode.
+    if (u >= grid_) u -= grid_;
     int j = static_cast<int>(u);
-    if (j >= grid_) j -= grid_;
+    if (j >= grid_) j = grid_ - 1;
     const double s = u - j;
     const double s2 = s * s, s3 = s2 * s;
     const double r0 = r_[j], r1 = r_[j + 1];

@@ -154,6 +154,19 @@ TEST_CASE("a smooth road, point contact: the truck's own statics hold under way"
   }
 }
 
+TEST_CASE("no speed makes a wheel fall between the grid's seams", "[physics]") {
+  // Regression: at 10, 12, 20 and 93 km/h (dt = 1 ms) the tandem wheel reaches x = 0 within
+  // rounding of a step; every rough-road run at those speeds diverged. All of them must run.
+  CaseConfig c = testcase::Paper();
+  c.road.iso_class = "A";
+  testcase::Runner run(c);
+  for (double v : {10.0, 12.0, 20.0, 93.0, 100.0}) {
+    const RunSummary s = run.Run(v, 4);
+    INFO(v << " km/h: " << s.error);
+    CHECK(s.ok);
+  }
+}
+
 TEST_CASE("a run that blows up is a failure with its reason, never a number", "[unit]") {
   CaseConfig c = testcase::Paper();
   c.road.iso_class.clear();

@@ -67,6 +67,32 @@ TEST_CASE("the FFT grid reproduces the series within 1e-4 of its standard deviat
   }
 }
 
+TEST_CASE("the grid is exact at the seams of its period, a hair either side included", "[unit]") {
+  // Regression: at 93 km/h a wheel stood at x = -8.9e-16; the wrapped grid index was right but its
+  // local coordinate was the whole period, and the run diverged. Every x near a multiple of L_c.
+  const int N = 442;
+  const double Lc = 156.0, ar = 1e-4;
+  RoadProfile road(N, Lc, 0.0);
+  const std::vector<double> phases = SampleRandom(3, 0, 0).Phases(SampleRandom::kPhaseLeft, N);
+  road.Build(ar, phases.data());
+  const double sd = std::sqrt(road.Variance());
+  for (int k = -3; k <= 3; ++k) {
+    for (double eps : {0.0, 1e-16, -1e-16, 8.9e-16, -8.9e-16, 1e-12, -1e-12, 1e-9, -1e-9}) {
+      const double x = k * Lc + eps;
+      double r, dr, r0, dr0;
+      road.Evaluate(x, &r, &dr);
+      RoadProfile::DirectSum(ar, Lc, 0.0, phases.data(), N, x, &r0, &dr0);
+      INFO("x = " << x);
+      CHECK(std::abs(r - r0) < 1e-4 * sd);
+    }
+  }
+  for (double x : {-8.881784197001252e-16, -0.0, -5e-324}) {
+    double r, dr;
+    road.Evaluate(x, &r, &dr);
+    CHECK(std::abs(r) < 10 * sd);
+  }
+}
+
 TEST_CASE("over 200 seeds the profile variance is the integral of its one-sided density",
           "[physics]") {
   // Var r = sum_i G_d(n_i) dn over the N terms (G_d = 2 S one-sided), with S from A_r alone: the
