@@ -47,21 +47,26 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0)
     throw SqliteError(SQLITE_CANTOPEN, path + ": exists already");
+  // Built under a temporary name and renamed into place when complete: rename() is atomic, so a
+  // process killed at any moment leaves either no study file or a whole one, never a half-made
+  // file that neither resume nor run --replace would touch. (Only the runner holding the run
+  // lock creates files, so the temporary name is ours.)
+  const std::string building = path + ".creating";
+  RemoveStudyFiles(building);
   try {
-    auto db = std::make_unique<Database>(path, Database::Mode::kReadWriteCreate, vfs);
-    db->Exec("PRAGMA journal_mode = WAL");
-    ConfigureConnection(*db);
     {
-      Transaction tx(*db);
-      db->Exec(SchemaSql());
-      db->Exec("PRAGMA application_id = " + std::to_string(kApplicationId));
-      db->Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+      Database db(building, Database::Mode::kReadWriteCreate, vfs);
+      db.Exec("PRAGMA journal_mode = WAL");
+      ConfigureConnection(db);
+      Transaction tx(db);
+      db.Exec(SchemaSql());
+      db.Exec("PRAGMA application_id = " + std::to_string(kApplicationId));
+      db.Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
       long budget = 0;
       for (const auto& c : study.cells) budget += c.samples_budget;
-      db->Prepare(
+      db.Prepare(
             "INSERT INTO studies (name, config_json, master_seed, program_version, state, "
-            "samples_budget, "
-            "created_at) VALUES (?, ?, ?, ?, 'pending', ?, ?)")
+            "samples_budget, created_at) VALUES (?, ?, ?, ?, 'pending', ?, ?)")
           .Bind(1, study.name)
           .Bind(2, study.config_json)
           .Bind(3, study.master_seed)
@@ -69,37 +74,33 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
           .Bind(5, static_cast<std::int64_t>(budget))
           .Bind(6, UtcNow())
           .Run();
-      const std::int64_t id = db->LastInsertId();
-      Statement cell = db->Prepare(
+      const std::int64_t id = db.LastInsertId();
+      Statement cell = db.Prepare(
           "INSERT INTO cells (study_id, cell_index, road_class, A_r_nominal, speed_kmh, load_path, "
-          "load_path_y, "
-          "vehicle_mass_kg, samples_budget) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+          "load_path_y, vehicle_mass_kg, samples_budget) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
       for (const auto& c : study.cells) {
-        cell.Bind(1, id)
-            .Bind(2, c.cell_index)
-            .Bind(3, c.road_class)
-            .Bind(4, c.A_r_nominal)
-            .Bind(5, c.speed_kmh);
-        cell.Bind(6, c.load_path)
-            .Bind(7, c.load_path_y)
-            .Bind(8, c.vehicle_mass_kg)
-            .Bind(9, c.samples_budget)
-            .Run();
+        cell.Bind(1, id).Bind(2, c.cell_index).Bind(3, c.road_class).Bind(4, c.A_r_nominal);
+        cell.Bind(5, c.speed_kmh).Bind(6, c.load_path).Bind(7, c.load_path_y);
+        cell.Bind(8, c.vehicle_mass_kg).Bind(9, c.samples_budget).Run();
       }
-      Statement point = db->Prepare(
+      Statement point = db.Prepare(
           "INSERT INTO points (study_id, point_index, label, x, y) VALUES (?, ?, ?, ?, ?)");
       for (const auto& p : study.points)
         point.Bind(1, id).Bind(2, p.point_index).Bind(3, p.label).Bind(4, p.x).Bind(5, p.y).Run();
       tx.Commit();
+      // Everything into the main file, so that renaming the main file moves the whole study.
+      db.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
     }
-    std::unique_ptr<StudyStore> store(new StudyStore(std::move(db)));
-    store->LoadIds();
-    return store;
+    std::filesystem::rename(building, path);
+    RemoveStudyFiles(building);
+  } catch (const std::filesystem::filesystem_error& e) {
+    RemoveStudyFiles(building);
+    throw SqliteError(SQLITE_CANTOPEN, path + ": " + e.what());
   } catch (...) {
-    // A study file is created whole or not at all.
-    RemoveStudyFiles(path);
+    RemoveStudyFiles(building);
     throw;
   }
+  return Open(path, false, vfs);
 }
 
 std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_only,

@@ -56,7 +56,8 @@ struct StatsRow {
 
 class StudyStore {
  public:
-  // Creates a study file at `path`, which must not exist or be empty. vfs: see Database.
+  // Creates a study file at `path`, which must not exist or be empty, atomically: it is built as
+  // `path`.creating and renamed into place when complete. vfs: see Database.
   static std::unique_ptr<StudyStore> Create(const std::string& path, const NewStudy& study,
                                             const char* vfs = nullptr);
   // Opens an existing study file; refuses a file that is not a bridgemc study of this schema.

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstring>
 #include <mutex>
 
@@ -13,6 +14,7 @@ namespace {
 std::atomic<long> g_left{-1};  // writes left before failing; -1: never fail
 std::atomic<long> g_writes{0};
 std::atomic<int> g_code{SQLITE_FULL};
+std::atomic<bool> g_kill{false};
 sqlite3_vfs* g_real = nullptr;
 sqlite3_vfs g_vfs;
 sqlite3_io_methods g_methods;
@@ -28,7 +30,10 @@ bool Trip() {
   ++g_writes;
   long left = g_left.load();
   if (left < 0) return false;
-  if (left == 0) return true;
+  if (left == 0) {
+    if (g_kill) raise(SIGKILL);
+    return true;
+  }
   g_left.compare_exchange_strong(left, left - 1);
   return false;
 }
@@ -119,12 +124,19 @@ const char* Name() {
 }
 
 void FailAfter(long writes, int code) {
+  g_kill = false;
   g_code = code;
   g_writes = 0;
   g_left = writes;
 }
 
+void KillAfter(long writes) {
+  FailAfter(writes, SQLITE_IOERR_WRITE);
+  g_kill = true;
+}
+
 void Disarm() {
+  g_kill = false;
   g_left = -1;
   g_writes = 0;
 }

@@ -10,6 +10,9 @@ const char* Name();
 // (SQLITE_FULL, SQLITE_READONLY, SQLITE_IOERR_WRITE, ...) until Disarm().
 void FailAfter(long writes, int code);
 void Disarm();
+// As FailAfter, but the process kills itself (SIGKILL) at the failing write: a crash at that
+// exact moment, for tests that fork a child to die there.
+void KillAfter(long writes);
 // Writes seen since the last FailAfter / Disarm.
 long Writes();
 

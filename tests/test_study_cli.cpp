@@ -58,9 +58,12 @@ TEST_CASE("SIGKILL at random moments, resumed each time: statistics identical to
   int killed_mid_run = 0;
   for (int k = 0; k <= kills; ++k) {
     const std::string threads = (LongForm() && k % 2) ? "1" : "2";
+    // A kill before the study file was created leaves nothing to resume: start it again, as a
+    // user would (study resume says "no such file").
+    const bool started = std::filesystem::exists(db);
     const std::vector<std::string> args =
-        k == 0 ? std::vector<std::string>{"study", "run", study, "--db", db, "--threads", threads}
-               : std::vector<std::string>{"study", "resume", "--db", db, "--threads", threads};
+        started ? std::vector<std::string>{"study", "resume", "--db", db, "--threads", threads}
+                : std::vector<std::string>{"study", "run", study, "--db", db, "--threads", threads};
     const pid_t pid = testutil::Spawn(args, log);
     if (k == kills) {
       CHECK(testutil::Wait(pid) == 0);  // the last resume completes

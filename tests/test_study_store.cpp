@@ -242,3 +242,75 @@ TEST_CASE("a study file is created whole or not at all", "[study]") {
     CHECK_FALSE(std::filesystem::exists(dir.File("c.sqlite")));
   }
 }
+
+TEST_CASE("base_overrides patch the base case, and the file keeps the patched whole", "[study]") {
+  json s = studytest::Study(3);
+  s["base_overrides"] = {{"contact", {{"model", "unilateral"}, {"patch_length", 0.2}}},
+                         {"solver", {{"approach", 50.0}}}};
+  const json resolved = study::ResolveStudyJson(s, ".");
+  CHECK_FALSE(resolved.contains("base_overrides"));
+  CHECK(resolved["base"]["contact"]["model"] == "unilateral");
+  CHECK(resolved["base"]["deck"]["spans"] == s["base"]["deck"]["spans"]);  // the rest untouched
+  const auto config = study::ParseStudyConfig(resolved);
+  CHECK(config.base.contact.model == ContactModel::kUnilateral);
+  CHECK(config.base.contact.patch_length == 0.2);
+  CHECK(config.base.solver.approach == 50.0);
+  s["base_overrides"] = {{"contact", {{"model", "sticky"}}}};
+  CHECK_THROWS_WITH(study::ParseStudyConfig(study::ResolveStudyJson(s, ".")),
+                    Catch::Contains("base.contact.model: must be \"linear\" or \"unilateral\""));
+  s["base_overrides"] = "unilateral";
+  CHECK_THROWS_WITH(study::ResolveStudyJson(s, "."),
+                    Catch::Contains("base_overrides: must be an object"));
+}
+
+TEST_CASE("a smooth road is deterministic: its cells run one sample", "[study]") {
+  testutil::TempDir dir;
+  json s = studytest::Study(7);
+  s["grid"] = {{"A_r", {0, 2e-5}}, {"speeds_kmh", {90, 110}}, {"load_cases", {3}}};
+  const auto config = study::ParseStudyConfig(s);
+  CHECK(config.samples_budget() == 2 * 1 + 2 * 7);
+  REQUIRE(studytest::RunInProcess(dir.File("d.sqlite"), s, 2).outcome ==
+          study::RunReport::kComplete);
+  auto store = storage::StudyStore::Open(dir.File("d.sqlite"), true);
+  CHECK(store->SamplesDone() == 16);
+  for (const auto& c : store->Cells())
+    CHECK(c.samples_budget == (c.road_class == "smooth" ? 1 : 7));
+  CHECK(store->db()
+            .QueryInt("SELECT COUNT(*) FROM daf_stats WHERE road_class = 'smooth' AND n = 1")
+            .value() == 2 * 15);
+}
+
+TEST_CASE("a process killed while it creates a study file leaves no file or a whole one",
+          "[study]") {
+  // A child creates the file through a VFS that SIGKILLs it at its n-th write, for every n up to
+  // a complete creation: after each death the file is either absent or a study file that opens.
+  testutil::TempDir dir;
+  const json s = studytest::Study(2);
+  const auto config = study::ParseStudyConfig(s);
+  const auto description = study::DescribeNewStudy(config, s.dump());
+  const std::string db = dir.File("k.sqlite");
+  const char* vfs = faultvfs::Name();
+  bool completed = false;
+  for (long n = 0; n < 200 && !completed; ++n) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      faultvfs::KillAfter(n);
+      try {
+        storage::StudyStore::Create(db, description, vfs);
+      } catch (...) {
+        _exit(3);
+      }
+      _exit(0);
+    }
+    const int code = testutil::Wait(pid);
+    INFO("killed at write " << n << ", exit " << code);
+    if (std::filesystem::exists(db)) {
+      CHECK_NOTHROW(storage::StudyStore::Open(db, true));
+      completed = code == 0;
+      CHECK(code == 0);  // a file exists only once the creation finished
+    } else {
+      CHECK(code == 128 + SIGKILL);
+    }
+  }
+  CHECK(completed);
+}
