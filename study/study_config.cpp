@@ -106,6 +106,16 @@ std::vector<Cell> EnumerateCells(const StudyConfig& c) {
   return cells;
 }
 
+int CellBudget(const StudyConfig& config, const Cell& cell) {
+  return cell.A_r_nominal == 0 ? 1 : config.samples_per_cell;
+}
+
+long StudyConfig::samples_budget() const {
+  long total = 0;
+  for (const Cell& c : EnumerateCells(*this)) total += CellBudget(*this, c);
+  return total;
+}
+
 double SampleAr(const StudyConfig& config, const Cell& cell, std::uint32_t sample) {
   const RoadEntry& road = config.roads[cell.road];
   if (config.roughness != RoughnessSampling::kLogUniform || road.iso == 0) return road.A_r;
@@ -127,6 +137,13 @@ Json ResolveStudyJson(const Json& study, const std::string& base_dir) {
     resolved["base"] = ReadJsonFile(p.string());
   } else if (!it->is_object()) {
     throw ConfigError("base", "must be a case configuration (object) or the path of one (string)");
+  }
+  if (auto o = resolved.find("base_overrides"); o != resolved.end()) {
+    if (!o->is_object())
+      throw ConfigError("base_overrides",
+                        "must be an object (a JSON merge patch of the base case)");
+    resolved["base"].merge_patch(*o);
+    resolved.erase("base_overrides");
   }
   return resolved;
 }

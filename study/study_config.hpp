@@ -66,7 +66,7 @@ struct StudyConfig {
 
   bool IsValid(std::string* error) const;
   int cell_count() const;
-  long samples_budget() const { return static_cast<long>(cell_count()) * samples_per_cell; }
+  long samples_budget() const;
 };
 
 struct Cell {
@@ -83,11 +83,16 @@ struct Cell {
 // The cells in their canonical order.
 std::vector<Cell> EnumerateCells(const StudyConfig& config);
 
+// Samples a cell needs: samples_per_cell, or 1 for a smooth road (A_r = 0), which is
+// deterministic: every sample would be the same run.
+int CellBudget(const StudyConfig& config, const Cell& cell);
+
 // The roughness of sample `sample` of `cell`: nominal, or drawn within the ISO class.
 double SampleAr(const StudyConfig& config, const Cell& cell, std::uint32_t sample);
 
-// The study JSON with a base case given by path (relative to `base_dir`) read and inlined: the
-// full configuration, which the study file stores and `study resume` reads back.
+// The study JSON with a base case given by path (relative to `base_dir`) read and inlined, and
+// `base_overrides` (a JSON merge patch, RFC 7386) applied to it: the full configuration, which
+// the study file stores and `study resume` reads back.
 Json ResolveStudyJson(const Json& study, const std::string& base_dir);
 // Parses a resolved study; every error is a ConfigError naming its field.
 StudyConfig ParseStudyConfig(const Json& resolved);

@@ -88,7 +88,7 @@ storage::NewStudy DescribeNewStudy(const StudyConfig& config, const std::string&
     row.load_path = c.load_path;
     row.load_path_y = c.load_path_y;
     row.vehicle_mass_kg = c.vehicle_mass_kg;
-    row.samples_budget = config.samples_per_cell;
+    row.samples_budget = CellBudget(config, c);
     s.cells.push_back(row);
   }
   for (std::size_t i = 0; i < config.base.points.size(); ++i) {
@@ -132,7 +132,7 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
   std::vector<std::vector<bool>> have(cells.size(),
                                       std::vector<bool>(config.samples_per_cell, false));
   for (const Cell& c : cells) {
-    stoppers.emplace_back(config.stopping, config.samples_per_cell, np);
+    stoppers.emplace_back(config.stopping, CellBudget(config, c), np);
     auto it = stored.find(c.index);
     if (it == stored.end()) continue;
     for (const auto& s : it->second) {

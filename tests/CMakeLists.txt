@@ -20,6 +20,7 @@ add_executable(bridgemc_tests
   test_statistics.cpp
   test_study_store.cpp
   test_study_cli.cpp
+  test_paper_findings.cpp
   fault_vfs.cpp
 )
 target_link_libraries(bridgemc_tests PRIVATE bridgemc_study Catch2::Catch2)
