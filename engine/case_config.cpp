@@ -2,15 +2,11 @@
 
 #include <cmath>
 #include <sstream>
+#include "validation.hpp"
 
 namespace bridgemc {
 
 namespace {
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
 
 std::string Num(double v) {
   std::ostringstream s;

@@ -159,6 +159,16 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
       }
     }
   };
+  // The deck's modal coordinates for the contact forces ws.P: qn = qt - D^-1 sum_k phi_k P_k.
+  auto deck_solve = [&] {
+    for (int n = 0; n < nm; ++n) ws.qn[n] = ws.qt[n];
+    for (int k = 0; k < nc; ++k) {
+      if (!ws.on_deck[k]) continue;
+      const double* pb = &ws.phibar[k * nm];
+      const double Pk = ws.P[k];
+      for (int n = 0; n < nm; ++n) ws.qn[n] -= pb[n] * Pk;
+    }
+  };
   // The residual (static-correction) deflection under each wheel for forces P.
   auto residual_deflection = [&](const double* P, double* w_res) {
     for (int j = 0; j < nc; ++j) {
@@ -325,14 +335,7 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
       bool converged = false;
       for (int it = 1; it <= solver_.max_iterations; ++it) {
         ++iterations;
-        // Deck, for the current contact forces.
-        for (int n = 0; n < nm; ++n) ws.qn[n] = ws.qt[n];
-        for (int k = 0; k < nc; ++k) {
-          if (!ws.on_deck[k]) continue;
-          const double* pb = &ws.phibar[k * nm];
-          const double Pk = ws.P[k];
-          for (int n = 0; n < nm; ++n) ws.qn[n] -= pb[n] * Pk;
-        }
+        deck_solve();  // the deck, for the current contact forces
         // Vehicle with its tyres, for that deck motion (modal part and static correction).
         std::copy(Av_.begin(), Av_.end(), ws.Afull.begin());
         residual_deflection(ws.P.data(), ws.w_res.data());
@@ -364,13 +367,7 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
     }
 
     // Newmark updates with the step's contact forces.
-    for (int n = 0; n < nm; ++n) ws.qn[n] = ws.qt[n];
-    for (int k = 0; k < nc; ++k) {
-      if (!ws.on_deck[k]) continue;
-      const double* pb = &ws.phibar[k * nm];
-      const double Pk = ws.P[k];
-      for (int n = 0; n < nm; ++n) ws.qn[n] -= pb[n] * Pk;
-    }
+    deck_solve();
     for (int n = 0; n < nm; ++n) {
       const double dq = ws.qn[n] - ws.q[n];
       const double qd = a1_ * dq - a4_ * ws.qd[n] - a5_ * ws.qdd[n];

@@ -2,16 +2,9 @@
 
 #include <cmath>
 #include <numeric>
+#include "validation.hpp"
 
 namespace bridgemc {
-
-namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-bool Positive(double v) { return std::isfinite(v) && v > 0; }
-}  // namespace
 
 bool ModeSelection::IsValid(std::string* error) const {
   if (!(fmax_hz >= 0) || !std::isfinite(fmax_hz)) return Fail(error, "modes.fmax_hz: must be >= 0");

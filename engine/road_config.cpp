@@ -2,15 +2,9 @@
 
 #include <cmath>
 #include <numbers>
+#include "validation.hpp"
 
 namespace bridgemc {
-
-namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-}  // namespace
 
 const std::vector<IsoClass>& IsoClasses() {
   static const std::vector<IsoClass> table = {{'A', 16e-6},    {'B', 64e-6},    {'C', 256e-6},

@@ -1,15 +1,9 @@
 #include "solver_config.hpp"
 
 #include <cmath>
+#include "validation.hpp"
 
 namespace bridgemc {
-
-namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-}  // namespace
 
 std::string CouplingName(Coupling c) { return c == Coupling::kDirect ? "direct" : "iterative"; }
 std::string ContactModelName(ContactModel m) {

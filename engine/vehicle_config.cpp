@@ -2,16 +2,11 @@
 
 #include <cmath>
 #include <set>
+#include "validation.hpp"
 
 namespace bridgemc {
 
 namespace {
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
-bool Positive(double v) { return std::isfinite(v) && v > 0; }
-bool NonNegative(double v) { return std::isfinite(v) && v >= 0; }
 std::string At(const char* list, std::size_t i) {
   return std::string(list) + "[" + std::to_string(i) + "].";
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include "validation.hpp"
 
 #include "road_config.hpp"
 #include "road_phases.hpp"
@@ -10,11 +11,6 @@
 namespace bridgemc::study {
 
 namespace {
-
-bool Fail(std::string* error, const std::string& message) {
-  if (error) *error = message;
-  return false;
-}
 
 std::string ArLabel(double ar) {
   if (ar == 0) return "smooth";
