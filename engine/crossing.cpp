@@ -28,6 +28,8 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
 
   // Contacts and the wheel tracks they run on (one ModeTrack per distinct y).
   std::vector<double> track_y;
+  std::vector<std::pair<double, double>> point_xy;
+  for (const auto& p : points_) point_xy.emplace_back(p.x, p.y);
   for (int k = 0; k < nc_; ++k) {
     const VehicleContact& c = vehicle_.contacts[k];
     const double y_wheel = path_y_ + c.y_offset;
@@ -50,9 +52,7 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
     if (t == static_cast<int>(track_y.size())) {
       track_y.push_back(y);
       tracks_.push_back(deck_->Track(y));
-      std::vector<std::pair<double, double>> at;
-      for (const auto& p : points_) at.emplace_back(p.x, p.y);
-      residual_tracks_.push_back(deck_->ResidualTrack(at, y));
+      residual_tracks_.push_back(deck_->ResidualTrack(point_xy, y));
     }
     track_of_.push_back(t);
   }
@@ -180,15 +180,15 @@ void CrossingWorkspace::Prepare(const Crossing& c) {
   if (nm_ == c.nm_ && nv_ == c.nv_ && nc_ == c.nc_ && np_ == c.np_) return;
   nm_ = c.nm_, nv_ = c.nv_, nc_ = c.nc_, np_ = c.np_;
   for (auto* v : {&q, &qd, &qdd, &qt, &ud, &qn}) v->assign(nm_, 0.0);
-  for (auto* v : {&Z, &Zd, &Zdd, &Zt, &uv, &rhs, &tmp, &Zn}) v->assign(nv_, 0.0);
+  for (auto* v : {&Z, &Zd, &Zdd, &Zt, &uv, &rhs, &tmp}) v->assign(nv_, 0.0);
   for (auto* v : {&phi, &psi, &phibar}) v->assign(static_cast<std::size_t>(nc_) * nm_, 0.0);
   residual.assign(static_cast<std::size_t>(nc_) * np_, 0.0);
   mesh.assign(nc_, MeshPoint{});
   R.assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
   w_res.assign(nc_, 0.0);
   for (auto* v : {&A, &Afull, &G}) v->assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
-  for (auto* v : {&b, &bfull, &P, &Pn, &r, &rp, &xk, &p_max, &p_min, &p_sum, &p_sum2, &w_contact,
-                  &wx_contact, &wt, &wxt, &wu, &zt, &zu})
+  for (auto* v : {&b, &bfull, &P, &Pn, &r, &rp, &p_max, &p_min, &p_sum, &p_sum2, &w_contact, &wt,
+                  &wxt, &wu, &zt, &zu})
     v->assign(nc_, 0.0);
   for (auto* v : {&w_points, &w_max, &t_max}) v->assign(np_, 0.0);
   on_deck.assign(nc_, 0);

@@ -129,14 +129,14 @@ class CrossingWorkspace {
   friend class Crossing;
   int nm_ = -1, nv_ = -1, nc_ = -1, np_ = -1;
   std::vector<double> q, qd, qdd, qt, ud, qn;
-  std::vector<double> Z, Zd, Zdd, Zt, uv, rhs, tmp, Zn;
+  std::vector<double> Z, Zd, Zdd, Zt, uv, rhs, tmp;
   std::vector<double> phi, psi, phibar;  // nc x nm, row per contact
   std::vector<double> residual;          // nc x np: residual flexibility of each point
   std::vector<MeshPoint> mesh;           // where each wheel stands on the element mesh
   std::vector<double> R;                 // nc x nc residual flexibility between wheels
   std::vector<double> w_res;             // residual deflection under each wheel
   std::vector<double> A, Afull, G, b, bfull, P, Pn;
-  std::vector<double> r, rp, xk, w_points, w_contact, wx_contact, wt, wxt, wu, zt, zu;
+  std::vector<double> r, rp, w_points, w_contact, wt, wxt, wu, zt, zu;
   std::vector<int> on_deck, active;
   std::vector<double> p_max, p_min, p_sum, p_sum2, w_max, t_max;
   std::vector<long> lift;

@@ -139,7 +139,6 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
   auto kinematics = [&](double xf) {
     for (int j = 0; j < nc; ++j) {
       const double x = xf - behind_[j];
-      ws.xk[j] = x;
       (left_road_[j] ? left : right).Evaluate(x, &ws.r[j], &ws.rp[j]);
       const bool on = x > 0 && x < length_;
       ws.on_deck[j] = on;

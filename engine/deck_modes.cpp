@@ -260,10 +260,6 @@ Eigen::MatrixXd DeckModes::ResidualPair(double ya, double yb) const {
   return Fa.transpose() * U;
 }
 
-double DeckModes::StaticFlexibility(double px, double py, double qx, double qy) const {
-  return LoadVector(qx, qy).dot(stiffness_.solve(LoadVector(px, py)));
-}
-
 ModeShapeInfo DeckModes::Describe(int mode) const {
   // Sample the shape on a grid, find its largest deflection, and count sign changes through it.
   const int nxs = 400, nys = 60;

@@ -110,8 +110,6 @@ class DeckModes {
   // R(xa, xb) = sum_{d,d'} N_d(xa) N_d'(xb) Q(d, d'), the deflection at (xa, ya) under a unit
   // upward force at (xb, yb) that the kept modes miss. Q is exact for the Ritz basis.
   Eigen::MatrixXd ResidualPair(double ya, double yb) const;
-  // The full-basis static deflection at P under a unit upward force at Q (for tests).
-  double StaticFlexibility(double px, double py, double qx, double qy) const;
   // The mesh the Hermite forms live on (for callers that evaluate them directly).
   const BeamBasis& beam() const { return beam_; }
 

@@ -470,7 +470,7 @@ def reproduce(args):
     w("")
     w("![Table 1](figures/table1_loading_mode.png)")
     w("")
-    inside = 0
+    inside = n_above_p95 = n_above_mean = n_smooth_below = 0
     for lc in (1, 2, 3):
         path = "case %d" % lc
         w("Load case %d:" % lc)
@@ -484,20 +484,14 @@ def reproduce(args):
                 paper = PAPER_TABLE1[lc][s][g]
                 vals = s41.values(cid, label)
                 p5, p95 = quantile(vals, 0.05), quantile(vals, 0.95)
+                smooth, mean = s41.stat("smooth", 100, path, label, "mean"), s41.stat("A", 100, path, label, "mean")
                 where = "inside the range" if p5 <= paper <= p95 else ("above p95" if paper > p95 else "below p5")
                 inside += p5 <= paper <= p95
-                w("| %s | %.3f | %.3f | %.3f | %.3f - %.3f | %s |" % (label, paper, s41.stat("smooth", 100, path, label, "mean"),
-                                                                   s41.stat("A", 100, path, label, "mean"), p5, p95, where))
+                n_above_p95 += paper > p95
+                n_above_mean += paper > mean
+                n_smooth_below += smooth < paper
+                w("| %s | %.3f | %.3f | %.3f | %.3f - %.3f | %s |" % (label, paper, smooth, mean, p5, p95, where))
         w("")
-    n_smooth_below = n_above_mean = n_above_p95 = 0
-    for lc in (1, 2, 3):
-        cid = [c[0] for c in s41.cells("A", "case %d" % lc)][0]
-        for sp in range(3):
-            for g in range(5):
-                label, paper = "S%dG%d" % (sp + 1, g + 1), PAPER_TABLE1[lc][sp][g]
-                n_smooth_below += s41.stat("smooth", 100, "case %d" % lc, label, "mean") < paper
-                n_above_mean += paper > s41.stat("A", 100, "case %d" % lc, label, "mean")
-                n_above_p95 += paper > quantile(s41.values(cid, label), 0.95)
     w("Of the 45 published values, %d lie inside bridgemc's class-A 5-95 %% range and %d above it; %d are above" % (inside, n_above_p95, n_above_mean))
     w("the class-A mean, and bridgemc's smooth-road DAF is below the paper's at %d of the 45 points. The paper's" % n_smooth_below)
     w("pattern is reproduced: DAFs are small under the truck and large on the far girders (load cases 1 and 2),")

@@ -97,7 +97,6 @@ void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch) {
     failed_ = true;
     return;
   }
-  committed_ += static_cast<long>(kept.size());
   for (const auto& s : stops) n_used_[s.cell_index].store(s.n_used);
 }
 

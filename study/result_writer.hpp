@@ -43,7 +43,6 @@ class ResultWriter {
   const std::string& error() const { return error_; }  // valid once failed() and Finish()
   bool disk_full_or_read_only() const { return storage_condition_; }
   long submitted() const { return submitted_.load(); }
-  long committed() const { return committed_.load(); }
 
  private:
   void Loop();
@@ -64,7 +63,7 @@ class ResultWriter {
   std::atomic<bool> failed_{false};
   bool storage_condition_ = false;
   std::string error_;
-  std::atomic<long> submitted_{0}, committed_{0};
+  std::atomic<long> submitted_{0};
 };
 
 }  // namespace bridgemc::study
