@@ -16,6 +16,7 @@ add_library(bridgemc_engine STATIC
   run_summary.cpp
   solver_config.cpp
   transverse_basis.cpp
+  validation.cpp
   vehicle_config.cpp
   vehicle_model.cpp
 )

@@ -71,7 +71,8 @@ BeamBasis::BeamBasis(const std::vector<double>& spans, int elements_per_span, in
   }
 
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(K, M);
-  if (eig.info() != Eigen::Success) throw std::runtime_error("BeamBasis: eigen solver failed");
+  if (eig.info() != Eigen::Success)
+    throw std::runtime_error("BeamBasis: the eigenvalue solver did not converge");
   // M-orthonormal modes, each with its sign fixed so that its largest nodal deflection is
   // positive. The sign is fixed before anything is derived from V: every matrix below must
   // describe the same functions as nodal_.

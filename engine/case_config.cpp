@@ -2,17 +2,14 @@
 
 #include <cmath>
 #include <sstream>
+#include <unordered_set>
+
+#include "limits.hpp"
 #include "validation.hpp"
 
 namespace bridgemc {
 
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 void ReadModes(ObjectReader r, ModeSelection* m) {
   if (r.Has("count") && r.Has("fmax_hz"))
@@ -123,9 +120,19 @@ std::vector<EvalPoint> ReadPoints(const Json& j, const std::string& path, const 
     const int girders = r.Integer("girders");
     r.Finish();
     if (girders < 1) throw ConfigError(path + ".girders", "must be >= 1");
+    if (girders * static_cast<long>(deck.spans.size()) > limits::kMaxPoints)
+      throw ConfigError(path + ".girders", "girders x spans must be <= " +
+                                               std::to_string(limits::kMaxPoints) + " points");
     return GirderPoints(deck, girders);
   }
   if (!j.is_array()) throw ConfigError(path, "must be an array of points or {\"girders\": n}");
+  if (j.empty())
+    throw ConfigError(path,
+                      "must hold at least one point (leave the key out for the default "
+                      "girder points)");
+  if (j.size() > static_cast<std::size_t>(limits::kMaxPoints))
+    throw ConfigError(path, std::to_string(j.size()) +
+                                " points, must be <= " + std::to_string(limits::kMaxPoints));
   std::vector<EvalPoint> points;
   for (std::size_t i = 0; i < j.size(); ++i) {
     ObjectReader r(j[i], IndexPath(path, i));
@@ -141,6 +148,13 @@ std::vector<EvalPoint> ReadPoints(const Json& j, const std::string& path, const 
 
 std::vector<LoadPath> ReadLoadPaths(const Json& j, const std::string& path) {
   if (!j.is_array()) throw ConfigError(path, "must be an array");
+  if (j.empty())
+    throw ConfigError(path,
+                      "must hold at least one path (leave the key out for the paper's "
+                      "three)");
+  if (j.size() > static_cast<std::size_t>(limits::kMaxLoadPaths))
+    throw ConfigError(path, std::to_string(j.size()) +
+                                " paths, must be <= " + std::to_string(limits::kMaxLoadPaths));
   std::vector<LoadPath> paths;
   for (std::size_t i = 0; i < j.size(); ++i) {
     ObjectReader r(j[i], IndexPath(path, i));
@@ -194,27 +208,58 @@ bool RunConfig::IsValid(std::string* error) const {
   return true;
 }
 
+double PlannedSteps(const CaseConfig& c, const VehicleConfig& vehicle, double speed_kmh) {
+  const double distance = c.deck.length() + vehicle.Length() + c.solver.approach;
+  return std::ceil(distance / (speed_kmh / 3.6 * c.solver.dt) - 1e-9) +
+         std::ceil(c.solver.tail / c.solver.dt - 1e-9);
+}
+
+bool RunSizeIsValid(const CaseConfig& c, double speed_kmh, const std::string& field,
+                    std::string* error) {
+  namespace lim = limits;
+  if (!Positive(speed_kmh)) return Fail(error, field + ": must be > 0");
+  if (!AtMost(error, field, speed_kmh, lim::kMaxSpeedKmh, "km/h", "beyond any road vehicle"))
+    return false;
+  const double steps = PlannedSteps(c, c.vehicle, speed_kmh);
+  if (!(steps <= lim::kMaxSteps))
+    return Fail(error, field + ": " + Num(speed_kmh) +
+                           " km/h with solver.dt = " + Num(c.solver.dt) + " s makes " + Num(steps) +
+                           " time steps, must be <= " + Num(lim::kMaxSteps) +
+                           " (raise the speed or solver.dt)");
+  return true;
+}
+
 void CaseConfig::ApplyDefaults() {
   if (points.empty()) points = GirderPoints(deck, 5);
   if (load_paths.empty()) load_paths = PaperLoadPaths(deck.width);
 }
 
 bool CaseConfig::IsValid(std::string* error) const {
+  namespace lim = limits;
   if (!deck.IsValid(error)) return false;
   if (!vehicle.IsValid(error)) return false;
-  if (!road.IsValid(error)) return false;
+  if (!road.IsValidFor(deck.length(), error)) return false;
   if (!contact.IsValid(error)) return false;
   if (!solver.IsValid(error)) return false;
   if (!run.IsValid(error)) return false;
+  if (!RunSizeIsValid(*this, run.speed_kmh, "run.speed_kmh", error)) return false;
+  const double positions = (deck.length() + vehicle.Length()) / solver.static_step;
+  if (!(positions <= lim::kMaxStaticPositions))
+    return Fail(error, "solver.static_step: " + Num(solver.static_step) + " m makes " +
+                           Num(positions) +
+                           " quasi-static positions, must be <= " + Num(lim::kMaxStaticPositions));
   const double L = deck.length();
+  if (points.size() > static_cast<std::size_t>(lim::kMaxPoints))
+    return Fail(error, "points: " + std::to_string(points.size()) +
+                           " points, must be <= " + std::to_string(lim::kMaxPoints));
+  std::unordered_set<std::string> labels;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::string f = "points[" + std::to_string(i) + "]";
     const EvalPoint& p = points[i];
     if (p.label.empty()) return Fail(error, f + ".label: must not be empty");
-    for (std::size_t j = 0; j < i; ++j) {
-      if (points[j].label == p.label)
-        return Fail(error, f + ".label: \"" + p.label + "\" is used twice");
-    }
+    if (!LabelIsValid(p.label, f + ".label", error)) return false;
+    if (!labels.insert(p.label).second)
+      return Fail(error, f + ".label: \"" + p.label + "\" is used twice");
     if (!(p.x > 0 && p.x < L))
       return Fail(error, f + ".x: must be inside the deck, 0 < x < " + Num(L));
     double support = 0;
@@ -227,6 +272,8 @@ bool CaseConfig::IsValid(std::string* error) const {
       return Fail(error, f + ".y: must be on the deck, 0 <= y <= " + Num(deck.width));
   }
   if (load_paths.empty()) return Fail(error, "load_paths: must hold at least one path");
+  if (load_paths.size() > static_cast<std::size_t>(lim::kMaxLoadPaths))
+    return Fail(error, "load_paths: must hold at most " + std::to_string(lim::kMaxLoadPaths));
   for (std::size_t i = 0; i < load_paths.size(); ++i) {
     if (!(load_paths[i].y >= 0 && load_paths[i].y <= deck.width))
       return Fail(error, "load_paths[" + std::to_string(i) +
@@ -235,6 +282,18 @@ bool CaseConfig::IsValid(std::string* error) const {
   if (run.load_case > static_cast<int>(load_paths.size()))
     return Fail(error, "run.load_case: there are only " + std::to_string(load_paths.size()) +
                            " load paths");
+  return true;
+}
+
+bool LabelIsValid(const std::string& label, const std::string& field, std::string* error) {
+  if (label.size() > limits::kMaxLabel)
+    return Fail(error,
+                field + ": must be at most " + std::to_string(limits::kMaxLabel) + " characters");
+  for (unsigned char ch : label) {
+    // Labels name CSV columns and SQL values: no control characters, commas or quotes.
+    if (ch < 0x20 || ch == 0x7f || ch == ',' || ch == '"')
+      return Fail(error, field + ": must not hold control characters, commas or quotes");
+  }
   return true;
 }
 

@@ -55,6 +55,15 @@ struct CaseConfig {
 std::vector<EvalPoint> GirderPoints(const DeckConfig& deck, int girders);
 std::vector<LoadPath> PaperLoadPaths(double width);
 
+// Time steps of a run of `vehicle` at speed_kmh over the deck of `c` (its approach and tail
+// included), computed in double so that no speed or step can overflow it.
+double PlannedSteps(const CaseConfig& c, const VehicleConfig& vehicle, double speed_kmh);
+// The speed bound and the step bound (limits.hpp) of one run; `field` names the speed.
+bool RunSizeIsValid(const CaseConfig& c, double speed_kmh, const std::string& field,
+                    std::string* error);
+// A label of a point (or effect): printable, no commas or quotes, at most kMaxLabel long.
+bool LabelIsValid(const std::string& label, const std::string& field, std::string* error);
+
 // Reading: every error is a ConfigError naming the field.
 DeckConfig ReadDeckConfig(const Json& json, const std::string& path = "deck");
 VehicleConfig ReadVehicleConfig(const Json& json, const std::string& path = "vehicle");

@@ -1,6 +1,39 @@
 #include "case_runner.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "limits.hpp"
+#include "validation.hpp"
+
 namespace bridgemc {
+
+namespace {
+
+// Steps of dt per period of a frequency f; refused below kMinStepsPerPeriod, warned about below
+// kWarnStepsPerPeriod (Newmark's average acceleration rule lengthens a period by
+// (pi^2 / 12) (dt / T)^2: 0.8 % at ten steps a period, 20 % at two).
+void CheckPeriod(double f_hz, double dt, const std::string& what,
+                 std::vector<std::string>* warnings, const std::string& field = "solver.dt") {
+  if (!(f_hz > 0)) return;
+  const double steps = 1.0 / (f_hz * dt);
+  if (steps < limits::kMinStepsPerPeriod)
+    throw ConfigError(field, "solver.dt = " + Num(dt) + " s is " + Num(steps) +
+                                 " steps per period of " + what + " (" + Num(f_hz) +
+                                 " Hz), which cannot be represented; must be <= " +
+                                 Num(1.0 / (limits::kMinStepsPerPeriod * f_hz)) + " s");
+  if (steps < limits::kWarnStepsPerPeriod)
+    warnings->push_back(
+        (field == "solver.dt" ? "" : field + ": ") + "solver.dt: " + Num(dt) + " s is only " +
+        Num(steps) + " steps per period of " + what + " (" + Num(f_hz) +
+        " Hz); its period is then " +
+        Num(100 * 3.14159265358979 * 3.14159265358979 / 12 / (steps * steps)) +
+        " % too long (use dt <= " + Num(1.0 / (limits::kWarnStepsPerPeriod * f_hz)) + " s)");
+}
+
+}  // namespace
 
 CaseRunner::CaseRunner(const CaseConfig& config)
     : CaseRunner(config, std::make_shared<const DeckModes>(config.deck)) {}
@@ -10,6 +43,94 @@ CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const DeckModes
   RequireValid(config_);
   terms_ = config_.road.EffectiveTerms(config_.deck.length());
   period_ = config_.road.EffectivePeriod(config_.deck.length());
+  const double dt = config_.solver.dt;
+  CheckPeriod(modes_->frequencies_hz()(modes_->count() - 1), dt, "the highest kept deck mode",
+              &warnings_);
+  for (auto& w : CheckVehicle(config_.vehicle, "vehicle")) warnings_.push_back(std::move(w));
+}
+
+std::vector<std::string> CaseRunner::CheckVehicle(const VehicleConfig& config,
+                                                  const std::string& field) const {
+  std::vector<std::string> warnings;
+  const VehicleModel vehicle = BuildVehicle(config);
+  if (!vehicle.frequencies_hz.empty())
+    CheckPeriod(vehicle.frequencies_hz.back(), config_.solver.dt,
+                "the vehicle's highest mode (its masses and stiffnesses)", &warnings, field);
+  return warnings;
+}
+
+std::vector<std::string> CaseRunner::CheckSpeed(double speed_kmh, bool rough,
+                                                const std::string& field) const {
+  std::vector<std::string> warnings;
+  std::string error;
+  if (!RunSizeIsValid(config_, speed_kmh, field, &error)) throw ConfigError(error);
+  if (speed_kmh > limits::kWarnSpeedKmh)
+    warnings.push_back(field + ": " + Num(speed_kmh) + " km/h is beyond any truck's speed");
+  if (rough && terms_ > 0) {
+    // The road's shortest wavelength must be sampled in time as the wheels roll over it.
+    const double wavelength = period_ / terms_;
+    const double per_wave = wavelength / (speed_kmh / 3.6 * config_.solver.dt);
+    if (per_wave < 2)
+      throw ConfigError(field, Num(speed_kmh) + " km/h with solver.dt = " + Num(config_.solver.dt) +
+                                   " s samples the road's shortest " + "wavelength (" +
+                                   Num(wavelength) + " m) " + Num(per_wave) +
+                                   " times: it is aliased (needs >= 2; lower dt or road.n_max)");
+    if (per_wave < 4)
+      warnings.push_back(field + ": the road's shortest wavelength (" + Num(wavelength) +
+                         " m) passes in only " + Num(per_wave) + " time steps");
+    const double distance =
+        config_.deck.length() + config_.vehicle.Length() + config_.solver.approach;
+    if (distance > period_)
+      warnings.push_back("road.period: the road repeats every " + Num(period_) +
+                         " m, and the vehicle drives " + Num(distance) +
+                         " m (approach, deck and its own length): it meets the same "
+                         "profile twice; lengthen road.period");
+  }
+  return warnings;
+}
+
+double PlannedMemoryBytes(const CaseConfig& c, int threads, double history_steps) {
+  const double n = static_cast<double>(c.deck.basis.beam_modes) * c.deck.basis.transverse_terms;
+  const double elements = static_cast<double>(c.deck.spans.size()) * c.deck.basis.elements_per_span;
+  const double ndof = 2 * (elements + 1);
+  const double modes = c.deck.modes.fmax_hz > 0 ? n : std::min<double>(n, c.deck.modes.count);
+  const double points = static_cast<double>(c.points.size());
+  double contacts = 0;
+  switch (c.vehicle.type) {
+    case VehicleType::kRigidChassis:
+      contacts = 2.0 * c.vehicle.axles.size();
+      break;
+    case VehicleType::kSprungMass:
+      contacts = 1;
+      break;
+    case VehicleType::kMovingForce:
+      contacts = static_cast<double>(c.vehicle.loads.size());
+      break;
+  }
+  const double tracks = std::min(contacts, 2.0 * c.deck.basis.transverse_terms + contacts);
+  double bytes = 8 * 4 * n * n;                          // Ritz stiffness, its factor, eigensolver
+  bytes += 8 * 4 * ndof * ndof;                          // the beam eigenproblem
+  bytes += 8 * tracks * ndof * (modes + points);         // mode and residual tracks
+  bytes += 8 * tracks * (tracks + 1) / 2 * ndof * ndof;  // residual pairs
+  const double terms = c.road.phases.empty() && c.road.terms == 0
+                           ? std::ceil(c.road.n_max * c.road.EffectivePeriod(c.deck.length()))
+                           : c.road.EffectiveTerms(c.deck.length());
+  double grid = 64;
+  while (grid < 16 * terms + 2) grid *= 2;
+  bytes += threads * 2 * grid * 48;  // two track profiles per thread
+  bytes += history_steps * (2 + points + contacts) * 8;
+  return bytes;
+}
+
+void RequireMemory(double bytes, const std::string& field) {
+  double limit = limits::kMaxMemoryBytes;
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages > 0 && page > 0) limit = std::min(limit, 0.5 * static_cast<double>(pages) * page);
+  if (bytes > limit)
+    throw ConfigError(field, "the run would plan to hold " + Num(bytes / (1 << 20)) +
+                                 " MiB, more than the " + Num(limit / (1 << 20)) +
+                                 " MiB allowed (fewer threads, a shorter history or a smaller "
+                                 "basis)");
 }
 
 std::shared_ptr<Crossing> CaseRunner::MakeCrossingFor(double mass, double path_y) const {

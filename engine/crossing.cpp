@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include "config_error.hpp"
+#include "limits.hpp"
 #include "small_solve.hpp"
+#include "validation.hpp"
 
 namespace bridgemc {
 
@@ -112,11 +114,14 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
 
 long Crossing::StepCount(double speed) const {
   const double distance = length_ + vehicle_.length() + solver_.approach;
-  return static_cast<long>(std::ceil(distance / (speed * solver_.dt) - 1e-9)) +
-         static_cast<long>(std::ceil(solver_.tail / solver_.dt - 1e-9));
+  const double steps = std::ceil(distance / (speed * solver_.dt) - 1e-9) +
+                       std::ceil(solver_.tail / solver_.dt - 1e-9);
+  // Computed in double and bounded before the cast: a speed of 1e-300 must not wrap around.
+  if (!(steps >= 1 && steps <= limits::kMaxSteps)) return -1;
+  return static_cast<long>(steps);
 }
 
-void Crossing::StaticDeflection(double front_x, double* w_points) const {
+void Crossing::StaticDeflection(double front_x, double* w_points, double* w_contacts) const {
   // (I + S G) P = W with G_jk = sum_n phi_jn phi_kn / omega_n^2 over the wheels on the deck;
   // then the deck's static modal coordinates q_n = -sum_k phi_kn P_k / omega_n^2.
   std::vector<double> phi(static_cast<std::size_t>(nc_) * nm_, 0.0), dphi(nm_);
@@ -155,6 +160,18 @@ void Crossing::StaticDeflection(double front_x, double* w_points) const {
     residual_tracks_[track_of_[k]].EvaluateValues(mesh[k], res.data());
     for (int p = 0; p < np_; ++p) w_points[p] -= res[p] * P[k];
   }
+  if (w_contacts) {
+    for (int j = 0; j < nc_; ++j) w_contacts[j] = 0;
+    for (int j : on) {
+      double w = 0;
+      for (int k : on) {
+        double g = contact_residual_.Evaluate(track_of_[j], mesh[j], track_of_[k], mesh[k]);
+        for (int n = 0; n < nm_; ++n) g += phi[j * nm_ + n] * phi[k * nm_ + n] / omega2_[n];
+        w -= g * P[k];
+      }
+      w_contacts[j] = w;
+    }
+  }
 }
 
 void Crossing::ComputeStaticReference() {
@@ -163,17 +180,29 @@ void Crossing::ComputeStaticReference() {
   static_.at_front_x.assign(np_, 0.0);
   const double end = length_ + vehicle_.length();
   const long count = static_cast<long>(std::ceil(end / static_.step));
-  std::vector<double> w(np_);
+  std::vector<double> w(np_), wc(nc_);
   for (long i = 0; i <= count; ++i) {
     const double x = std::min(end, i * static_.step);
-    StaticDeflection(x, w.data());
+    StaticDeflection(x, w.data(), wc.data());
     for (int p = 0; p < np_; ++p) {
       if (std::abs(w[p]) > static_.w_max_abs[p]) {
         static_.w_max_abs[p] = std::abs(w[p]);
         static_.at_front_x[p] = x;
       }
+      static_.w_scale = std::max(static_.w_scale, std::abs(w[p]));
     }
+    for (int j = 0; j < nc_; ++j) static_.w_scale = std::max(static_.w_scale, std::abs(wc[j]));
   }
+  // Post-condition: a DAF divides by these, so each must be a positive, finite number.
+  for (int p = 0; p < np_; ++p) {
+    if (!(static_.w_max_abs[p] > 0) || !std::isfinite(static_.w_max_abs[p]))
+      throw ConfigError("points[" + std::to_string(p) + "]",
+                        "the quasi-static reference deflection at " + points_[p].label + " is " +
+                            Num(static_.w_max_abs[p]) + " m: no DAF can be formed there");
+  }
+  if (!(static_.w_scale > 0) || !std::isfinite(static_.w_scale))
+    throw ConfigError("vehicle", "the quasi-static response of the deck is " +
+                                     Num(static_.w_scale) + " m: no DAF can be formed");
 }
 
 void CrossingWorkspace::Prepare(const Crossing& c) {

@@ -38,6 +38,9 @@ struct StaticReference {
   std::vector<double> w_max_abs;   // per evaluation point (m)
   std::vector<double> at_front_x;  // position of the foremost contact at that maximum (m)
   double step = 0;                 // spacing of the positions (m)
+  // Largest static |w| anywhere it is computed (points and under the wheels): the deck's
+  // static scale, against which a run's divergence is judged.
+  double w_scale = 0;
 };
 
 // Receives every step of a run (for --history); called from the time loop, so it must not
@@ -71,8 +74,9 @@ class Crossing {
   double path_y() const { return path_y_; }
   // Time steps of a run at `speed` (m/s).
   long StepCount(double speed) const;
-  // Quasi-static deflections at every point with the foremost contact at x (m).
-  void StaticDeflection(double front_x, double* w_points) const;
+  // Quasi-static deflections at every point with the foremost contact at x (m); if w_contacts
+  // is given, the deflection under every wheel too (0 for a wheel off the deck).
+  void StaticDeflection(double front_x, double* w_points, double* w_contacts = nullptr) const;
 
  private:
   friend class CrossingWorkspace;

@@ -109,13 +109,20 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
   }
 
   const long steps = StepCount(speed);
+  if (steps < 1) {
+    out.ok = false;
+    out.error = "a run at " + std::to_string(speed * 3.6) +
+                " km/h needs more time steps than the bound allows";
+    return out;
+  }
   out.steps = steps;
   const double dt = solver_.dt, v = speed, x0 = -solver_.approach;
   const bool unilateral = contact_.model == ContactModel::kUnilateral;
   const bool iterative = solver_.coupling == Coupling::kIterative;
   const int nm = nm_, nc = nc_, nv = nv_, np = np_;
-  double w_sta_ref = 0;
-  for (double w : static_.w_max_abs) w_sta_ref = std::max(w_sta_ref, w);
+  // Divergence is judged against the deck's static scale (under the wheels included), not the
+  // points': a point 1 cm from a support deflects little, legitimately.
+  const double w_sta_ref = static_.w_scale;
   const double w_limit = 1e3 * w_sta_ref;
   const double p_limit = 1e3 * (w_ref_ + 1.0);
   const double p_tol = solver_.tolerance * w_ref_;
@@ -392,7 +399,6 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
     ok = record(t, xf);
   }
 
-  out.ok = ok;
   out.lift_off_steps = lift_steps;
   out.w_max_abs_deck = deck_max;
   out.max_contact_N = p_abs_max;
@@ -402,7 +408,11 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
     PointResult& r = out.points[p];
     r.w_dyn_max_abs = ws.w_max[p];
     r.t_at_max = ws.t_max[p];
-    r.daf = r.w_sta_max_abs > 0 ? r.w_dyn_max_abs / r.w_sta_max_abs : 0.0;
+    r.daf = r.w_dyn_max_abs / r.w_sta_max_abs;  // the reference is > 0 (Crossing's invariant)
+    if (ok && !std::isfinite(r.daf)) {
+      ok = false;
+      out.error = "the DAF at " + r.label + " is not a finite number";
+    }
   }
   for (int j = 0; j < nc; ++j) {
     WheelResult& w = out.wheels[j];
@@ -413,6 +423,7 @@ RunSummary Crossing::Run(double speed, const RoadProfile& left, const RoadProfil
     w.dlc = W_[j] > 0 ? std::sqrt(var) / W_[j] : 0.0;
     w.lift_off_steps = ws.lift[j];
   }
+  out.ok = ok;
   if (!ok) {
     // A failed run carries its reason only: no number of it may be used.
     for (auto& p : out.points) p.daf = p.w_dyn_max_abs = 0;

@@ -5,6 +5,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "config_error.hpp"
+#include "validation.hpp"
+
 namespace bridgemc {
 
 namespace {
@@ -14,9 +17,16 @@ int KeptModeCount(const DeckConfig& c, const Eigen::VectorXd& hz) {
   if (c.modes.fmax_hz > 0) {
     int n = 0;
     while (n < available && hz(n) <= c.modes.fmax_hz) ++n;
-    return std::max(n, 1);
+    if (n == 0)
+      throw ConfigError("deck.modes.fmax_hz", "no mode lies below " + Num(c.modes.fmax_hz) +
+                                                  " Hz (the lowest is at " + Num(hz(0)) + " Hz)");
+    return n;
   }
-  return std::min(c.modes.count, available);
+  if (c.modes.count > available)
+    throw ConfigError("deck.modes.count", std::to_string(c.modes.count) +
+                                              " modes asked, the Ritz basis gives " +
+                                              std::to_string(available));
+  return c.modes.count;
 }
 
 }  // namespace
@@ -25,8 +35,7 @@ DeckModes::DeckModes(const DeckConfig& config)
     : config_(config),
       beam_(config.spans, config.basis.elements_per_span, config.basis.beam_modes),
       transverse_(config.width, config.basis.transverse_terms) {
-  std::string error;
-  if (!config.IsValid(&error)) throw std::invalid_argument(error);
+  RequireValid(config);
   const int nx = beam_.count();
   const int ny = transverse_.count();
   const int n = nx * ny;
@@ -57,14 +66,24 @@ DeckModes::DeckModes(const DeckConfig& config)
       }
     }
   }
+  // The input bounds keep K finite; a stiffness that is still not positive definite is a deck
+  // the rigidities cannot hold (rounding with extreme ratios of D_x, D_y and D_xy).
+  if (!K.allFinite())
+    throw ConfigError("deck", "the Ritz stiffness is not finite; check the rigidities");
   stiffness_.compute(K);
   if (stiffness_.info() != Eigen::Success)
-    throw std::runtime_error("DeckModes: stiffness is not positive definite");
+    throw ConfigError("deck",
+                      "the Ritz stiffness is not positive definite (the ratios of D_x, "
+                      "D_y and D_xy are beyond what a double resolves)");
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(K);
-  if (eig.info() != Eigen::Success) throw std::runtime_error("DeckModes: eigen solver failed");
+  if (eig.info() != Eigen::Success)
+    throw ConfigError("deck", "the eigenvalue solver did not converge on this deck");
   const double m = config.mass_per_area();
   const Eigen::VectorXd w2 = (eig.eigenvalues() / m).cwiseMax(0.0);
   all_hz_ = w2.cwiseSqrt() / (2 * std::numbers::pi);
+  if (!all_hz_.allFinite() || !(all_hz_(0) > 0))
+    throw ConfigError("deck", "the lowest natural frequency is " + Num(all_hz_(0)) +
+                                  " Hz: the deck has no stiffness the model can resolve");
   const int kept = KeptModeCount(config, all_hz_);
   omega_ = w2.head(kept).cwiseSqrt();
 

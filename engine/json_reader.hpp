@@ -1,5 +1,10 @@
 // Strict reading of JSON configuration objects: every key must be known, every value of the right
 // type, every required field present; each failure throws ConfigError naming the field's path.
+//
+// Parsing itself is checked too (ParseJsonText): a text larger than limits::kMaxJsonBytes, nested
+// deeper than limits::kMaxJsonDepth, with a key given twice in one object, or with a number that
+// overflows a double (1e999) is refused with the path of the offending value, never truncated,
+// never the JSON library's raw message.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -60,7 +65,11 @@ double AsNumber(const Json& value, const std::string& path);
 int AsInteger(const Json& value, const std::string& path);
 std::string AsString(const Json& value, const std::string& path);
 
-// Parses a file; a missing file or a syntax error is a ConfigError naming the file.
+// Parses JSON text with the checks above; `source` names it in messages (a file name, or
+// "config_json" for a study file's stored configuration).
+Json ParseJsonText(const std::string& text, const std::string& source);
+// Reads and parses a file; a missing file, one larger than the limit or a syntax error is a
+// ConfigError naming the file.
 Json ReadJsonFile(const std::string& filename);
 
 }  // namespace bridgemc

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numbers>
+
+#include "limits.hpp"
 #include "validation.hpp"
 
 namespace bridgemc {
@@ -40,13 +42,23 @@ std::string ClassifyAr(double ar) {
 }
 
 bool RoadConfig::IsValid(std::string* error) const {
+  namespace lim = limits;
   if (!iso_class.empty() && !IsoClassByName(iso_class))
     return Fail(error, "road.class: must be one of A, B, C, D, E, F, G, H");
   if (!std::isfinite(A_r) || A_r < 0) return Fail(error, "road.A_r: must be >= 0");
+  if (!AtMost(error, "road.A_r", A_r, lim::kMaxAr, "m^3/cycle", "beyond ISO 8608 class H"))
+    return false;
   if (terms < 0) return Fail(error, "road.terms: must be >= 0");
+  if (!AtMost(error, "road.terms", terms, lim::kMaxRoadTerms)) return false;
   if (terms == 0 && phases.empty() && !(std::isfinite(n_max) && n_max > 0))
     return Fail(error, "road.n_max: must be > 0");
+  if (!AtMost(error, "road.n_max", n_max, lim::kMaxNmax, "cycles/m")) return false;
   if (!std::isfinite(period) || period < 0) return Fail(error, "road.period: must be >= 0");
+  if (!AtMost(error, "road.period", period, lim::kMaxRoadPeriod, "m")) return false;
+  const std::size_t max_phases = (independent_tracks ? 2u : 1u) * lim::kMaxRoadTerms;
+  if (phases.size() > max_phases)
+    return Fail(error, "road.phases: " + std::to_string(phases.size()) +
+                           " phases, must be <= " + std::to_string(max_phases));
   for (std::size_t i = 0; i < phases.size(); ++i) {
     if (!std::isfinite(phases[i]))
       return Fail(error, "road.phases[" + std::to_string(i) + "]: must be finite");
@@ -57,6 +69,19 @@ bool RoadConfig::IsValid(std::string* error) const {
       return Fail(error, "road.phases: independent tracks need 2N phases (left track first)");
     if (terms != 0 && per_track != static_cast<std::size_t>(terms))
       return Fail(error, "road.phases: must hold road.terms phases per track");
+  }
+  return true;
+}
+
+bool RoadConfig::IsValidFor(double deck_length, std::string* error) const {
+  if (!IsValid(error)) return false;
+  if (phases.empty() && terms == 0) {
+    // N = ceil(n_max L_c): bounded here, before a grid of 16 N points is planned.
+    const double n = std::ceil(n_max * EffectivePeriod(deck_length) - 1e-9);
+    if (n > limits::kMaxRoadTerms)
+      return Fail(error, "road.n_max: n_max x period = " + Num(n) +
+                             " terms, must be <= " + std::to_string(limits::kMaxRoadTerms) +
+                             " (lower n_max or road.period)");
   }
   return true;
 }

@@ -31,6 +31,8 @@ struct RoadConfig {
   bool independent_tracks = false;
 
   bool IsValid(std::string* error) const;
+  // IsValid, and the number of terms the deck's default period implies within its bound.
+  bool IsValidFor(double deck_length, std::string* error) const;
   // A_r in effect (from the class if one is set).
   double EffectiveAr() const;
   double EffectivePeriod(double deck_length) const;

@@ -51,6 +51,7 @@ class RoadProfile {
   int terms() const { return terms_; }
   int grid_points() const { return grid_; }
   double period() const { return period_; }
+  double patch_length() const { return patch_; }
   // a_i of term i = 1..N for the last Build (with the patch factor).
   double Amplitude(int i) const { return amplitude_[i - 1]; }
   // Variance of r over one period: sum of a_i^2 / 2.

@@ -1,5 +1,6 @@
 // Helpers of the IsValid(std::string* error) methods: every configuration struct reports the
-// first violated constraint as "field: reason" and returns false.
+// first violated constraint as "field: reason" and returns false. A bound's message names the
+// value and the bound: "deck.spans[0]: must be <= 500 m (got 1e+308)".
 #pragma once
 
 #include <cmath>
@@ -13,5 +14,22 @@ inline bool Fail(std::string* error, const std::string& message) {
 }
 inline bool Positive(double v) { return std::isfinite(v) && v > 0; }
 inline bool NonNegative(double v) { return std::isfinite(v) && v >= 0; }
+
+// A number as messages print it (%g, 6 significant digits).
+std::string Num(double v);
+
+// Upper and lower bounds with the value and the bound in the message; `unit` may be empty.
+inline bool AtMost(std::string* error, const std::string& field, double v, double max,
+                   const std::string& unit = "", const std::string& why = "") {
+  if (v <= max) return true;
+  return Fail(error, field + ": must be <= " + Num(max) + (unit.empty() ? "" : " " + unit) +
+                         (why.empty() ? "" : " (" + why + ")") + ", got " + Num(v));
+}
+inline bool AtLeast(std::string* error, const std::string& field, double v, double min,
+                    const std::string& unit = "", const std::string& why = "") {
+  if (v >= min) return true;
+  return Fail(error, field + ": must be >= " + Num(min) + (unit.empty() ? "" : " " + unit) +
+                         (why.empty() ? "" : " (" + why + ")") + ", got " + Num(v));
+}
 
 }  // namespace bridgemc

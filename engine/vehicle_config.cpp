@@ -1,10 +1,15 @@
 #include "vehicle_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+
+#include "limits.hpp"
 #include "validation.hpp"
 
 namespace bridgemc {
+
+namespace lim = limits;
 
 namespace {
 std::string At(const char* list, std::size_t i) {
@@ -26,24 +31,49 @@ std::string VehicleTypeName(VehicleType type) {
 
 bool BodyConfig::IsValid(std::string* error) const {
   if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!AtLeast(error, "mass", mass, lim::kMinMass, "kg") ||
+      !AtMost(error, "mass", mass, lim::kMaxMass, "kg"))
+    return false;
   if (!Positive(pitch_inertia)) return Fail(error, "pitch_inertia: must be > 0");
+  if (!AtLeast(error, "pitch_inertia", pitch_inertia, lim::kMinInertia, "kg m^2") ||
+      !AtMost(error, "pitch_inertia", pitch_inertia, lim::kMaxInertia, "kg m^2"))
+    return false;
   if (!Positive(roll_inertia)) return Fail(error, "roll_inertia: must be > 0");
+  if (!AtLeast(error, "roll_inertia", roll_inertia, lim::kMinInertia, "kg m^2") ||
+      !AtMost(error, "roll_inertia", roll_inertia, lim::kMaxInertia, "kg m^2"))
+    return false;
   return true;
 }
 
 bool AxleConfig::IsValid(std::string* error) const {
   if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!AtMost(error, "x", std::abs(x), lim::kMaxVehicleExtent, "m from the centre of gravity"))
+    return false;
   if (!Positive(track)) return Fail(error, "track: must be > 0");
+  if (!AtMost(error, "track", track, lim::kMaxTrack, "m")) return false;
   if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!AtLeast(error, "mass", mass, lim::kMinMass, "kg") ||
+      !AtMost(error, "mass", mass, lim::kMaxMass, "kg"))
+    return false;
   if (!Positive(k_tyre)) return Fail(error, "k_tyre: must be > 0");
+  if (!AtLeast(error, "k_tyre", k_tyre, lim::kMinStiffness, "N/m") ||
+      !AtMost(error, "k_tyre", k_tyre, lim::kMaxStiffness, "N/m"))
+    return false;
   if (!NonNegative(c_tyre)) return Fail(error, "c_tyre: must be >= 0");
+  if (!AtMost(error, "c_tyre", c_tyre, lim::kMaxDamping, "N s/m")) return false;
   return true;
 }
 
 bool SuspensionConfig::IsValid(std::string* error) const {
   if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!AtMost(error, "x", std::abs(x), lim::kMaxVehicleExtent, "m from the centre of gravity"))
+    return false;
   if (!Positive(k)) return Fail(error, "k: must be > 0");
+  if (!AtLeast(error, "k", k, lim::kMinStiffness, "N/m") ||
+      !AtMost(error, "k", k, lim::kMaxStiffness, "N/m"))
+    return false;
   if (!NonNegative(c)) return Fail(error, "c: must be >= 0");
+  if (!AtMost(error, "c", c, lim::kMaxDamping, "N s/m")) return false;
   if (axles.empty()) return Fail(error, "axles: must name at least one axle");
   if (shares.size() != axles.size()) return Fail(error, "shares: must have one share per axle");
   double sum = 0;
@@ -57,26 +87,45 @@ bool SuspensionConfig::IsValid(std::string* error) const {
 
 bool SprungMassConfig::IsValid(std::string* error) const {
   if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!AtLeast(error, "mass", mass, lim::kMinMass, "kg") ||
+      !AtMost(error, "mass", mass, lim::kMaxMass, "kg"))
+    return false;
   if (!Positive(k)) return Fail(error, "k: must be > 0");
+  if (!AtLeast(error, "k", k, lim::kMinStiffness, "N/m") ||
+      !AtMost(error, "k", k, lim::kMaxStiffness, "N/m"))
+    return false;
   if (!NonNegative(c)) return Fail(error, "c: must be >= 0");
+  if (!AtMost(error, "c", c, lim::kMaxDamping, "N s/m")) return false;
   if (!std::isfinite(y)) return Fail(error, "y: must be finite");
+  if (!AtMost(error, "y", std::abs(y), lim::kMaxLateralOffset, "m")) return false;
   return true;
 }
 
 bool PointLoadConfig::IsValid(std::string* error) const {
   if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!AtMost(error, "x", std::abs(x), lim::kMaxVehicleExtent, "m")) return false;
   if (!std::isfinite(y)) return Fail(error, "y: must be finite");
+  if (!AtMost(error, "y", std::abs(y), lim::kMaxLateralOffset, "m")) return false;
   if (!Positive(force)) return Fail(error, "force: must be > 0");
+  if (!AtLeast(error, "force", force, lim::kMinForce, "N") ||
+      !AtMost(error, "force", force, lim::kMaxForce, "N"))
+    return false;
   return true;
 }
 
 bool VehicleConfig::IsValid(std::string* error) const {
   std::string sub;
   if (!Positive(gravity)) return Fail(error, "vehicle.gravity: must be > 0");
+  if (!AtLeast(error, "vehicle.gravity", gravity, lim::kMinGravity, "m/s^2") ||
+      !AtMost(error, "vehicle.gravity", gravity, lim::kMaxGravity, "m/s^2"))
+    return false;
   switch (type) {
     case VehicleType::kRigidChassis: {
       if (!body.IsValid(&sub)) return Fail(error, "vehicle.body." + sub);
       if (axles.empty()) return Fail(error, "vehicle.axles: must hold at least one axle");
+      if (!AtMost(error, "vehicle.axles", static_cast<double>(axles.size()), lim::kMaxAxles,
+                  "axles"))
+        return false;
       for (std::size_t i = 0; i < axles.size(); ++i) {
         if (!axles[i].IsValid(&sub)) return Fail(error, "vehicle." + At("axles", i) + sub);
       }
@@ -109,6 +158,9 @@ bool VehicleConfig::IsValid(std::string* error) const {
       break;
     case VehicleType::kMovingForce:
       if (loads.empty()) return Fail(error, "vehicle.loads: must hold at least one load");
+      if (!AtMost(error, "vehicle.loads", static_cast<double>(loads.size()), lim::kMaxLoads,
+                  "loads"))
+        return false;
       for (std::size_t i = 0; i < loads.size(); ++i) {
         if (!loads[i].IsValid(&sub)) return Fail(error, "vehicle." + At("loads", i) + sub);
       }
@@ -130,6 +182,28 @@ double VehicleConfig::ReferenceMass() const {
     }
   }
   return 0;
+}
+
+double VehicleConfig::Length() const {
+  double front = 0, rear = 0;
+  bool first = true;
+  auto take = [&](double x) {
+    front = first ? x : std::max(front, x);
+    rear = first ? x : std::min(rear, x);
+    first = false;
+  };
+  switch (type) {
+    case VehicleType::kRigidChassis:
+      for (const auto& a : axles) take(a.x);
+      break;
+    case VehicleType::kSprungMass:
+      take(0);
+      break;
+    case VehicleType::kMovingForce:
+      for (const auto& l : loads) take(l.x);
+      break;
+  }
+  return front - rear;
 }
 
 VehicleConfig VehicleConfig::WithMass(double mass) const {

@@ -103,6 +103,8 @@ struct VehicleConfig {
   VehicleConfig WithMass(double mass) const;
   // The body mass (rigid_chassis), the sprung mass, or total force / g (moving_force).
   double ReferenceMass() const;
+  // Distance from the foremost to the rearmost contact (m).
+  double Length() const;
 
   // The paper's truck (MODEL.md, "Truck"), the default vehicle.
   static VehicleConfig PaperTruck();

@@ -1,6 +1,8 @@
 #include "vehicle_model.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "config_error.hpp"
 
@@ -53,6 +55,12 @@ void SolveStaticLoads(VehicleModel* v, double gravity) {
                       "and roll (two or more attachment positions along the body)");
   const Eigen::VectorXd z = llt.solve(Fg);
   for (auto& c : v->contacts) c.static_load = -c.k_tyre * z(c.dof);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kt, v->M);
+  if (eig.info() == Eigen::Success) {
+    for (int i = 0; i < n; ++i)
+      v->frequencies_hz.push_back(std::sqrt(std::max(0.0, eig.eigenvalues()(i))) /
+                                  (2 * std::numbers::pi));
+  }
 }
 
 VehicleModel BuildRigidChassis(const VehicleConfig& cfg) {

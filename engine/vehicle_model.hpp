@@ -34,6 +34,9 @@ struct VehicleModel {
   std::vector<std::string> dof_names;
   std::vector<VehicleContact> contacts;
   double weight = 0;  // N
+  // Natural frequencies (Hz) of the vehicle on its tyres on a rigid road, ascending (empty for
+  // moving forces): bounce, pitch, roll, then the axles' hop.
+  std::vector<double> frequencies_hz;
 
   int dof_count() const { return static_cast<int>(M.rows()); }
   int contact_count() const { return static_cast<int>(contacts.size()); }

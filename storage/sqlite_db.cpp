@@ -63,7 +63,9 @@ std::string Statement::Text(int col) const {
 }
 
 Database::Database(const std::string& path, Mode mode, const char* vfs) : path_(path) {
-  int flags = SQLITE_OPEN_FULLMUTEX;
+  // NOFOLLOW: a symbolic link as the database path is refused here; the command line resolves
+  // one to its target before it opens (and locks) anything.
+  int flags = SQLITE_OPEN_FULLMUTEX | SQLITE_OPEN_NOFOLLOW;
   switch (mode) {
     case Mode::kReadWriteCreate:
       flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;

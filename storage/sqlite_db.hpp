@@ -21,6 +21,7 @@ class SqliteError : public std::runtime_error {
   bool read_only() const { return (code_ & 0xff) == SQLITE_READONLY; }
   bool io_error() const { return (code_ & 0xff) == SQLITE_IOERR; }
   bool not_a_database() const { return (code_ & 0xff) == SQLITE_NOTADB; }
+  bool corrupt() const { return (code_ & 0xff) == SQLITE_CORRUPT; }
 
  private:
   int code_;

@@ -104,7 +104,7 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
 }
 
 std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_only,
-                                             const char* vfs) {
+                                             const char* vfs, bool check) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw SqliteError(SQLITE_CANTOPEN, path + ": no such file");
@@ -129,17 +129,165 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
                           ", this bridgemc reads version " + std::to_string(kSchemaVersion));
   if (!read_only) ConfigureConnection(*db);
   std::unique_ptr<StudyStore> store(new StudyStore(std::move(db)));
+  std::vector<std::string> problems;
+  store->CheckStructure(&problems);
+  if (!check && !problems.empty()) return store;  // CheckInvariants() will list them
+  if (!problems.empty()) {
+    std::string what = path + ": a damaged or edited study file: " + problems.front();
+    if (problems.size() > 1)
+      what += " (and " + std::to_string(problems.size() - 1) + " more; see bridgemc study verify)";
+    throw SqliteError(SQLITE_CORRUPT, what);
+  }
   store->LoadIds();
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    store->device_ = static_cast<unsigned long long>(st.st_dev);
+    store->inode_ = static_cast<unsigned long long>(st.st_ino);
+  }
   return store;
+}
+
+bool StudyStore::IsAt(const std::string& path) const {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  return static_cast<unsigned long long>(st.st_dev) == device_ &&
+         static_cast<unsigned long long>(st.st_ino) == inode_;
+}
+
+namespace {
+
+// Every table and view with the columns this program reads and writes: a file that lacks one
+// was not made by this schema, or was edited.
+const char* const kRequiredColumns[] = {
+    "SELECT id, name, config_json, master_seed, program_version, state, samples_budget, "
+    "created_at, started_at, finished_at, runner_pid, runner_host, last_error FROM studies",
+    "SELECT id, study_id, cell_index, road_class, A_r_nominal, speed_kmh, load_path, load_path_y, "
+    "vehicle_mass_kg, samples_budget, state, n_used FROM cells",
+    "SELECT id, study_id, point_index, label, x, y FROM points",
+    "SELECT id, cell_id, sample_index, A_r, status, error, lift_off_steps, max_contact_N, "
+    "w_max_abs_deck, steps, wall_s FROM samples",
+    "SELECT sample_id, point_id, daf, w_dyn_max_abs, w_sta_max_abs FROM sample_points",
+    "SELECT cell_id, point_id, n, mean, std, ci95_low, ci95_high, p50, p90, p95, p99, max FROM "
+    "cell_point_stats",
+    "SELECT study_id, at_unix, samples_done FROM commits",
+    "SELECT * FROM daf_stats",
+    "SELECT * FROM daf_envelope",
+    "SELECT * FROM cell_summary",
+};
+
+}  // namespace
+
+void StudyStore::CheckStructure(std::vector<std::string>* all) {
+  // Problems of this check alone (*all may hold others already).
+  std::vector<std::string> found;
+  std::vector<std::string>* problems = &found;
+  struct Append {
+    std::vector<std::string>* from;
+    std::vector<std::string>* to;
+    ~Append() { to->insert(to->end(), from->begin(), from->end()); }
+  } append{&found, all};
+  for (const char* sql : kRequiredColumns) {
+    try {
+      db_->Prepare(std::string(sql) + " LIMIT 0");
+    } catch (const SqliteError& e) {
+      problems->push_back(std::string("the schema lacks what \"") + std::string(sql).substr(0, 40) +
+                          "...\" reads (" + e.what() + ")");
+      return;  // nothing below can be asked of such a file
+    }
+  }
+  const auto studies = db_->QueryInt("SELECT COUNT(*) FROM studies").value_or(0);
+  if (studies != 1) {
+    problems->push_back("it holds " + std::to_string(studies) + " studies, not one");
+    return;
+  }
+  {
+    Statement s = db_->Prepare("SELECT id, state, typeof(config_json) FROM studies");
+    s.Step();
+    study_id_ = s.Int(0);
+    if (!ParseStudyState(s.Text(1)))
+      problems->push_back("studies.state is \"" + s.Text(1) + "\", not a state");
+    if (s.Text(2) != "text") problems->push_back("studies.config_json is not text");
+  }
+  // Cells and points numbered 0..n-1, each once, all of this study.
+  const struct {
+    const char* table;
+    const char* column;
+  } numbered[] = {{"cells", "cell_index"}, {"points", "point_index"}};
+  for (const auto& t : numbered) {
+    Statement s = db_->Prepare(std::string("SELECT COUNT(*), COUNT(DISTINCT ") + t.column +
+                               "), MIN(" + t.column + "), MAX(" + t.column +
+                               "), SUM(study_id <> ?)"
+                               " FROM " +
+                               t.table);
+    s.Bind(1, study_id_);
+    s.Step();
+    const auto n = s.Int(0);
+    if (n == 0) {
+      problems->push_back(std::string("it has no ") + t.table);
+    } else if (s.Int(1) != n || s.Int(2) != 0 || s.Int(3) != n - 1) {
+      problems->push_back(std::string(t.table) + "." + t.column + " must number them 0.." +
+                          std::to_string(n - 1) + " (found " + std::to_string(s.Int(1)) +
+                          " distinct values from " + std::to_string(s.Int(2)) + " to " +
+                          std::to_string(s.Int(3)) + ")");
+    }
+    if (s.Int(4) != 0) problems->push_back(std::string(t.table) + " of another study");
+  }
+  if (!problems->empty()) return;
+  // Per cell: its budget, its stop, and the range of its sample indices (by the index on
+  // (cell_id, sample_index): cheap however many samples there are).
+  Statement c = db_->Prepare(
+      "SELECT c.cell_index, c.samples_budget, c.state, c.n_used, "
+      "(SELECT MIN(sample_index) FROM samples WHERE cell_id = c.id), "
+      "(SELECT MAX(sample_index) FROM samples WHERE cell_id = c.id) FROM cells c "
+      "ORDER BY c.cell_index");
+  long budget_sum = 0;
+  while (c.Step()) {
+    const std::string cell = "cell " + std::to_string(c.Int(0));
+    const auto budget = c.Int(1);
+    budget_sum += budget;
+    if (budget < 1 || budget > 1000000000) {
+      problems->push_back(cell + ": samples_budget " + std::to_string(budget) + " is not >= 1");
+      continue;
+    }
+    const std::string state = c.Text(2);
+    const bool stopped = state == "stopped";
+    if (state != "open" && !stopped) problems->push_back(cell + ": state \"" + state + "\"");
+    if (stopped == c.IsNull(3))
+      problems->push_back(cell + ": n_used must be set exactly when the cell is stopped");
+    if (!c.IsNull(3) && (c.Int(3) < 0 || c.Int(3) > budget))
+      problems->push_back(cell + ": n_used " + std::to_string(c.Int(3)) + " outside 0.." +
+                          std::to_string(budget));
+    if (!c.IsNull(4)) {
+      const auto limit = c.IsNull(3) ? budget : c.Int(3);
+      if (c.Int(4) < 0 || c.Int(5) >= limit)
+        problems->push_back(cell + ": a sample index outside 0.." + std::to_string(limit - 1) +
+                            " (found " + std::to_string(c.Int(4)) + " to " +
+                            std::to_string(c.Int(5)) + ")");
+    }
+  }
+  const auto stored = db_->QueryInt("SELECT samples_budget FROM studies").value_or(-1);
+  if (stored != budget_sum)
+    problems->push_back("studies.samples_budget " + std::to_string(stored) +
+                        " is not the sum of the cells' budgets, " + std::to_string(budget_sum));
+}
+
+int StudyStore::CellBudget(int cell_index) const {
+  return cell_index >= 0 && cell_index < static_cast<int>(cell_budget_.size())
+             ? cell_budget_[cell_index]
+             : -1;
 }
 
 void StudyStore::LoadIds() {
   Statement s = db_->Prepare("SELECT id FROM studies ORDER BY id LIMIT 1");
   if (!s.Step()) throw SqliteError(SQLITE_NOTADB, db_->path() + ": holds no study");
   study_id_ = s.Int(0);
-  Statement c = db_->Prepare("SELECT cell_index, id FROM cells WHERE study_id = ?");
+  Statement c = db_->Prepare(
+      "SELECT cell_index, id, samples_budget FROM cells WHERE study_id = ? ORDER BY cell_index");
   c.Bind(1, study_id_);
-  while (c.Step()) cell_id_[static_cast<int>(c.Int(0))] = c.Int(1);
+  while (c.Step()) {
+    cell_id_[static_cast<int>(c.Int(0))] = c.Int(1);
+    cell_budget_.push_back(static_cast<int>(c.Int(2)));
+  }
   Statement p =
       db_->Prepare("SELECT point_index, id FROM points WHERE study_id = ? ORDER BY point_index");
   p.Bind(1, study_id_);
@@ -159,7 +307,11 @@ StudyRow StudyStore::Study() {
   r.config_json = s.Text(2);
   r.master_seed = s.Int(3);
   r.program_version = s.Text(4);
-  r.state = s.Text(5);
+  const auto state = ParseStudyState(s.Text(5));
+  if (!state)
+    throw SqliteError(SQLITE_CORRUPT,
+                      db_->path() + ": studies.state \"" + s.Text(5) + "\" is not a state");
+  r.state = *state;
   r.samples_budget = s.Int(6);
   r.created_at = s.Text(7);
   r.started_at = s.Text(8);
@@ -216,12 +368,13 @@ void StudyStore::MarkRunning(long pid, const std::string& host) {
       .Run();
 }
 
-void StudyStore::MarkState(const std::string& state, const std::string& error) {
+void StudyStore::MarkState(StudyState state, const std::string& error) {
   Statement s = db_->Prepare(
       "UPDATE studies SET state = ?, finished_at = CASE WHEN ? = 'complete' THEN ? ELSE "
       "finished_at END, "
       "last_error = ? WHERE id = ?");
-  s.Bind(1, state).Bind(2, state).Bind(3, UtcNow());
+  const std::string name = StateName(state);
+  s.Bind(1, name).Bind(2, name).Bind(3, UtcNow());
   if (error.empty()) {
     s.BindNull(4);
   } else {
@@ -231,24 +384,60 @@ void StudyStore::MarkState(const std::string& state, const std::string& error) {
 }
 
 std::map<int, std::vector<StudyStore::StoredSample>> StudyStore::LoadSamples() {
-  // One ordered pass: a failed sample has no sample_points and comes back as a single row.
+  // One ordered pass: a failed sample has no sample_points and comes back as a single row. Every
+  // row is checked: an edited file must be refused here, not crash the runner later.
   Statement s = db_->Prepare(
-      "SELECT c.cell_index, s.sample_index, s.status = 'ok', p.point_index, sp.daf FROM samples s "
+      "SELECT c.cell_index, s.sample_index, s.status, p.point_index, sp.daf FROM samples s "
       "JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_points sp ON sp.sample_id = s.id "
       "LEFT JOIN points p ON p.id = sp.point_id WHERE c.study_id = ? "
       "ORDER BY c.cell_index, s.sample_index, p.point_index");
   s.Bind(1, study_id_);
   std::map<int, std::vector<StoredSample>> out;
   const std::size_t np = point_id_.size();
+  std::vector<std::size_t> seen;  // points seen of the current sample
+  auto bad = [&](const std::string& what) {
+    throw SqliteError(SQLITE_CORRUPT, db_->path() + ": a damaged or edited study file: " + what +
+                                          " (bridgemc study verify lists every problem)");
+  };
+  auto finish = [&](std::vector<StoredSample>& cell, int cell_index) {
+    if (cell.empty()) return;
+    const StoredSample& last = cell.back();
+    if (last.ok && seen.size() != np)
+      bad("sample " + std::to_string(last.index) + " of cell " + std::to_string(cell_index) +
+          " has " + std::to_string(seen.size()) + " points' results, not " + std::to_string(np));
+  };
+  int current_cell = -1;
   while (s.Step()) {
-    auto& cell = out[static_cast<int>(s.Int(0))];
-    const int index = static_cast<int>(s.Int(1));
-    if (cell.empty() || cell.back().index != index) {
-      cell.push_back({index, s.Int(2) != 0, {}});
+    const int cell_index = static_cast<int>(s.Int(0));
+    const auto index = s.Int(1);
+    const std::string status = s.Text(2);
+    auto& cell = out[cell_index];
+    const int budget = CellBudget(cell_index);
+    if (cell.empty() || cell.back().index != index || cell_index != current_cell) {
+      if (current_cell >= 0) finish(out[current_cell], current_cell);
+      current_cell = cell_index;
+      if (index < 0 || index >= budget)
+        bad("cell " + std::to_string(cell_index) + " holds sample index " + std::to_string(index) +
+            ", outside 0.." + std::to_string(budget - 1));
+      if (status != "ok" && status != "failed")
+        bad("sample " + std::to_string(index) + " has status \"" + status + "\"");
+      cell.push_back({static_cast<int>(index), status == "ok", {}});
       if (cell.back().ok) cell.back().daf.assign(np, 0.0);
+      seen.clear();
     }
-    if (!s.IsNull(3)) cell.back().daf.at(static_cast<std::size_t>(s.Int(3))) = s.Double(4);
+    if (s.IsNull(3)) continue;
+    const auto p = s.Int(3);
+    const double daf = s.Double(4);
+    StoredSample& sample = cell.back();
+    if (!sample.ok) bad("failed sample " + std::to_string(index) + " has points' results");
+    if (p < 0 || p >= static_cast<std::int64_t>(np))
+      bad("sample " + std::to_string(index) + " has a result for point " + std::to_string(p));
+    if (!(daf > 0) || !std::isfinite(daf))
+      bad("sample " + std::to_string(index) + " has a DAF of " + std::to_string(daf));
+    sample.daf[static_cast<std::size_t>(p)] = daf;
+    seen.push_back(static_cast<std::size_t>(p));
   }
+  if (current_cell >= 0) finish(out[current_cell], current_cell);
   return out;
 }
 
@@ -272,7 +461,15 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
       "INSERT INTO sample_points (sample_id, point_id, daf, w_dyn_max_abs, w_sta_max_abs) VALUES "
       "(?, ?, ?, ?, ?)");
   for (const SampleRecord& r : samples) {
-    ins.Bind(1, cell_id_.at(r.cell_index))
+    const auto cell = cell_id_.find(r.cell_index);
+    if (cell == cell_id_.end() || r.sample_index < 0 ||
+        r.sample_index >= CellBudget(r.cell_index) ||
+        (r.ok && (r.daf.size() != point_id_.size() || r.w_dyn_max_abs.size() != point_id_.size() ||
+                  r.w_sta_max_abs.size() != point_id_.size())))
+      throw SqliteError(SQLITE_MISUSE, db_->path() + ": refusing a malformed sample record (cell " +
+                                           std::to_string(r.cell_index) + ", sample " +
+                                           std::to_string(r.sample_index) + ")");
+    ins.Bind(1, cell->second)
         .Bind(2, r.sample_index)
         .Bind(3, r.A_r)
         .Bind(4, std::string(r.ok ? "ok" : "failed"));
@@ -298,7 +495,11 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
     }
   }
   for (const StopDecision& s : stops) {
-    const std::int64_t cell = cell_id_.at(s.cell_index);
+    const auto found = cell_id_.find(s.cell_index);
+    if (found == cell_id_.end())
+      throw SqliteError(SQLITE_MISUSE, db_->path() + ": a stop for cell " +
+                                           std::to_string(s.cell_index) + ", which is not there");
+    const std::int64_t cell = found->second;
     db_->Prepare("UPDATE cells SET state = 'stopped', n_used = ? WHERE id = ?")
         .Bind(1, s.n_used)
         .Bind(2, cell)
@@ -338,7 +539,7 @@ void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {
   };
   for (const StatsRow& r : rows) {
     ins.Bind(1, cell_id_.at(r.cell_index))
-        .Bind(2, point_id_.at(r.point_index))
+        .Bind(2, point_id_.at(static_cast<std::size_t>(r.point_index)))
         .Bind(3, static_cast<std::int64_t>(r.n));
     bind(4, r.mean);
     bind(5, r.std);
@@ -352,6 +553,156 @@ void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {
     ins.Run();
   }
   tx.Commit();
+}
+
+std::vector<StatsRow> StudyStore::LoadStatistics() {
+  Statement s = db_->Prepare(
+      "SELECT c.cell_index, p.point_index, st.n, st.mean, st.std, st.ci95_low, st.ci95_high, "
+      "st.p50, st.p90, st.p95, st.p99, st.max FROM cell_point_stats st JOIN cells c ON c.id = "
+      "st.cell_id JOIN points p ON p.id = st.point_id WHERE c.study_id = ? ORDER BY c.cell_index, "
+      "p.point_index");
+  s.Bind(1, study_id_);
+  std::vector<StatsRow> rows;
+  auto value = [&](int col) { return s.IsNull(col) ? std::nan("") : s.Double(col); };
+  while (s.Step()) {
+    StatsRow r;
+    r.cell_index = static_cast<int>(s.Int(0));
+    r.point_index = static_cast<int>(s.Int(1));
+    r.n = static_cast<long>(s.Int(2));
+    r.mean = value(3), r.std = value(4), r.ci95_low = value(5), r.ci95_high = value(6);
+    r.p50 = value(7), r.p90 = value(8), r.p95 = value(9), r.p99 = value(10), r.max = value(11);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::vector<std::string> StudyStore::CheckInvariants() {
+  std::vector<std::string> problems;
+  {
+    Statement s = db_->Prepare("PRAGMA integrity_check");
+    while (s.Step()) {
+      if (s.Text(0) != "ok") problems.push_back("integrity_check: " + s.Text(0));
+    }
+  }
+  {
+    Statement s = db_->Prepare("PRAGMA foreign_key_check");
+    long n = 0;
+    std::string first;
+    while (s.Step()) {
+      if (n++ == 0) first = s.Text(0) + " row " + std::to_string(s.Int(1)) + " -> " + s.Text(2);
+    }
+    if (n)
+      problems.push_back("foreign keys: " + std::to_string(n) + " rows refer to nothing (" + first +
+                         ")");
+  }
+  CheckStructure(&problems);
+  if (!problems.empty()) return problems;
+  const long np = static_cast<long>(
+      db_->QueryInt("SELECT COUNT(*) FROM points WHERE study_id = " + std::to_string(study_id_))
+          .value_or(0));
+  // Every sample: its status, its error, its number of points, and every number finite, with
+  // daf = w_dyn / w_sta exactly as the engine computed it (a flipped bit shows here).
+  Statement s = db_->Prepare(
+      "SELECT c.cell_index, s.sample_index, s.status, s.error, COUNT(sp.point_id), "
+      "SUM(sp.daf IS NULL OR sp.w_dyn_max_abs IS NULL OR sp.w_sta_max_abs IS NULL OR "
+      "typeof(sp.daf) <> 'real' OR NOT (sp.w_sta_max_abs > 0) OR NOT (sp.daf > 0) OR "
+      "sp.daf <> sp.w_dyn_max_abs / sp.w_sta_max_abs), "
+      "s.steps, typeof(s.A_r) FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN "
+      "sample_points sp ON sp.sample_id = s.id GROUP BY s.id ORDER BY c.cell_index, "
+      "s.sample_index");
+  long bad = 0;
+  auto report = [&](const std::string& what) {
+    if (bad++ < 20) problems.push_back(what);
+  };
+  while (s.Step()) {
+    const std::string at =
+        "cell " + std::to_string(s.Int(0)) + " sample " + std::to_string(s.Int(1)) + ": ";
+    const std::string status = s.Text(2);
+    const long points = static_cast<long>(s.Int(4));
+    if (status == "ok") {
+      if (points != np)
+        report(at + "has " + std::to_string(points) + " points' results, not " +
+               std::to_string(np));
+      if (!s.IsNull(5) && s.Int(5) > 0)
+        report(at + std::to_string(s.Int(5)) +
+               " results that are not finite, not positive, or whose DAF is not "
+               "w_dyn_max_abs / w_sta_max_abs");
+      if (s.Int(6) < 1) report(at + "ok with no time step");
+    } else if (status == "failed") {
+      if (points != 0) report(at + "failed, yet it has points' results");
+      if (s.Text(3).empty()) report(at + "failed without its reason");
+    } else {
+      report(at + "status \"" + status + "\"");
+    }
+    if (s.Text(7) != "real" && s.Text(7) != "integer") report(at + "A_r is not a number");
+  }
+  if (bad > 20) problems.push_back(std::to_string(bad - 20) + " more problems with samples");
+  const auto orphans =
+      db_->QueryInt("SELECT COUNT(*) FROM samples WHERE cell_id NOT IN (SELECT id FROM cells)")
+          .value_or(0);
+  if (orphans) problems.push_back(std::to_string(orphans) + " samples of cells that are not there");
+  return problems;
+}
+
+ProgressRow StudyStore::Progress() {
+  ProgressRow p;
+  for (const auto& c : Cells()) {
+    ++p.cells;
+    p.needed += c.n_used >= 0 ? c.n_used : c.samples_budget;
+    if (c.n_used >= 0) ++p.stopped_cells;
+  }
+  p.done = SamplesDone();
+  p.failed = db_->QueryInt("SELECT COUNT(*) FROM samples WHERE status = 'failed'").value_or(0);
+  // Rate over the commits of the last 30 s (of this run: the log restarts counting at a resume).
+  Statement s = db_->Prepare(
+      "SELECT at_unix, samples_done FROM commits WHERE at_unix >= (SELECT MAX(at_unix) FROM "
+      "commits) - 30 ORDER BY at_unix");
+  double t0 = 0, t1 = 0;
+  long d0 = 0, d1 = 0;
+  bool first = true;
+  while (s.Step()) {
+    if (first) t0 = s.Double(0), d0 = static_cast<long>(s.Int(1)), first = false;
+    t1 = s.Double(0), d1 = static_cast<long>(s.Int(1));
+  }
+  if (t1 > t0 && d1 > d0) p.rate = (d1 - d0) / (t1 - t0);
+  return p;
+}
+
+std::vector<EnvelopeRow> StudyStore::Envelope() {
+  Statement s = db_->Prepare(
+      "SELECT e.road_class, e.point, e.max_mean, e.speed_at_max_mean, e.max_p95, "
+      "e.speed_at_max_p95, e.max_daf, e.speed_at_max_daf FROM daf_envelope e JOIN points p ON "
+      "p.label = e.point AND p.study_id = e.study_id JOIN (SELECT road_class, MIN(cell_index) AS "
+      "first FROM cells GROUP BY road_class) r ON r.road_class = e.road_class "
+      "ORDER BY r.first, p.point_index");
+  std::vector<EnvelopeRow> rows;
+  while (s.Step()) {
+    rows.push_back({s.Text(0), s.Text(1), s.Double(2), s.Double(3), s.Double(4), s.Double(5),
+                    s.Double(6), s.Double(7)});
+  }
+  return rows;
+}
+
+RoadSummaryRow StudyStore::RoadSummary(const std::string& road_class) {
+  RoadSummaryRow r;
+  Statement info = db_->Prepare(
+      "SELECT MIN(c.A_r_nominal), SUM(samples_ok), SUM(samples_failed), "
+      "SUM(lift_off_share * samples_ok) / NULLIF(SUM(samples_ok), 0) FROM cell_summary cs "
+      "JOIN cells c ON c.study_id = cs.study_id AND c.cell_index = cs.cell_index WHERE "
+      "cs.road_class = ?");
+  info.Bind(1, road_class);
+  if (info.Step()) {
+    r.A_r_nominal = info.Double(0);
+    r.samples_ok = static_cast<long>(info.Int(1));
+    r.samples_failed = static_cast<long>(info.Int(2));
+    r.lift_off_share = info.Double(3);
+  }
+  Statement speeds = db_->Prepare(
+      "SELECT speed_kmh, SUM(lift_off_share * samples_ok) / NULLIF(SUM(samples_ok), 0) FROM "
+      "cell_summary WHERE road_class = ? GROUP BY speed_kmh ORDER BY speed_kmh");
+  speeds.Bind(1, road_class);
+  while (speeds.Step()) r.lift_off_by_speed.emplace_back(speeds.Double(0), speeds.Double(1));
+  return r;
 }
 
 }  // namespace bridgemc::storage

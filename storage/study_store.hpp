@@ -1,5 +1,12 @@
 // The study file: creating it, opening it safely, and every read and write a study makes.
 // The schema and its invariants are in schema.hpp; this file keeps them.
+//
+// A file is checked before it is trusted. Open() refuses (SqliteError, SQLITE_CORRUPT or
+// SQLITE_NOTADB) a file whose structure or cheap invariants are broken: a missing table or column,
+// not exactly one study, an unknown state, cells or points that are not numbered 0..n-1, a sample
+// index outside its cell's budget. LoadSamples() checks every row it reads. CheckInvariants()
+// makes the full pass (SQLite's integrity check, foreign keys, every sample and its points) for
+// `study verify`. No edited or damaged file makes the program crash: it says what is wrong.
 #pragma once
 
 #include <map>
@@ -10,12 +17,14 @@
 
 #include "sample_record.hpp"
 #include "sqlite_db.hpp"
+#include "study_state.hpp"
 
 namespace bridgemc::storage {
 
 struct StudyRow {
   std::int64_t id = 0;
-  std::string name, config_json, program_version, state;
+  StudyState state = StudyState::kPending;
+  std::string name, config_json, program_version;
   std::int64_t master_seed = 0, samples_budget = 0;
   std::string created_at, started_at, finished_at, runner_host, last_error;
   std::int64_t runner_pid = 0;
@@ -54,15 +63,38 @@ struct StatsRow {
          max = 0;
 };
 
+// Progress of a study as `status` shows it.
+struct ProgressRow {
+  long done = 0, needed = 0, failed = 0, stopped_cells = 0, cells = 0;
+  double rate = 0;  // samples/s over the commits of the last 30 s, 0 when unknown
+};
+
+// One row of the DAF envelope (daf_envelope) of a road class and point, in report order.
+struct EnvelopeRow {
+  std::string road_class, point;
+  double max_mean = 0, speed_at_max_mean = 0, max_p95 = 0, speed_at_max_p95 = 0, max_daf = 0,
+         speed_at_max_daf = 0;
+};
+
+// What the report says of one road class: its A_r, samples, failures and lift-off.
+struct RoadSummaryRow {
+  double A_r_nominal = 0;
+  long samples_ok = 0, samples_failed = 0;
+  double lift_off_share = 0;                                 // of the successful samples
+  std::vector<std::pair<double, double>> lift_off_by_speed;  // (km/h, share)
+};
+
 class StudyStore {
  public:
   // Creates a study file at `path`, which must not exist or be empty, atomically: it is built as
   // `path`.creating and renamed into place when complete. vfs: see Database.
   static std::unique_ptr<StudyStore> Create(const std::string& path, const NewStudy& study,
                                             const char* vfs = nullptr);
-  // Opens an existing study file; refuses a file that is not a bridgemc study of this schema.
+  // Opens an existing study file; refuses a file that is not a bridgemc study of this schema, and
+  // (check = true) one whose structure or cheap invariants are broken. `study verify` opens
+  // unchecked and lists every problem with CheckInvariants().
   static std::unique_ptr<StudyStore> Open(const std::string& path, bool read_only,
-                                          const char* vfs = nullptr);
+                                          const char* vfs = nullptr, bool check = true);
 
   StudyRow Study();
   std::vector<CellRow> Cells();
@@ -70,7 +102,7 @@ class StudyStore {
 
   // Lifecycle writes (see study/lifecycle.hpp for the state machine).
   void MarkRunning(long pid, const std::string& host);
-  void MarkState(const std::string& state, const std::string& error = "");
+  void MarkState(StudyState state, const std::string& error = "");
 
   // Every stored sample, per cell index, in sample order: index, success and DAF per point.
   struct StoredSample {
@@ -87,16 +119,34 @@ class StudyStore {
                    const std::vector<StopDecision>& stops);
   // Replaces cell_point_stats in one transaction.
   void ReplaceStatistics(const std::vector<StatsRow>& rows);
+  // cell_point_stats as stored, by (cell index, point index); NaN for NULL.
+  std::vector<StatsRow> LoadStatistics();
+
+  // What `status` and `report` read.
+  ProgressRow Progress();
+  std::vector<EnvelopeRow> Envelope();
+  RoadSummaryRow RoadSummary(const std::string& road_class);
+
+  // The full check of `study verify`: SQLite's integrity check, foreign keys, and every
+  // invariant of schema.hpp over every row. One line per problem found; empty when none.
+  std::vector<std::string> CheckInvariants();
+  // Whether `path` still names the file this store opened (not removed or replaced since).
+  bool IsAt(const std::string& path) const;
 
   Database& db() { return *db_; }
 
  private:
   explicit StudyStore(std::unique_ptr<Database> db) : db_(std::move(db)) {}
   void LoadIds();
+  // The structure and the cheap invariants; problems are appended to *problems.
+  void CheckStructure(std::vector<std::string>* problems);
+  int CellBudget(int cell_index) const;
   std::unique_ptr<Database> db_;
   std::int64_t study_id_ = 0;
-  std::map<int, std::int64_t> cell_id_;  // cell index -> row id
-  std::vector<std::int64_t> point_id_;   // point index -> row id
+  std::map<int, std::int64_t> cell_id_;        // cell index -> row id
+  std::vector<int> cell_budget_;               // cell index -> samples budget
+  std::vector<std::int64_t> point_id_;         // point index -> row id
+  unsigned long long device_ = 0, inode_ = 0;  // the file opened
 };
 
 // The current time, UTC, ISO 8601 ("2026-12-13T16:45:44Z").

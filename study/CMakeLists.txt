@@ -9,11 +9,17 @@ add_library(bridgemc_study STATIC
   run_lock.cpp
   study_config.cpp
   study_runner.cpp
+  study_service.cpp
+  study_verify.cpp
 )
 target_include_directories(bridgemc_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bridgemc_study PUBLIC bridgemc_engine bridgemc_storage Boost::boost OpenMP::OpenMP_CXX
                                      Threads::Threads)
 target_compile_definitions(bridgemc_study PRIVATE BRIDGEMC_VERSION="${PROJECT_VERSION}")
+
+if(BRIDGEMC_FUZZ)
+  return()  # the fuzz build needs the libraries only
+endif()
 
 add_executable(bridgemc
   cli/main.cpp

@@ -1,5 +1,6 @@
-// The lifecycle of a study, as a state machine. The state lives in studies.state; the process
-// that runs a study holds an exclusive lock (run_lock.hpp) for as long as it runs.
+// The lifecycle of a study, as a state machine. The state lives in studies.state (one typed enum,
+// storage/study_state.hpp); the process that runs a study holds an exclusive lock (run_lock.hpp)
+// for as long as it runs.
 //
 //              study run                          every needed sample stored
 //   pending ---------------> running ---------------------------------------> complete
@@ -17,37 +18,18 @@
 
 #include <string>
 
+#include "study_state.hpp"
+
 namespace bridgemc::study {
 
-enum class StudyState { kPending, kRunning, kInterrupted, kComplete };
-
-inline std::string StateName(StudyState s) {
-  switch (s) {
-    case StudyState::kPending:
-      return "pending";
-    case StudyState::kRunning:
-      return "running";
-    case StudyState::kInterrupted:
-      return "interrupted";
-    case StudyState::kComplete:
-      return "complete";
-  }
-  return "?";
-}
-
-inline StudyState ParseState(const std::string& s) {
-  if (s == "running") return StudyState::kRunning;
-  if (s == "interrupted") return StudyState::kInterrupted;
-  if (s == "complete") return StudyState::kComplete;
-  return StudyState::kPending;
-}
+using storage::StudyState;
 
 // What a user sees: the stored state, corrected by whether anybody holds the lock.
 inline std::string DisplayedState(StudyState stored, bool lock_held) {
   if (stored == StudyState::kRunning && !lock_held)
     return "interrupted (stale: its process ended without closing it)";
   if (stored != StudyState::kRunning && lock_held) return "running";
-  return StateName(stored);
+  return storage::StateName(stored);
 }
 
 }  // namespace bridgemc::study

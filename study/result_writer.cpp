@@ -81,6 +81,17 @@ void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch) {
   // Stopping decisions first, on the samples in hand; then keep only what a cell still uses.
   std::vector<storage::StopDecision> stops;
   for (const auto& r : *batch) {
+    // A record is checked before anything indexes by it: a producer (a thread here, another
+    // machine later) that sends a cell or an index that does not exist fails the study cleanly.
+    if (r.cell_index < 0 || r.cell_index >= static_cast<int>(stoppers_.size()) ||
+        r.sample_index < 0) {
+      error_ = "a malformed sample record (cell " + std::to_string(r.cell_index) + ", sample " +
+               std::to_string(r.sample_index) + ") was refused";
+      failed_ = true;
+      return;
+    }
+  }
+  for (const auto& r : *batch) {
     CellStopper& s = stoppers_[r.cell_index];
     if (s.Add(r.sample_index, r.ok, r.daf)) stops.push_back({r.cell_index, s.n_used()});
   }
@@ -93,6 +104,12 @@ void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch) {
     store_.CommitBatch(kept, stops);
   } catch (const storage::SqliteError& e) {
     storage_condition_ = e.disk_full() || e.read_only() || e.io_error();
+    error_ = e.what();
+    failed_ = true;
+    return;
+  } catch (const std::exception& e) {
+    // Nothing may escape the writer thread (it would terminate the program mid-transaction):
+    // anything else is a failure of the study file too.
     error_ = e.what();
     failed_ = true;
     return;

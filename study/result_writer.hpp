@@ -4,7 +4,9 @@
 //
 // Invariants: a sample is committed with all its points or not at all; a cell's stop decision is
 // committed in the same transaction as the samples that triggered it; after a storage error
-// nothing more is written and failed() says why, the committed samples stay as they are.
+// nothing more is written and failed() says why, the committed samples stay as they are; a
+// malformed record (a cell or index that does not exist, the wrong number of points) fails the
+// study cleanly and writes nothing of its batch; nothing escapes the writer thread.
 #pragma once
 
 #include <atomic>

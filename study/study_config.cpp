@@ -3,6 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+
+#include "limits.hpp"
 #include "validation.hpp"
 
 #include "road_config.hpp"
@@ -31,12 +33,16 @@ bool StoppingRule::IsValid(std::string* error) const {
 
 bool WriterConfig::IsValid(std::string* error) const {
   if (batch_samples < 1) return Fail(error, "writer.batch_samples: must be >= 1");
+  if (!AtMost(error, "writer.batch_samples", batch_samples, limits::kMaxWriterBatch)) return false;
   if (!std::isfinite(batch_seconds) || batch_seconds <= 0)
     return Fail(error, "writer.batch_seconds: must be > 0");
+  if (!AtMost(error, "writer.batch_seconds", batch_seconds, limits::kMaxWriterSeconds, "s"))
+    return false;
   return true;
 }
 
 bool StudyConfig::IsValid(std::string* error) const {
+  namespace lim = limits;
   std::string sub;
   if (name.empty()) return Fail(error, "name: must not be empty");
   if (!base.IsValid(&sub)) return Fail(error, "base." + sub);
@@ -48,9 +54,23 @@ bool StudyConfig::IsValid(std::string* error) const {
     }
   }
   if (speeds_kmh.empty()) return Fail(error, "grid.speeds_kmh: must hold at least one speed");
+  const struct {
+    const char* name;
+    std::size_t size;
+  } axes[] = {{"grid: roads", roads.size()},
+              {"grid.speeds_kmh", speeds_kmh.size()},
+              {"grid.load_cases", load_cases.size()},
+              {"grid.vehicle_masses_kg", vehicle_masses_kg.size()}};
+  for (const auto& a : axes) {
+    if (a.size > static_cast<std::size_t>(lim::kMaxGridValues))
+      return Fail(error, std::string(a.name) + ": " + std::to_string(a.size) +
+                             " values, must be <= " + std::to_string(lim::kMaxGridValues));
+  }
   for (std::size_t i = 0; i < speeds_kmh.size(); ++i) {
+    const std::string f = "grid.speeds_kmh[" + std::to_string(i) + "]";
     if (!(speeds_kmh[i] > 0) || !std::isfinite(speeds_kmh[i]))
-      return Fail(error, "grid.speeds_kmh[" + std::to_string(i) + "]: must be > 0");
+      return Fail(error, f + ": must be > 0");
+    if (!RunSizeIsValid(base, speeds_kmh[i], f, error)) return false;
   }
   if (load_cases.empty()) return Fail(error, "grid.load_cases: must hold at least one load case");
   for (std::size_t i = 0; i < load_cases.size(); ++i) {
@@ -60,10 +80,38 @@ bool StudyConfig::IsValid(std::string* error) const {
                              std::to_string(base.load_paths.size()));
   }
   for (std::size_t i = 0; i < vehicle_masses_kg.size(); ++i) {
+    const std::string f = "grid.vehicle_masses_kg[" + std::to_string(i) + "]";
     if (!(vehicle_masses_kg[i] > 0) || !std::isfinite(vehicle_masses_kg[i]))
-      return Fail(error, "grid.vehicle_masses_kg[" + std::to_string(i) + "]: must be > 0");
+      return Fail(error, f + ": must be > 0");
+    if (!AtMost(error, f, vehicle_masses_kg[i], lim::kMaxMass, "kg")) return false;
+    // The vehicle with that mass must itself be valid (a scaled force, scaled inertias).
+    std::string why;
+    if (!base.vehicle.WithMass(vehicle_masses_kg[i]).IsValid(&why))
+      return Fail(error, f + ": gives an invalid vehicle: " + why);
   }
   if (samples_per_cell < 1) return Fail(error, "samples_per_cell: must be >= 1");
+  if (!AtMost(error, "samples_per_cell", samples_per_cell,
+              static_cast<double>(lim::kMaxSamplesPerCell)))
+    return false;
+  const double cells = static_cast<double>(roads.size()) * speeds_kmh.size() * load_cases.size() *
+                       std::max<std::size_t>(1, vehicle_masses_kg.size());
+  if (cells > lim::kMaxCells)
+    return Fail(error,
+                "grid: " + Num(cells) + " cells, must be <= " + std::to_string(lim::kMaxCells));
+  if (cells * samples_per_cell > static_cast<double>(lim::kMaxSamplesBudget))
+    return Fail(error, "samples_per_cell: " + Num(cells) + " cells x " +
+                           std::to_string(samples_per_cell) +
+                           " samples = " + Num(cells * samples_per_cell) +
+                           ", must be <= " + Num(static_cast<double>(lim::kMaxSamplesBudget)));
+  if (roughness == RoughnessSampling::kLogUniform) {
+    for (const RoadEntry& r : roads) {
+      if (r.iso == 0 && r.A_r > 0)
+        return Fail(error, "roughness: log_uniform draws A_r within an ISO class, and grid.A_r " +
+                               r.label +
+                               " has none; list it in grid.road_classes, or use "
+                               "class_mean");
+    }
+  }
   if (!stopping.IsValid(error)) return false;
   if (stopping.enabled() && stopping.min_samples > samples_per_cell)
     return Fail(error, "stopping.min_samples: must not exceed samples_per_cell");
@@ -169,6 +217,10 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
     const std::vector<double> ars = g.Numbers("A_r");
     for (std::size_t i = 0; i < ars.size(); ++i) {
       if (ars[i] < 0) throw ConfigError(IndexPath(g.Path("A_r"), i), "must be >= 0");
+      std::string why;
+      if (!AtMost(&why, IndexPath(g.Path("A_r"), i), ars[i], limits::kMaxAr, "m^3/cycle",
+                  "beyond ISO 8608 class H"))
+        throw ConfigError(why);
       c.roads.push_back({ArLabel(ars[i]), ars[i], 0});
     }
   }
@@ -213,6 +265,8 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
 
 StudyConfig LoadStudyConfig(const std::string& filename, Json* resolved) {
   const Json raw = ReadJsonFile(filename);
+  // A JSON tree nested deeper than the limit is refused while it is read (json_reader.hpp), so
+  // the copies below stay shallow.
   const std::string dir = std::filesystem::path(filename).parent_path().string();
   try {
     *resolved = ResolveStudyJson(raw, dir.empty() ? "." : dir);

@@ -3,14 +3,18 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "case_runner.hpp"
+#include "config_error.hpp"
 #include "daf_statistics.hpp"
+#include "lifecycle.hpp"
 #include "progress_display.hpp"
 #include "result_writer.hpp"
 
@@ -48,6 +52,11 @@ class SignalGuard {
 struct Task {
   int cell, sample;
 };
+
+RunReport Finished(RunReport report, const std::string& message) {
+  report.message = message;
+  return report;
+}
 
 storage::SampleRecord ToRecord(const Cell& cell, int sample, double ar, const RunSummary& s) {
   storage::SampleRecord r;
@@ -98,7 +107,7 @@ storage::NewStudy DescribeNewStudy(const StudyConfig& config, const std::string&
   return s;
 }
 
-void UpdateStatistics(storage::StudyStore& store) {
+std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
   const std::size_t np = store.Points().size();
   std::vector<storage::StatsRow> rows;
   const auto samples = store.LoadSamples();
@@ -117,55 +126,92 @@ void UpdateStatistics(storage::StudyStore& store) {
                       d.ci95_high, d.p50, d.p90, d.p95, d.p99, d.max});
     }
   }
-  store.ReplaceStatistics(rows);
+  return rows;
+}
+
+void UpdateStatistics(storage::StudyStore& store) {
+  store.ReplaceStatistics(ComputeStatistics(store));
+}
+
+StudyPlan::StudyPlan(const StudyConfig& config)
+    : runner_(config.base), cells_(EnumerateCells(config)) {
+  warnings_ = runner_.warnings();
+  bool rough = false;
+  for (const RoadEntry& r : config.roads) rough = rough || r.A_r > 0;
+  std::set<std::string> seen(warnings_.begin(), warnings_.end());
+  for (std::size_t i = 0; i < config.speeds_kmh.size(); ++i) {
+    for (auto& w : runner_.CheckSpeed(config.speeds_kmh[i], rough,
+                                      "grid.speeds_kmh[" + std::to_string(i) + "]")) {
+      if (seen.insert(w).second) warnings_.push_back(std::move(w));
+    }
+  }
+  for (std::size_t i = 0; i < config.vehicle_masses_kg.size(); ++i) {
+    const std::string field = "grid.vehicle_masses_kg[" + std::to_string(i) + "]";
+    for (auto& w :
+         runner_.CheckVehicle(config.base.vehicle.WithMass(config.vehicle_masses_kg[i]), field)) {
+      if (seen.insert(w).second) warnings_.push_back(std::move(w));
+    }
+  }
+  for (const Cell& c : cells_) {
+    auto key = std::make_pair(c.mass, c.path);
+    if (!crossings_.count(key)) {
+      try {
+        crossings_[key] = runner_.MakeCrossingFor(c.vehicle_mass_kg, c.load_path_y);
+      } catch (const ConfigError& e) {
+        throw ConfigError("grid: load path \"" + c.load_path + "\" with vehicle mass " +
+                          std::to_string(c.vehicle_mass_kg) + " kg: " + e.what());
+      }
+    }
+  }
+  crossing_of_.resize(cells_.size());
+  for (const Cell& c : cells_) crossing_of_[c.index] = crossings_.at({c.mass, c.path}).get();
 }
 
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
                    const RunOptions& options) {
-  std::ostream& out = *options.out;
-  const std::vector<Cell> cells = EnumerateCells(config);
-  const int np = static_cast<int>(config.base.points.size());
+  const StudyPlan plan(config);
+  return RunStudy(store, config, plan, options);
+}
 
-  // What the file holds decides what is left: replay it through the stopping rule.
+RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const StudyPlan& plan,
+                   const RunOptions& options) {
+  std::ostream& out = *options.out;
+  const std::vector<Cell>& cells = plan.cells();
+  const int np = static_cast<int>(config.base.points.size());
+  const int ncells = static_cast<int>(cells.size());
+
+  // What the file holds decides what is left: replay it through the stopping rule. Per cell,
+  // the stored sample indices (ascending) and the first index no longer needed.
   const auto stored = store.LoadSamples();
+  const long done_before = store.SamplesDone();
   std::vector<CellStopper> stoppers;
-  std::vector<std::vector<bool>> have(cells.size(),
-                                      std::vector<bool>(config.samples_per_cell, false));
+  std::vector<std::vector<int>> have(cells.size());
+  long needed = 0;
   for (const Cell& c : cells) {
     stoppers.emplace_back(config.stopping, CellBudget(config, c), np);
     auto it = stored.find(c.index);
-    if (it == stored.end()) continue;
-    for (const auto& s : it->second) {
-      if (s.index < config.samples_per_cell) have[c.index][s.index] = true;
-      stoppers.back().Add(s.index, s.ok, s.daf);
+    if (it != stored.end()) {
+      for (const auto& s : it->second) {
+        have[c.index].push_back(s.index);
+        stoppers.back().Add(s.index, s.ok, s.daf);
+      }
     }
+    const int limit = stoppers.back().stopped() ? stoppers.back().n_used() : CellBudget(config, c);
+    needed += limit - static_cast<long>(
+                          std::lower_bound(have[c.index].begin(), have[c.index].end(), limit) -
+                          have[c.index].begin());
   }
-  // Interleaved by sample index, so every cell's statistics grow together.
-  std::vector<Task> tasks;
-  for (int s = 0; s < config.samples_per_cell; ++s) {
-    for (const Cell& c : cells) {
-      if (!have[c.index][s] && stoppers[c.index].Needs(s)) tasks.push_back({c.index, s});
-    }
-  }
+  const CaseRunner& runner = plan.runner();
 
-  // The engine: one deck, one crossing per (vehicle mass, load path), shared by all threads.
-  const CaseRunner runner(config.base);
-  std::map<std::pair<int, int>, std::shared_ptr<Crossing>> crossings;
-  for (const Cell& c : cells) {
-    auto key = std::make_pair(c.mass, c.path);
-    if (!crossings.count(key))
-      crossings[key] = runner.MakeCrossingFor(c.vehicle_mass_kg, c.load_path_y);
-  }
-  std::vector<const Crossing*> crossing_of(cells.size());
-  for (const Cell& c : cells) crossing_of[c.index] = crossings.at({c.mass, c.path}).get();
-
-  ProgressDisplay progress(out, static_cast<long>(tasks.size()), options.tty);
+  ProgressDisplay progress(out, needed, options.tty);
   ResultWriter writer(store, config.writer, std::move(stoppers),
                       [&](long done) { progress.Update(done); });
   SignalGuard signals;
   writer.Start();
   const auto start = std::chrono::steady_clock::now();
-  const long ntasks = static_cast<long>(tasks.size());
+  // Tasks in the order (sample, cell), interleaved by sample index so that every cell's
+  // statistics grow together; enumerated on the fly, never held as a list.
+  const long ntasks = static_cast<long>(config.samples_per_cell) * ncells;
 
 #pragma omp parallel num_threads(options.threads)
   {
@@ -173,9 +219,11 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
 #pragma omp for schedule(dynamic, 1)
     for (long t = 0; t < ntasks; ++t) {
       if (g_signal.load(std::memory_order_relaxed) != 0 || writer.failed()) continue;
-      const Task task = tasks[t];
-      if (!writer.Needed(task.cell, task.sample)) continue;
+      const Task task{static_cast<int>(t % ncells), static_cast<int>(t / ncells)};
       const Cell& cell = cells[task.cell];
+      if (task.sample >= CellBudget(config, cell)) continue;
+      if (std::binary_search(have[task.cell].begin(), have[task.cell].end(), task.sample)) continue;
+      if (!writer.Needed(task.cell, task.sample)) continue;
       storage::SampleRecord record;
       try {
         const auto sample = static_cast<std::uint32_t>(task.sample);
@@ -183,8 +231,9 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
         const SampleRandom random(config.master_seed, static_cast<std::uint32_t>(cell.index),
                                   sample);
         const RoadSample road = DrawRoadSample(config.base.road, runner.terms(), ar, random);
-        record = ToRecord(cell, task.sample, ar,
-                          runner.Run(*crossing_of[cell.index], cell.speed_kmh, road, &ws));
+        RunSummary run = runner.Run(plan.crossing(cell.index), cell.speed_kmh, road, &ws);
+        if (options.inject) options.inject(cell, task.sample, &run);
+        record = ToRecord(cell, task.sample, ar, run);
       } catch (const std::exception& e) {
         record.cell_index = cell.index;
         record.sample_index = task.sample;
@@ -200,9 +249,7 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
   progress.Finish(writer.submitted());
 
   RunReport report;
-  report.samples_run = writer.submitted();
   report.wall_s = wall;
-  report.sims_per_s = wall > 0 ? report.samples_run / wall : 0;
   std::ostringstream msg;
   if (writer.failed()) {
     report.outcome = RunReport::kStorageError;
@@ -211,27 +258,33 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
         << "\nno committed sample is lost; when the file is "
         << "writable again, resume with: " << options.resume_command;
     try {
-      store.MarkState("interrupted", writer.error());
+      store.MarkState(StudyState::kInterrupted, writer.error());
     } catch (const storage::SqliteError&) {
       // The file is not writable: its state stays "running" with no lock holder, which status
       // and resume read as interrupted (lifecycle.hpp).
     }
-  } else if (g_signal != 0) {
+    return Finished(report, msg.str());
+  }
+  // What this run added to the file, counted in the file: samples a stopped cell dropped are
+  // not in it, so this agrees with `study status`.
+  report.samples_run = store.SamplesDone() - done_before;
+  report.sims_per_s = wall > 0 ? writer.submitted() / wall : 0;
+  if (g_signal != 0) {
     report.outcome = RunReport::kInterrupted;
     UpdateStatistics(store);
-    store.MarkState("interrupted", "stopped by signal " + std::to_string(g_signal.load()));
+    store.MarkState(StudyState::kInterrupted,
+                    "stopped by signal " + std::to_string(g_signal.load()));
     msg << "interrupted: " << store.SamplesDone()
         << " samples are in the file; resume with: " << options.resume_command;
   } else {
     report.outcome = RunReport::kComplete;
     UpdateStatistics(store);
-    store.MarkState("complete");
-    msg << "study complete: " << report.samples_run << " samples in " << wall << " s ("
+    store.MarkState(StudyState::kComplete);
+    msg << "study complete: " << report.samples_run << " samples stored in " << wall << " s ("
         << report.sims_per_s << " sims/s on " << options.threads << " thread"
         << (options.threads > 1 ? "s" : "") << ")";
   }
-  report.message = msg.str();
-  return report;
+  return Finished(report, msg.str());
 }
 
 }  // namespace bridgemc::study

@@ -3,9 +3,13 @@
 // lifecycle (lifecycle.hpp). The caller holds the run lock.
 #pragma once
 
+#include <functional>
+#include <map>
+#include <memory>
 #include <ostream>
 #include <string>
 
+#include "case_runner.hpp"
 #include "study_config.hpp"
 #include "study_store.hpp"
 
@@ -20,6 +24,9 @@ struct RunOptions {
   std::ostream* out = nullptr;
   // For messages: how to resume.
   std::string resume_command;
+  // Tests only (fault injection, as fmt's tests inject failures): called with every finished
+  // run before it becomes a record, and may turn it into a failure. Empty in the program.
+  std::function<void(const Cell& cell, int sample, RunSummary* run)> inject;
 };
 
 struct RunReport {
@@ -31,9 +38,35 @@ struct RunReport {
   bool storage_condition = false;  // the storage error was a full disk, a read-only file or I/O
 };
 
+// The engine side of a study, built (and so validated) before its file is created: the deck
+// modes, one crossing per (vehicle mass, load path), and the warnings of its settings. Building
+// it throws ConfigError for anything the engine refuses: an invalid study writes nothing.
+class StudyPlan {
+ public:
+  explicit StudyPlan(const StudyConfig& config);
+  const CaseRunner& runner() const { return runner_; }
+  const std::vector<Cell>& cells() const { return cells_; }
+  const Crossing& crossing(int cell_index) const { return *crossing_of_[cell_index]; }
+  // Legal but suspicious settings, one sentence each (printed as warnings).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  CaseRunner runner_;
+  std::vector<Cell> cells_;
+  std::map<std::pair<int, int>, std::shared_ptr<Crossing>> crossings_;
+  std::vector<const Crossing*> crossing_of_;
+  std::vector<std::string> warnings_;
+};
+
+RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const StudyPlan& plan,
+                   const RunOptions& options);
+// The same, building the plan first.
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
                    const RunOptions& options);
 
+// The statistics of every cell and point, computed from the samples in the file (in sample order,
+// so bit-identical however they were produced).
+std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store);
 // Recomputes cell_point_stats from the samples in the file.
 void UpdateStatistics(storage::StudyStore& store);
 

@@ -26,10 +26,12 @@ inline json Study(int samples, std::vector<std::string> classes = {"C"},
 }
 
 // arm: called once the study is marked running, just before its samples run (fault injection).
-inline bridgemc::study::RunReport RunInProcess(const std::string& db, const json& study,
-                                               int threads, const char* vfs = nullptr,
-                                               bool create = true,
-                                               const std::function<void()>& arm = {}) {
+// inject: see RunOptions::inject.
+inline bridgemc::study::RunReport RunInProcess(
+    const std::string& db, const json& study, int threads, const char* vfs = nullptr,
+    bool create = true, const std::function<void()>& arm = {},
+    const std::function<void(const bridgemc::study::Cell&, int, bridgemc::RunSummary*)>& inject =
+        {}) {
   const auto config = bridgemc::study::ParseStudyConfig(study);
   std::unique_ptr<bridgemc::storage::StudyStore> store =
       create ? bridgemc::storage::StudyStore::Create(
@@ -42,6 +44,7 @@ inline bridgemc::study::RunReport RunInProcess(const std::string& db, const json
   opt.threads = threads;
   opt.out = &out;
   opt.resume_command = "resume";
+  opt.inject = inject;
   return bridgemc::study::RunStudy(*store, config, opt);
 }
 

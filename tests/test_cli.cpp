@@ -112,13 +112,18 @@ TEST_CASE("bridgemc simulate refuses bad input with exit code 2 and names it", "
 }
 
 TEST_CASE("a run that fails exits 1 and prints no number for it", "[cli]") {
-  const auto r =
-      Run(Exe() + " simulate " + testutil::Source("examples/paper.json") + " --ar 1e250 --json");
+  // The paper's iterative coupling allowed one iteration a step cannot converge: a legal
+  // configuration whose run fails (a diverging road is refused before it runs).
+  testutil::TempDir dir;
+  json c = testutil::PaperJson();
+  c["solver"]["coupling"] = "iterative";
+  c["solver"]["max_iterations"] = 1;
+  testutil::WriteJson(dir.File("strict.json"), c);
+  const auto r = Run(Exe() + " simulate " + dir.File("strict.json") + " --json");
   CHECK(r.exit_code == 1);
   const json j = json::parse(r.out);
   CHECK(j["ok"] == false);
-  CHECK_THAT(j["error"].get<std::string>(),
-             Catch::Contains("non-finite") || Catch::Contains("diverged"));
+  CHECK_THAT(j["error"].get<std::string>(), Catch::Contains("did not converge"));
   CHECK(j["points"][0]["daf"].is_null());
 }
 

@@ -168,14 +168,21 @@ TEST_CASE("no speed makes a wheel fall between the grid's seams", "[physics]") {
 }
 
 TEST_CASE("a run that blows up is a failure with its reason, never a number", "[unit]") {
+  // Validation refuses such a road (road.A_r <= limits::kMaxAr); the engine's guard stays, and is
+  // tested here by handing the engine a road sample directly.
   CaseConfig c = testcase::Paper();
-  c.road.iso_class.clear();
-  c.road.A_r = 1e250;  // finite input, non-finite forces
   testcase::Runner run(c);
-  const RunSummary s = run.Run(100.0);
+  RoadSample road = DrawRoadSample(c.road, run.runner.terms(), 1e250, SampleRandom(1, 0, 0));
+  const RunSummary s = run.Run(100.0, road);
   CHECK_FALSE(s.ok);
   CHECK_THAT(s.error, Catch::Contains("non-finite") || Catch::Contains("diverged"));
   for (const auto& p : s.points) CHECK(p.daf == 0.0);
+  CaseConfig refused = testcase::Paper();
+  refused.road.iso_class.clear();
+  refused.road.A_r = 1e250;
+  std::string why;
+  CHECK_FALSE(refused.IsValid(&why));
+  CHECK_THAT(why, Catch::Contains("road.A_r: must be <= 0.2"));
   CHECK(s.ToJson()["points"][0]["daf"].is_null());
 
   CaseConfig it = testcase::Paper();

@@ -78,7 +78,7 @@ TEST_CASE("SIGKILL at random moments, resumed each time: statistics identical to
   }
   CHECK(killed_mid_run >= 1);
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->Study().state == "complete");
+  CHECK(store->Study().state == bridgemc::storage::StudyState::kComplete);
   CHECK(store->SamplesDone() == 800);  // every sample exactly once (and UNIQUE forbids twice)
   CHECK(studytest::Identical(studytest::DafStats(db), ref));
 }
@@ -127,7 +127,7 @@ TEST_CASE("SIGTERM finishes the samples in flight, commits, and says how to resu
   CHECK_THAT(text, Catch::Contains("progress: "));  // not a terminal: plain progress lines
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
-    CHECK(store->Study().state == "interrupted");
+    CHECK(store->Study().state == bridgemc::storage::StudyState::kInterrupted);
     CHECK(store->SamplesDone() > 0);
     CHECK(store->SamplesDone() < 1000);
   }
@@ -173,8 +173,9 @@ TEST_CASE("an invalid study file writes nothing, and an existing study is not ov
   // Another program's file is neither resumed nor replaced.
   std::ofstream(dir.File("notes.sqlite")) << "somebody's notes, not a database";
   CHECK(Run(Exe() + " study resume --db " + dir.File("notes.sqlite")).exit_code == 3);
+  // Not a study file: the file is the problem, exit 3 in run as everywhere else.
   CHECK(Run(Exe() + " study run " + study + " --db " + dir.File("notes.sqlite") + " --replace")
-            .exit_code == 2);
+            .exit_code == 3);
   CHECK(std::filesystem::file_size(dir.File("notes.sqlite")) > 0);
 }
 

@@ -110,8 +110,17 @@ TEST_CASE("a run that fails is stored as failed with its reason, and the study g
   testutil::TempDir dir;
   json s = studytest::Study(6);
   s["grid"].erase("road_classes");
-  s["grid"]["A_r"] = {5e-5, 1e250};  // the second blows up: forces beyond any physical scale
-  const auto r = studytest::RunInProcess(dir.File("f.sqlite"), s, 2);
+  // Validation refuses every input that could make a run diverge (limits.hpp); the engine's own
+  // guard is tested on its own ("a run that blows up ..."). Here the second cell's runs are made
+  // to fail by fault injection, with the reason the guard would give.
+  s["grid"]["A_r"] = {5e-5, 2e-4};
+  const auto fail_second = [](const study::Cell& cell, int, RunSummary* run) {
+    if (cell.A_r_nominal != 2e-4) return;
+    run->ok = false;
+    run->error = "diverged at t = 0.5 s (injected)";
+  };
+  const auto r =
+      studytest::RunInProcess(dir.File("f.sqlite"), s, 2, nullptr, true, {}, fail_second);
   REQUIRE(r.outcome == study::RunReport::kComplete);
   auto store = storage::StudyStore::Open(dir.File("f.sqlite"), true);
   auto& sql = store->db();
@@ -121,10 +130,10 @@ TEST_CASE("a run that fails is stored as failed with its reason, and the study g
              "error LIKE '%non-finite%')")
           .value() == 6);
   CHECK(sql.QueryInt("SELECT COUNT(*) FROM samples WHERE status = 'ok'").value() == 6);
-  CHECK(sql.QueryInt("SELECT MIN(n) FROM daf_stats WHERE road_class = 'A_r=1e+250'").value() == 0);
+  CHECK(sql.QueryInt("SELECT MIN(n) FROM daf_stats WHERE road_class = 'A_r=0.0002'").value() == 0);
   CHECK(
       sql.QueryInt(
-             "SELECT COUNT(*) FROM daf_stats WHERE road_class = 'A_r=1e+250' AND mean IS NOT NULL")
+             "SELECT COUNT(*) FROM daf_stats WHERE road_class = 'A_r=0.0002' AND mean IS NOT NULL")
           .value() == 0);
   CheckInvariants(dir.File("f.sqlite"), 15);
 }

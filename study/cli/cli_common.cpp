@@ -1,6 +1,9 @@
 #include "cli_common.hpp"
 
 #include <iostream>
+#include <thread>
+
+#include "limits.hpp"
 
 namespace bridgemc::cli {
 
@@ -42,5 +45,24 @@ void ApplyModeOptions(const po::variables_map& vm, CaseConfig* c) {
 }
 
 void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+
+void PrintWarnings(const std::string& command, const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) std::cerr << "bridgemc " << command << ": warning: " << w << "\n";
+  std::cerr.flush();
+}
+
+int ThreadsOption(const po::variables_map& vm, const std::string& command) {
+  const int threads = vm["threads"].as<int>();
+  if (threads < 1) throw UsageError("--threads: must be >= 1");
+  if (threads > limits::kMaxThreads)
+    throw UsageError("--threads: must be <= " + std::to_string(limits::kMaxThreads) + ", got " +
+                     std::to_string(threads));
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (cores > 0 && static_cast<unsigned>(threads) > cores)
+    PrintWarnings(
+        command, {"--threads: " + std::to_string(threads) + " threads on " + std::to_string(cores) +
+                  " cores run no faster than " + std::to_string(cores)});
+  return threads;
+}
 
 }  // namespace bridgemc::cli

@@ -36,6 +36,11 @@ void ApplyModeOptions(const po::variables_map& vm, CaseConfig* c);
 // Writes a JSON value to stdout, indented.
 void PrintJson(const nlohmann::json& j);
 
+// Prints each warning to stderr as "bridgemc <command>: warning: ...".
+void PrintWarnings(const std::string& command, const std::vector<std::string>& warnings);
+// --threads: 1 .. limits::kMaxThreads, with a warning above the machine's cores.
+int ThreadsOption(const po::variables_map& vm, const std::string& command);
+
 using Command = int (*)(const std::vector<std::string>& args);
 int RunModes(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);

@@ -40,15 +40,20 @@ int RunBench(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!Parse(args, o, pos, "bridgemc bench [CONFIG] [--threads N] [--seconds S] [--json]", &vm))
     return kOk;
-  const int threads = vm["threads"].as<int>();
+  const int threads = ThreadsOption(vm, "bench");
   const double seconds = vm["seconds"].as<double>();
-  if (threads < 1) throw UsageError("--threads: must be >= 1");
-  if (!(seconds > 0)) throw UsageError("--seconds: must be > 0");
+  if (!(seconds > 0) || !(seconds <= 3600)) throw UsageError("--seconds: must be > 0 and <= 3600");
 
   const CaseConfig config =
       vm.count("config") ? LoadCaseConfig(vm["config"].as<std::string>()) : DefaultBenchCase();
+  RequireMemory(PlannedMemoryBytes(config, threads, 0), "--threads");
   const auto t0 = std::chrono::steady_clock::now();
   const CaseRunner runner(config);
+  std::vector<std::string> warnings = runner.warnings();
+  for (auto& w :
+       runner.CheckSpeed(config.run.speed_kmh, config.road.EffectiveAr() > 0, "run.speed_kmh"))
+    warnings.push_back(std::move(w));
+  PrintWarnings("bench", warnings);
   const auto crossing = runner.MakeCrossingFor(0, config.load_paths[config.run.load_case - 1].y);
   const double setup_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -32,17 +32,29 @@ int RunSimulate(const std::vector<std::string>& args) {
   CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
   ApplyModeOptions(vm, &config);
   const RunChoice choice = ApplyRunOptions(vm, &config);
+  const bool with_history = vm.count("history") > 0;
+  const double steps = PlannedSteps(config, config.vehicle, config.run.speed_kmh);
+  RequireMemory(PlannedMemoryBytes(config, 1, with_history ? steps : 0),
+                with_history ? "--history" : "configuration");
+  // The history file is opened before the run: an unwritable path must not cost a run.
+  std::unique_ptr<HistoryFile> history_file;
+  if (with_history) history_file = std::make_unique<HistoryFile>(vm["history"].as<std::string>());
 
   CaseRunner runner(config);
+  std::vector<std::string> warnings = runner.warnings();
+  const double A_r = config.road.EffectiveAr();
+  for (auto& w : runner.CheckSpeed(config.run.speed_kmh, A_r > 0,
+                                   vm.count("speed") ? "--speed" : "run.speed_kmh"))
+    warnings.push_back(std::move(w));
+  PrintWarnings("simulate", warnings);
   const auto crossing = runner.MakeCrossingFor(choice.mass, choice.path_y);
   const SampleRandom random(config.road.seed, 0, 0);
-  const RoadSample road =
-      DrawRoadSample(config.road, runner.terms(), config.road.EffectiveAr(), random);
+  const RoadSample road = DrawRoadSample(config.road, runner.terms(), A_r, random);
   RunWorkspace ws;
   HistoryRecorder history(config.points, crossing->vehicle());
-  RunSummary result = runner.Run(*crossing, config.run.speed_kmh, road, &ws,
-                                 vm.count("history") ? &history : nullptr);
-  if (vm.count("history")) history.WriteCsv(vm["history"].as<std::string>());
+  RunSummary result =
+      runner.Run(*crossing, config.run.speed_kmh, road, &ws, with_history ? &history : nullptr);
+  if (with_history) history.Write(history_file.get());
 
   if (vm.count("json")) {
     Json j = result.ToJson();

@@ -1,7 +1,11 @@
 #include "history_recorder.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
+
+#include "cli_common.hpp"
 
 namespace bridgemc::cli {
 
@@ -26,9 +30,23 @@ void HistoryRecorder::Step(double t, double front_x, const double* w, const doub
   rows_.insert(rows_.end(), f, f + contacts_);
 }
 
-void HistoryRecorder::WriteCsv(const std::string& filename) const {
-  std::FILE* out = std::fopen(filename.c_str(), "w");
-  if (!out) throw std::runtime_error(filename + ": cannot open for writing");
+HistoryFile::HistoryFile(const std::string& filename) : name_(filename) {
+  file_ = std::fopen(filename.c_str(), "w");
+  if (!file_) throw UsageError("--history: cannot write " + filename + ": " + std::strerror(errno));
+}
+
+HistoryFile::~HistoryFile() {
+  if (file_) std::fclose(file_);
+}
+
+void HistoryFile::Close() {
+  std::FILE* f = file_;
+  file_ = nullptr;
+  if (std::fclose(f) != 0) throw std::runtime_error(name_ + ": write failed");
+}
+
+void HistoryRecorder::Write(HistoryFile* file) const {
+  std::FILE* out = file->get();
   for (std::size_t i = 0; i < header_.size(); ++i)
     std::fprintf(out, "%s%s", i ? "," : "", header_[i].c_str());
   std::fprintf(out, "\n");
@@ -37,7 +55,8 @@ void HistoryRecorder::WriteCsv(const std::string& filename) const {
     for (std::size_t i = 0; i < cols; ++i) std::fprintf(out, "%s%.9g", i ? "," : "", rows_[r + i]);
     std::fprintf(out, "\n");
   }
-  if (std::fclose(out) != 0) throw std::runtime_error(filename + ": write failed");
+  if (std::ferror(out)) throw std::runtime_error(file->name() + ": write failed");
+  file->Close();
 }
 
 }  // namespace bridgemc::cli

@@ -2,6 +2,7 @@
 // time, foremost contact position, deflection at every point, every contact force.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -9,13 +10,32 @@
 
 namespace bridgemc::cli {
 
+// The CSV file of a history, opened (and so checked) before the run; written after it.
+class HistoryFile {
+ public:
+  // Throws UsageError naming the file if it cannot be opened for writing.
+  explicit HistoryFile(const std::string& filename);
+  ~HistoryFile();
+  HistoryFile(const HistoryFile&) = delete;
+  HistoryFile& operator=(const HistoryFile&) = delete;
+  std::FILE* get() const { return file_; }
+  const std::string& name() const { return name_; }
+  // Closes the file; throws std::runtime_error if a write failed.
+  void Close();
+
+ private:
+  std::string name_;
+  std::FILE* file_ = nullptr;
+};
+
 class HistoryRecorder : public StepObserver {
  public:
   HistoryRecorder(const std::vector<EvalPoint>& points, const VehicleModel& vehicle);
   void Begin(long steps, int points, int contacts) override;
   void Step(double t, double front_x, const double* w_points, const double* forces) override;
-  // Throws std::runtime_error naming the file if it cannot be written.
-  void WriteCsv(const std::string& filename) const;
+  // Writes the CSV into `file` and closes it; throws std::runtime_error naming the file if a
+  // write fails.
+  void Write(HistoryFile* file) const;
 
  private:
   std::vector<std::string> header_;

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <new>
 
 #include "cli_common.hpp"
 #include "config_error.hpp"
@@ -47,6 +48,13 @@ int main(int argc, char** argv) {
     return kBadInput;
   } catch (const UsageError& e) {
     std::cerr << "bridgemc " << name << ": " << e.what() << std::endl;
+    return kBadInput;
+  } catch (const std::bad_alloc&) {
+    // Every planned size is bounded (limits.hpp); this is a machine with less memory free than
+    // the plan assumed.
+    std::cerr << "bridgemc " << name
+              << ": error: out of memory (the configuration needs more memory than is free)"
+              << std::endl;
     return kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "bridgemc " << name << ": error: " << e.what() << std::endl;

@@ -1,5 +1,8 @@
 #include "run_overrides.hpp"
 
+#include <cerrno>
+#include <cstdlib>
+
 #include "config_error.hpp"
 
 namespace bridgemc::cli {
@@ -13,12 +16,25 @@ void AddRunOptions(po::options_description* o) {
                                                              "vehicle body mass (kg)")(
       "ar", po::value<double>(), "road roughness A_r (m^3/cycle), 0 for smooth")(
       "road-class", po::value<std::string>(), "ISO 8608 road class A..H")(
-      "seed", po::value<std::uint64_t>(), "seed of the random phases")(
+      "seed", po::value<std::string>(), "seed of the random phases (0 .. 2^64 - 1)")(
       "phases", po::value<std::string>(), "JSON file with an array of phases (rad)")(
       "terms", po::value<int>(), "number of terms N of the road series")(
       "coupling", po::value<std::string>(), "direct or iterative")(
       "contact", po::value<std::string>(), "linear or unilateral")(
       "patch", po::value<double>(), "tyre patch length (m), 0 for a point contact");
+}
+
+std::uint64_t ParseSeed(const std::string& text, const std::string& option) {
+  // Digits only: boost would take "-1" as 2^64 - 1 without a word.
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+    throw UsageError(option + ": must be an integer from 0 to 18446744073709551615, got \"" + text +
+                     "\"");
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  if (errno == ERANGE || *end != '\0')
+    throw UsageError(option + ": must be at most 18446744073709551615, got " + text);
+  return static_cast<std::uint64_t>(v);
 }
 
 RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* c) {
@@ -37,8 +53,11 @@ RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* c) {
     c->road.A_r = vm["ar"].as<double>();
     c->road.iso_class.clear();
   }
-  if (vm.count("road-class")) c->road.iso_class = vm["road-class"].as<std::string>();
-  if (vm.count("seed")) c->road.seed = vm["seed"].as<std::uint64_t>();
+  if (vm.count("road-class")) {
+    c->road.iso_class = vm["road-class"].as<std::string>();
+    if (c->road.iso_class.empty()) throw UsageError("--road-class: must be one of A..H");
+  }
+  if (vm.count("seed")) c->road.seed = ParseSeed(vm["seed"].as<std::string>(), "--seed");
   if (vm.count("terms")) c->road.terms = vm["terms"].as<int>();
   if (vm.count("phases")) {
     const std::string file = vm["phases"].as<std::string>();

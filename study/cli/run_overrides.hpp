@@ -12,6 +12,8 @@ struct RunChoice {
 };
 
 void AddRunOptions(po::options_description* o);
+// A seed given on the command line: digits only, 0 .. 2^64 - 1; anything else is a UsageError.
+std::uint64_t ParseSeed(const std::string& text, const std::string& option);
 // Applies the overrides to `config` (validating each, naming the option) and resolves the path.
 RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* config);
 

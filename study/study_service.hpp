@@ -1,0 +1,45 @@
+// The life of one `study run` or `study resume`, in one place: resolve the file's path, validate
+// and plan (an invalid study writes nothing), take the file's lock, create or open and check the
+// file, mark it running, run, and mark its final state. The command line only parses arguments
+// and maps the Outcome to an exit code; the MPI runner reuses the same steps.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "study_runner.hpp"
+
+namespace bridgemc::study {
+
+enum class Outcome {
+  kComplete,     // every needed sample is stored (exit 0)
+  kNothingToDo,  // resume of a complete study (exit 0)
+  kInterrupted,  // SIGINT or SIGTERM; resumable (exit 130)
+  kBadInput,     // the study or the command (exit 2)
+  kFileError,    // the study file cannot be read, written or trusted (exit 3)
+  kHeld,         // another process runs this study (exit 4)
+};
+
+struct ServiceResult {
+  Outcome outcome = Outcome::kComplete;
+  std::string message;                // for the user: the result, or what went wrong
+  std::vector<std::string> warnings;  // legal but suspicious settings
+  RunReport report;
+};
+
+struct ServiceOptions {
+  int threads = 1;
+  bool tty = false;             // progress bar on a terminal
+  std::ostream* out = nullptr;  // progress
+  // Printed as they are found, before the run starts (may be null).
+  void (*on_warnings)(const std::vector<std::string>&) = nullptr;
+};
+
+// `study run STUDY.json --db FILE [--replace]`.
+ServiceResult RunNewStudy(const std::string& study_file, const std::string& db, bool replace,
+                          const ServiceOptions& options);
+// `study resume --db FILE`.
+ServiceResult ResumeStudy(const std::string& db, const ServiceOptions& options);
+
+}  // namespace bridgemc::study
