@@ -18,6 +18,11 @@ option(BRIDGEMC_TESTS "Build the test suite" ON)
 option(BRIDGEMC_FUZZ "Build the libFuzzer targets with ASan and UBSan (Clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# No implicit fused multiply-adds: GCC contracts a * b + c even in ISO mode, and a vector loop and
+# its scalar tail (or two batch widths) could then round differently. The engine writes each
+# fused multiply-add it wants as std::fma, exactly rounded on every CPU, so a sample's bits never
+# depend on how many lanes ran beside it.
+add_compile_options(-ffp-contract=off)
 if(BRIDGEMC_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "BRIDGEMC_FUZZ needs Clang: -DCMAKE_CXX_COMPILER=clang++")
@@ -41,6 +46,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
 add_subdirectory(engine)
 add_subdirectory(storage)

@@ -3,7 +3,7 @@ add_library(bridgemc_engine STATIC
   beam_basis.cpp
   case_config.cpp
   crossing.cpp
-  crossing_run.cpp
+  crossing_batch.cpp
   deck_config.cpp
   deck_modes.cpp
   json_reader.cpp
@@ -12,6 +12,7 @@ add_library(bridgemc_engine STATIC
   road_phases.cpp
   road_sample.cpp
   case_runner.cpp
+  road_batch.cpp
   road_profile.cpp
   run_summary.cpp
   solver_config.cpp
@@ -22,4 +23,5 @@ add_library(bridgemc_engine STATIC
 )
 target_include_directories(bridgemc_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bridgemc_engine SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(bridgemc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(bridgemc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::FFTW3)

@@ -138,21 +138,62 @@ std::shared_ptr<Crossing> CaseRunner::MakeCrossingFor(double mass, double path_y
   return MakeCrossing(config_, modes_, vehicle, path_y);
 }
 
+int BatchWidth(int count) {
+  for (int w : {1, 2, 4, 8, 16}) {
+    if (count <= w) return w;
+  }
+  return 0;
+}
+
 RunSummary CaseRunner::Run(const Crossing& crossing, double speed_kmh, const RoadSample& road,
                            RunWorkspace* ws, StepObserver* observer) const {
-  const double patch = config_.contact.patch_length;
-  if (ws->terms != terms_ || ws->period != period_ || ws->patch != patch) {
-    ws->left = RoadProfile(terms_, period_, patch);
-    ws->right = RoadProfile(terms_, period_, patch);
-    ws->terms = terms_, ws->period = period_, ws->patch = patch;
+  if (!observer) {
+    RunSummary s;
+    RunBatch(crossing, speed_kmh, &road, 1, ws, &s);
+    return s;
   }
-  ws->left.Build(road.A_r, road.left.data());
+  // An observed run is a batch of one, on width-1 profiles.
+  RunWorkspace& w = *ws;
+  const double patch = config_.contact.patch_length;
   const bool independent = !road.right.empty();
-  if (independent) ws->right.Build(road.A_r, road.right.data());
-  RunSummary s = crossing.Run(speed_kmh / 3.6, ws->left, independent ? ws->right : ws->left,
-                              &ws->crossing, observer);
+  if (w.terms != terms_ || w.period != period_ || w.patch != patch || w.width != 1) {
+    w.left = RoadBatch(terms_, period_, patch, 1);
+    w.right = RoadBatch();
+    w.terms = terms_, w.period = period_, w.patch = patch, w.width = 1;
+  }
+  if (independent && w.right.lanes() != 1) w.right = RoadBatch(terms_, period_, patch, 1);
+  w.left.Build(0, road.A_r, road.left.data());
+  if (independent) w.right.Build(0, road.A_r, road.right.data());
+  RunSummary s =
+      crossing.Run(speed_kmh / 3.6, w.left, independent ? w.right : w.left, &w.crossing, observer);
   s.A_r = road.A_r;
   return s;
+}
+
+void CaseRunner::RunBatch(const Crossing& crossing, double speed_kmh, const RoadSample* roads,
+                          int count, RunWorkspace* ws, RunSummary* out) const {
+  const int width = BatchWidth(count);
+  RunWorkspace& w = *ws;
+  const double patch = config_.contact.patch_length;
+  const bool independent = !roads[0].right.empty();
+  if (w.terms != terms_ || w.period != period_ || w.patch != patch || w.width != width) {
+    w.left = RoadBatch(terms_, period_, patch, width);
+    w.right = RoadBatch();  // made when a road has independent tracks
+    w.terms = terms_, w.period = period_, w.patch = patch, w.width = width;
+  }
+  if (independent && w.right.lanes() != width) w.right = RoadBatch(terms_, period_, patch, width);
+  for (int l = 0; l < width; ++l) {
+    if (l < count) {
+      w.left.Build(l, roads[l].A_r, roads[l].left.data());
+      if (independent) w.right.Build(l, roads[l].A_r, roads[l].right.data());
+    } else {
+      w.left.Flatten(l);  // padding lanes: a flat road, results dropped
+      if (independent) w.right.Flatten(l);
+    }
+  }
+  crossing.RunBatch(speed_kmh / 3.6, w.left, independent ? w.right : w.left, count, &w.crossing,
+                    out);
+  for (int l = 0; l < count; ++l) out[l].A_r = roads[l].A_r;
 }
 
 }  // namespace bridgemc

@@ -6,15 +6,22 @@
 
 #include "case_config.hpp"
 #include "crossing.hpp"
+#include "road_batch.hpp"
 #include "road_sample.hpp"
 
 namespace bridgemc {
 
-// One thread's mutable state: the crossing workspace and the two track profiles.
+// The widths a batch runs at (BatchRun<W>): the smallest of 1, 2, 4, 8, 16 that holds `count`
+// runs; 0 beyond kMaxBatch.
+constexpr int kMaxBatch = 16;
+int BatchWidth(int count);
+
+// One thread's mutable state: the batch workspace and the two wheel tracks' road profiles of
+// every lane.
 struct RunWorkspace {
-  CrossingWorkspace crossing;
-  RoadProfile left, right;
-  int terms = -1;
+  BatchWorkspace crossing;
+  RoadBatch left, right;
+  int terms = -1, width = 0;
   double period = 0, patch = -1;
 };
 
@@ -45,9 +52,13 @@ class CaseRunner {
 
   // The crossing for a vehicle mass (kg, <= 0: the configured one) and a path y (m).
   std::shared_ptr<Crossing> MakeCrossingFor(double mass, double path_y) const;
-  // One run of `crossing` at speed_kmh on `road`.
+  // One run of `crossing` at speed_kmh on `road`: a batch of one.
   RunSummary Run(const Crossing& crossing, double speed_kmh, const RoadSample& road,
                  RunWorkspace* ws, StepObserver* observer = nullptr) const;
+  // `count` (1..kMaxBatch) runs of `crossing` at speed_kmh in lockstep, run i on roads[i],
+  // summaries into out[0..count). Each run's numbers are those it has alone, bit for bit.
+  void RunBatch(const Crossing& crossing, double speed_kmh, const RoadSample* roads, int count,
+                RunWorkspace* ws, RunSummary* out) const;
 
  private:
   CaseConfig config_;

@@ -24,9 +24,19 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
   nm_ = deck_->count();
   nv_ = vehicle_.dof_count();
   nc_ = vehicle_.contact_count();
-  np_ = static_cast<int>(points_.size());
+  no_ = static_cast<int>(points_.size());
+  contact_width_ = nc_ <= 8 ? 8 : nc_ <= 16 ? 16 : nc_;
   length_ = deck_->length();
   const double b = deck_->width();
+
+  // Newmark constants (general gamma, beta; the defaults give the average acceleration rule).
+  const double dt = solver_.dt, g = solver_.newmark_gamma, be = solver_.newmark_beta;
+  a0_ = 1 / (be * dt * dt);
+  a1_ = g / (be * dt);
+  a2_ = 1 / (be * dt);
+  a3_ = 1 / (2 * be) - 1;
+  a4_ = g / be - 1;
+  a5_ = dt / 2 * (g / be - 2);
 
   // Contacts and the wheel tracks they run on (one ModeTrack per distinct y).
   std::vector<double> track_y;
@@ -45,6 +55,7 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
     behind_.push_back(c.behind_front);
     k_.push_back(c.k_tyre);
     c_.push_back(c.c_tyre);
+    kh_.push_back(c.k_tyre + a1_ * c.c_tyre);
     W_.push_back(c.static_load);
     dof_.push_back(c.dof);
     left_road_.push_back(c.y_offset >= 0 ? 1 : 0);
@@ -61,54 +72,66 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
 
   contact_residual_ = ResidualCoupling(*deck_, track_y);
 
-  point_modes_.assign(static_cast<std::size_t>(np_) * nm_, 0.0);
+  output_modes_.assign(static_cast<std::size_t>(no_) * nm_, 0.0);
   std::vector<double> dx(nm_);
-  for (int p = 0; p < np_; ++p)
-    deck_->Evaluate(points_[p].x, points_[p].y, &point_modes_[static_cast<std::size_t>(p) * nm_],
+  for (int p = 0; p < no_; ++p)
+    deck_->Evaluate(points_[p].x, points_[p].y, &output_modes_[static_cast<std::size_t>(p) * nm_],
                     dx.data());
 
-  // Newmark constants (general gamma, beta; the defaults give the average acceleration rule).
-  const double dt = solver_.dt, g = solver_.newmark_gamma, be = solver_.newmark_beta;
-  a0_ = 1 / (be * dt * dt);
-  a1_ = g / (be * dt);
-  a2_ = 1 / (be * dt);
-  a3_ = 1 / (2 * be) - 1;
-  a4_ = g / be - 1;
-  a5_ = dt / 2 * (g / be - 2);
+  output_modes_T_.assign(output_modes_.size(), 0.0);
+  for (int p = 0; p < no_; ++p)
+    for (int n = 0; n < nm_; ++n)
+      output_modes_T_[static_cast<std::size_t>(n) * no_ + p] =
+          output_modes_[static_cast<std::size_t>(p) * nm_ + n];
+
   const double xi = deck_->config().damping_ratio;
   for (int n = 0; n < nm_; ++n) {
     const double w = deck_->omega()(n);
     const double c = 2 * xi * w;
     const double inv = 1 / (w * w + a1_ * c + a0_);
     omega2_.push_back(w * w);
-    damp_.push_back(c);
     inv_d_.push_back(inv);
     pred_q_.push_back((a0_ + a1_ * c) * inv);
     pred_qd_.push_back((a2_ + a4_ * c) * inv);
     pred_qdd_.push_back((a3_ + a5_ * c) * inv);
   }
 
+  // The vehicle's step.
   const Eigen::MatrixXd E = vehicle_.ContactMap();
+  Eigen::MatrixXd Fv = Eigen::MatrixXd::Zero(nc_, nc_);
+  auto row_major = [](const Eigen::MatrixXd& m) {
+    std::vector<double> v(static_cast<std::size_t>(m.rows()) * m.cols());
+    for (int i = 0; i < m.rows(); ++i)
+      for (int j = 0; j < m.cols(); ++j) v[static_cast<std::size_t>(i) * m.cols() + j] = m(i, j);
+    return v;
+  };
   if (nv_ > 0) {
     const Eigen::MatrixXd Khat = vehicle_.K + a1_ * vehicle_.C + a0_ * vehicle_.M;
-    Kinv_ = Khat.inverse();
-    B_ = Kinv_ * E;
-    Fv_ = E.transpose() * B_;
-    mass_diag_ = vehicle_.M.diagonal();
-    Cv_ = vehicle_.C;
+    const Eigen::MatrixXd Kinv = Khat.inverse();
+    const Eigen::MatrixXd B = Kinv * E;
+    Fv = E.transpose() * B;
+    vstep_.Kinv = row_major(Kinv);
+    vstep_.C = row_major(vehicle_.C);
+    vstep_.B = row_major(B);
+    vstep_.BT = row_major(B.transpose());
+    const Eigen::VectorXd m = vehicle_.M.diagonal();
+    vstep_.mass.assign(m.data(), m.data() + m.size());
     const Eigen::MatrixXd Kt = vehicle_.TyreStiffness().asDiagonal();
     const Eigen::MatrixXd Ktot = vehicle_.K + E * Kt * E.transpose();
     S_ = Kt - Kt * E.transpose() * Ktot.ldlt().solve(E * Kt);
   } else {
-    Fv_ = Eigen::MatrixXd::Zero(nc_, nc_);
     S_ = Eigen::MatrixXd::Zero(nc_, nc_);
   }
-  FW_ = Fv_ * Eigen::Map<const Eigen::VectorXd>(W_.data(), nc_);
-  Av_.assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
+  vstep_.Fv = row_major(Fv);
+  const Eigen::VectorXd FW = Fv * Eigen::Map<const Eigen::VectorXd>(W_.data(), nc_);
+  vstep_.FW.assign(FW.data(), FW.data() + FW.size());
+  vstep_.Av.assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
   for (int j = 0; j < nc_; ++j) {
-    for (int k = 0; k < nc_; ++k)
-      Av_[j * nc_ + k] = (j == k ? 1.0 : 0.0) + (k_[j] + a1_ * c_[j]) * Fv_(j, k);
+    for (int k = 0; k < nc_; ++k) vstep_.Av[j * nc_ + k] = (j == k ? 1.0 : 0.0) + kh_[j] * Fv(j, k);
   }
+  vstep_.Av_lu = vstep_.Av;
+  vstep_.Av_piv.assign(nc_, 0);
+  vstep_.Av_regular = FactorLU(nc_, vstep_.Av_lu.data(), vstep_.Av_piv.data());
   ComputeStaticReference();
 }
 
@@ -150,15 +173,15 @@ void Crossing::StaticDeflection(double front_x, double* w_points, double* w_cont
   for (int k : on) {
     for (int n = 0; n < nm_; ++n) q[n] -= phi[k * nm_ + n] * P[k] / omega2_[n];
   }
-  for (int p = 0; p < np_; ++p) {
+  for (int p = 0; p < no_; ++p) {
     double w = 0;
-    for (int n = 0; n < nm_; ++n) w += point_modes_[static_cast<std::size_t>(p) * nm_ + n] * q[n];
+    for (int n = 0; n < nm_; ++n) w += output_modes_[static_cast<std::size_t>(p) * nm_ + n] * q[n];
     w_points[p] = w;
   }
-  std::vector<double> res(np_);
+  std::vector<double> res(no_);
   for (int k : on) {
     residual_tracks_[track_of_[k]].EvaluateValues(mesh[k], res.data());
-    for (int p = 0; p < np_; ++p) w_points[p] -= res[p] * P[k];
+    for (int p = 0; p < no_; ++p) w_points[p] -= res[p] * P[k];
   }
   if (w_contacts) {
     for (int j = 0; j < nc_; ++j) w_contacts[j] = 0;
@@ -176,15 +199,15 @@ void Crossing::StaticDeflection(double front_x, double* w_points, double* w_cont
 
 void Crossing::ComputeStaticReference() {
   static_.step = solver_.static_step;
-  static_.w_max_abs.assign(np_, 0.0);
-  static_.at_front_x.assign(np_, 0.0);
+  static_.w_max_abs.assign(no_, 0.0);
+  static_.at_front_x.assign(no_, 0.0);
   const double end = length_ + vehicle_.length();
   const long count = static_cast<long>(std::ceil(end / static_.step));
-  std::vector<double> w(np_), wc(nc_);
+  std::vector<double> w(no_), wc(nc_);
   for (long i = 0; i <= count; ++i) {
     const double x = std::min(end, i * static_.step);
     StaticDeflection(x, w.data(), wc.data());
-    for (int p = 0; p < np_; ++p) {
+    for (int p = 0; p < no_; ++p) {
       if (std::abs(w[p]) > static_.w_max_abs[p]) {
         static_.w_max_abs[p] = std::abs(w[p]);
         static_.at_front_x[p] = x;
@@ -194,7 +217,7 @@ void Crossing::ComputeStaticReference() {
     for (int j = 0; j < nc_; ++j) static_.w_scale = std::max(static_.w_scale, std::abs(wc[j]));
   }
   // Post-condition: a DAF divides by these, so each must be a positive, finite number.
-  for (int p = 0; p < np_; ++p) {
+  for (int p = 0; p < no_; ++p) {
     if (!(static_.w_max_abs[p] > 0) || !std::isfinite(static_.w_max_abs[p]))
       throw ConfigError("points[" + std::to_string(p) + "]",
                         "the quasi-static reference deflection at " + points_[p].label + " is " +
@@ -205,24 +228,39 @@ void Crossing::ComputeStaticReference() {
                                      Num(static_.w_scale) + " m: no DAF can be formed");
 }
 
-void CrossingWorkspace::Prepare(const Crossing& c) {
-  if (nm_ == c.nm_ && nv_ == c.nv_ && nc_ == c.nc_ && np_ == c.np_) return;
-  nm_ = c.nm_, nv_ = c.nv_, nc_ = c.nc_, np_ = c.np_;
-  for (auto* v : {&q, &qd, &qdd, &qt, &ud, &qn}) v->assign(nm_, 0.0);
-  for (auto* v : {&Z, &Zd, &Zdd, &Zt, &uv, &rhs, &tmp}) v->assign(nv_, 0.0);
-  for (auto* v : {&phi, &psi, &phibar}) v->assign(static_cast<std::size_t>(nc_) * nm_, 0.0);
-  residual.assign(static_cast<std::size_t>(nc_) * np_, 0.0);
-  mesh.assign(nc_, MeshPoint{});
-  R.assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
-  w_res.assign(nc_, 0.0);
-  for (auto* v : {&A, &Afull, &G}) v->assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
-  for (auto* v : {&b, &bfull, &P, &Pn, &r, &rp, &p_max, &p_min, &p_sum, &p_sum2, &w_contact, &wt,
-                  &wxt, &wu, &zt, &zu})
-    v->assign(nc_, 0.0);
-  for (auto* v : {&w_points, &w_max, &t_max}) v->assign(np_, 0.0);
-  on_deck.assign(nc_, 0);
-  active.assign(nc_, 1);
-  lift.assign(nc_, 0);
+void BatchWorkspace::Prepare(const Crossing& c, int width) {
+  if (nm_ == c.nm_ && nv_ == c.nv_ && nc_ == c.nc_ && no_ == c.no_ && width_ == width &&
+      cw_ == c.contact_width_)
+    return;
+  cw_ = c.contact_width_;
+  nm_ = c.nm_, nv_ = c.nv_, nc_ = c.nc_, no_ = c.no_, width_ = width;
+  const std::size_t nc = static_cast<std::size_t>(nc_), nm = static_cast<std::size_t>(nm_);
+  Geometry& g = geometry_;
+  g.on.assign(nc, 0);
+  g.cv.assign(nc, 0.0);
+  g.mesh.assign(nc, MeshPoint{});
+  const std::size_t cw = static_cast<std::size_t>(c.contact_width_);
+  for (auto* v : {&g.phiT, &g.psiT, &g.phibarT}) v->assign(cw * nm, 0.0);
+  g.negpb.assign(nc * nm, 0.0);
+  g.negres.assign(nc * static_cast<std::size_t>(no_), 0.0);
+  for (auto* v : {&g.R, &g.negGT, &g.A, &g.LU}) v->assign(nc * nc, 0.0);
+  for (auto* v : {&g.G, &g.H}) v->assign(nc * cw, 0.0);
+  g.piv.assign(nc, 0);
+  for (auto* m : {&deck_.q, &deck_.qd, &deck_.qdd, &deck_.qt, &deck_.ud, &deck_.qn})
+    m->Resize(nm_, width);
+  for (auto* m :
+       {&vehicle_.Z, &vehicle_.Zd, &vehicle_.Zdd, &vehicle_.Zt, &vehicle_.uv, &vehicle_.tmp})
+    m->Resize(nv_, width);
+  ContactState& k = contact_;
+  for (auto* m : {&k.r, &k.rp, &k.wt, &k.wxt, &k.wu, &k.b, &k.P, &k.Pn, &k.w, &k.w_res, &k.dP,
+                  &k.p_max, &k.p_min, &k.p_sum, &k.p_sum2})
+    m->Resize(nc_, width);
+  k.active.assign(nc * width, 1);
+  k.lift.assign(nc * width, 0);
+  k.A.assign(nc * nc, 0.0);
+  k.x.assign(nc, 0.0);
+  for (auto* m : {&output_.value, &output_.max_abs, &output_.t_max}) m->Resize(no_, width);
+  lanes_.assign(width, LaneStatus{});
 }
 
 std::shared_ptr<Crossing> MakeCrossing(const CaseConfig& config,

@@ -2,30 +2,51 @@
 // paper, integrated by Newmark's method, and its quasi-static reference.
 //
 // A Crossing holds everything that does not change from one random road or speed to the next
-// (mode values along every wheel track and at the evaluation points, the vehicle's matrices, the
-// Newmark constants, the quasi-static reference); it is immutable after construction and shared
-// read-only by all threads. A CrossingWorkspace holds one thread's mutable state.
+// (mode values along every wheel track and at the outputs, the vehicle's matrices, the Newmark
+// constants, the quasi-static reference); it is immutable after construction and shared
+// read-only by all threads. A BatchWorkspace holds one thread's mutable state for a batch of
+// lanes: runs of the same crossing at the same speed on different roads, integrated in lockstep.
 //
-// Invariants of Run():
+// One step of a batch, in order (crossing_batch.cpp; each stage a function of that name):
+//   1. Kinematics    the wheels' positions, and everything that depends on them alone, once for
+//                    the batch: mode values and slopes under each wheel, the residual (static
+//                    correction) flexibilities, the step flexibilities G and H, the direct
+//                    coupling's contact matrix and its LU factors;
+//   2. Road          every lane's road height and slope under every wheel;
+//   3. Predict       every lane's Newmark predictors of the deck and the vehicle;
+//   4. ContactLaw    every lane's known part of the contact law;
+//   5. SolveContacts the contact forces: one back-substitution per lane on the shared factors
+//                    (a lane whose set of wheels on the road differs solves its own system), or
+//                    the paper's iterative coupling, lane by lane;
+//   6. UpdateDeck, UpdateVehicle  Newmark's updates with the step's forces;
+//   7. Record        every lane's outputs (modal part plus static correction), extremes, contact
+//                    statistics, divergence checks.
+//
+// Invariants of a run:
 //  - at t = 0 every DOF is zero with zero velocity, the foremost contact at x = -approach;
 //  - contact forces follow eq. 6: P_k = W_k + k (w + r - z) + c (dw/dt + v w_x + v r' - dz/dt),
 //    the deck carries -P_k at the wheel, a wheel off the deck sees w = 0;
-//  - deflections at the evaluation points and under the wheels are the modal response plus the
-//    static correction of the truncated modes (the full-basis static flexibility minus its
-//    kept-mode part), in the outputs and in the contact law alike, so the quasi-static part of
-//    every result is exact whatever the number of modes;
-//  - the time loop neither allocates nor locks;
-//  - the result depends only on (crossing, speed, road), never on the workspace's history.
+//  - deflections at the outputs and under the wheels are the modal response plus the static
+//    correction of the truncated modes (the full-basis static flexibility minus its kept-mode
+//    part), in the outputs and in the contact law alike, so the quasi-static part of every result
+//    is exact whatever the number of modes;
+//  - a lane's numbers are a function of (crossing, speed, its road) alone, bit for bit: the lanes
+//    of a batch do the same operations in the same order, nothing sums across lanes, every fused
+//    multiply-add is written as std::fma (the build contracts none), and what the lanes share is
+//    computed from the wheel positions alone; so batch size, batch mates, thread and order never
+//    change a bit;
+//  - the time loop neither allocates nor locks.
 #pragma once
 
 #include <Eigen/Dense>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "case_config.hpp"
 #include "deck_modes.hpp"
 #include "residual_coupling.hpp"
-#include "road_profile.hpp"
+#include "road_batch.hpp"
 #include "run_summary.hpp"
 #include "solver_config.hpp"
 #include "vehicle_model.hpp"
@@ -35,35 +56,56 @@ namespace bridgemc {
 // The quasi-static reference: the vehicle at rest on the flexible deck at each position, on a
 // smooth road. It depends on neither the road nor the speed.
 struct StaticReference {
-  std::vector<double> w_max_abs;   // per evaluation point (m)
+  std::vector<double> w_max_abs;   // per output (m)
   std::vector<double> at_front_x;  // position of the foremost contact at that maximum (m)
   double step = 0;                 // spacing of the positions (m)
-  // Largest static |w| anywhere it is computed (points and under the wheels): the deck's
+  // Largest static |w| anywhere it is computed (outputs and under the wheels): the deck's
   // static scale, against which a run's divergence is judged.
   double w_scale = 0;
 };
 
 // Receives every step of a run (for --history); called from the time loop, so it must not
-// allocate either: reserve in Begin().
+// allocate either: reserve in Begin(). Only a batch of one lane takes an observer.
 class StepObserver {
  public:
   virtual ~StepObserver() = default;
-  virtual void Begin(long steps, int points, int contacts) = 0;
-  // t, foremost contact x, deflection at every point, every contact force.
-  virtual void Step(double t, double front_x, const double* w_points, const double* forces) = 0;
+  virtual void Begin(long steps, int outputs, int contacts) = 0;
+  // t, foremost contact x, every output (deflection at every point), every contact force.
+  virtual void Step(double t, double front_x, const double* outputs, const double* forces) = 0;
 };
 
-class CrossingWorkspace;
+// The vehicle's part of a Newmark step, from its matrices: what the lanes of a batch share when
+// they share a vehicle. (Traffic with parameters drawn per sample gives each lane its own; the
+// batch then factors one contact matrix per distinct vehicle.)
+struct VehicleStep {
+  // Zt = Kinv (M (a0 Z + a2 Zd + a3 Zdd) + C (a1 Z + a4 Zd + a5 Zdd)), row-major nv x nv.
+  std::vector<double> Kinv, C, mass;
+  std::vector<double> B;   // Kinv E, nv x nc: the vehicle's response to contact forces
+  std::vector<double> BT;  // its transpose, nc x nv
+  std::vector<double> Fv;  // E^T Kinv E, nc x nc: wheel displacement per contact force
+  std::vector<double> FW;  // Fv W
+  // The contact system with the deck held still, I + diag(k + a1 c) Fv (nc x nc), and its LU
+  // factors: the vehicle's half of the iterative coupling.
+  std::vector<double> Av, Av_lu;
+  std::vector<int> Av_piv;
+  bool Av_regular = true;
+};
+
+class BatchWorkspace;
 
 class Crossing {
  public:
   Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, double path_y,
            std::vector<EvalPoint> points, SolverConfig solver, ContactConfig contact);
 
-  // Integrates one crossing at `speed` (m/s) on the given profiles (left and right wheel
-  // tracks; pass the same profile twice for a shared road).
-  RunSummary Run(double speed, const RoadProfile& left, const RoadProfile& right,
-                 CrossingWorkspace* ws, StepObserver* observer = nullptr) const;
+  // Integrates `lanes` runs at `speed` (m/s) in lockstep, lane l on the profiles of lane l of
+  // `left` and `right` (pass the same batch twice for a shared road); summaries into out[0..).
+  // A batch of one may take an observer.
+  void RunBatch(double speed, const RoadBatch& left, const RoadBatch& right, int lanes,
+                BatchWorkspace* ws, RunSummary* out, StepObserver* observer = nullptr) const;
+  // One run: a batch of one lane.
+  RunSummary Run(double speed, const RoadBatch& left, const RoadBatch& right, BatchWorkspace* ws,
+                 StepObserver* observer = nullptr) const;
 
   const StaticReference& static_reference() const { return static_; }
   const VehicleModel& vehicle() const { return vehicle_; }
@@ -72,18 +114,17 @@ class Crossing {
   const SolverConfig& solver() const { return solver_; }
   const ContactConfig& contact() const { return contact_; }
   double path_y() const { return path_y_; }
-  // Time steps of a run at `speed` (m/s).
+  // Time steps of a run at `speed` (m/s), or -1 beyond limits::kMaxSteps.
   long StepCount(double speed) const;
-  // Quasi-static deflections at every point with the foremost contact at x (m); if w_contacts
+  // Quasi-static deflections at every output with the foremost contact at x (m); if w_contacts
   // is given, the deflection under every wheel too (0 for a wheel off the deck).
-  void StaticDeflection(double front_x, double* w_points, double* w_contacts = nullptr) const;
+  void StaticDeflection(double front_x, double* w_outputs, double* w_contacts = nullptr) const;
 
  private:
-  friend class CrossingWorkspace;
+  friend class BatchWorkspace;
+  template <int W>
+  friend class BatchRun;
   void ComputeStaticReference();
-  // Contact forces of one step from the linear system Afull P = bfull (rows of the contact law),
-  // with unilateral contact by an active set; false with *error set if it does not settle.
-  bool SolveContacts(CrossingWorkspace& ws, bool unilateral, std::string* error) const;
 
   std::shared_ptr<const DeckModes> deck_;
   VehicleModel vehicle_;
@@ -92,58 +133,29 @@ class Crossing {
   SolverConfig solver_;
   ContactConfig contact_;
 
-  int nm_ = 0, nv_ = 0, nc_ = 0, np_ = 0;
-  double length_ = 0;  // deck length
+  int nm_ = 0, nv_ = 0, nc_ = 0, no_ = 0;  // modes, vehicle DOFs, contacts, outputs
+  int contact_width_ = 0;                  // nc rounded up to 8 or 16 (the tables' stride)
+  double length_ = 0;                      // deck length
   // Contacts.
-  std::vector<double> behind_, k_, c_, W_;
+  std::vector<double> behind_, k_, c_, kh_, W_;
   std::vector<int> dof_, track_of_, left_road_;
   std::vector<ModeTrack> tracks_;
-  // Per track, the residual static flexibility of every evaluation point (rows = points).
+  // Outputs (today the deflections at the evaluation points): modal coefficients, row-major
+  // no x nm, and per wheel track the residual static flexibility of every output (rows).
+  std::vector<double> output_modes_, output_modes_T_;  // and its transpose, nm x no
   std::vector<ModeTrack> residual_tracks_;
   // Residual static flexibility between every pair of wheels: the static correction at the
   // contacts, so that the tyres meet a deck as flexible as the full basis makes it.
   ResidualCoupling contact_residual_;
   double w_ref_ = 0;  // largest static wheel load: the scale of contact-force tolerances
-  // Modes at the evaluation points, row-major np x nm.
-  std::vector<double> point_modes_;
   // Newmark constants and the deck's modal step (diagonal).
   double a0_, a1_, a2_, a3_, a4_, a5_;
-  std::vector<double> omega2_, damp_, inv_d_, pred_q_, pred_qd_, pred_qdd_;
-  // Vehicle step: Zt = Kinv (M (a0 Z + a2 Zd + a3 Zdd) + C (a1 Z + a4 Zd + a5 Zdd)).
-  Eigen::MatrixXd Kinv_, B_;  // B = Kinv E
-  Eigen::MatrixXd Fv_;        // E^T Kinv E: wheel displacement per contact force
-  Eigen::VectorXd FW_;        // Fv W
-  // Contact system with the deck held still: I + diag(k + a1 c) Fv (row-major), the vehicle's
-  // half of the iterative coupling.
-  std::vector<double> Av_;
-  Eigen::VectorXd mass_diag_;
-  Eigen::MatrixXd Cv_;
+  std::vector<double> omega2_, inv_d_, pred_q_, pred_qd_, pred_qdd_;
+  VehicleStep vstep_;
   // Quasi-static: S = K_t - K_t E^T (K + E K_t E^T)^-1 E K_t, the vehicle's static stiffness
   // seen at the contacts.
   Eigen::MatrixXd S_;
   StaticReference static_;
-};
-
-class CrossingWorkspace {
- public:
-  // Sizes every buffer for `crossing`; only this allocates.
-  void Prepare(const Crossing& crossing);
-
- private:
-  friend class Crossing;
-  int nm_ = -1, nv_ = -1, nc_ = -1, np_ = -1;
-  std::vector<double> q, qd, qdd, qt, ud, qn;
-  std::vector<double> Z, Zd, Zdd, Zt, uv, rhs, tmp;
-  std::vector<double> phi, psi, phibar;  // nc x nm, row per contact
-  std::vector<double> residual;          // nc x np: residual flexibility of each point
-  std::vector<MeshPoint> mesh;           // where each wheel stands on the element mesh
-  std::vector<double> R;                 // nc x nc residual flexibility between wheels
-  std::vector<double> w_res;             // residual deflection under each wheel
-  std::vector<double> A, Afull, G, b, bfull, P, Pn;
-  std::vector<double> r, rp, w_points, w_contact, wt, wxt, wu, zt, zu;
-  std::vector<int> on_deck, active;
-  std::vector<double> p_max, p_min, p_sum, p_sum2, w_max, t_max;
-  std::vector<long> lift;
 };
 
 // Builds the crossing of a case on its load path `load_case` (1-based), or at `path_y` (m) when
@@ -151,5 +163,88 @@ class CrossingWorkspace {
 std::shared_ptr<Crossing> MakeCrossing(const CaseConfig& config,
                                        std::shared_ptr<const DeckModes> deck,
                                        const VehicleConfig& vehicle, double path_y);
+
+// Rows of one quantity for every lane of a batch, lanes contiguous: row(i)[l].
+class LaneMatrix {
+ public:
+  void Resize(int rows, int lanes) {
+    rows_ = rows, lanes_ = lanes;
+    data_.assign(static_cast<std::size_t>(rows) * lanes, 0.0);
+  }
+  double* row(int i) { return data_.data() + static_cast<std::size_t>(i) * lanes_; }
+  const double* row(int i) const { return data_.data() + static_cast<std::size_t>(i) * lanes_; }
+  double& operator()(int i, int l) { return data_[static_cast<std::size_t>(i) * lanes_ + l]; }
+  double operator()(int i, int l) const { return data_[static_cast<std::size_t>(i) * lanes_ + l]; }
+  void Fill(double v) { std::fill(data_.begin(), data_.end(), v); }
+  int rows() const { return rows_; }
+
+ private:
+  int rows_ = 0, lanes_ = 0;
+  std::vector<double> data_;
+};
+
+class BatchWorkspace {
+ public:
+  // Sizes every buffer for `crossing` and `width` lanes; only this allocates.
+  void Prepare(const Crossing& crossing, int width);
+
+  // What depends on the wheel positions alone, shared by the lanes.
+  struct Geometry {
+    std::vector<int> on;          // nc: the wheel is on the deck
+    std::vector<double> cv;       // nc: c_j v, the tyre dashpots at the batch's speed
+    std::vector<MeshPoint> mesh;  // nc: where it stands on the element mesh
+    // nm x cw (Crossing::contact_width_), a column per wheel, zero for a wheel off the deck and
+    // in the padding: mode values and x-slopes under each wheel, and phibar = phi / d, the
+    // deck's step response to a unit force.
+    std::vector<double> phiT, psiT, phibarT;
+    std::vector<double> negpb;   // nc x nm: -phibar, a row per wheel (zero off the deck)
+    std::vector<double> negres;  // nc x no: minus the residual flexibility of each output
+    std::vector<double> R;       // nc x nc: residual flexibility between wheels
+    std::vector<double> G, H;    // nc x cw: step flexibility (value, slope) between wheels
+    std::vector<double> negGT;   // nc x nc: -G transposed
+    std::vector<double> A, LU;   // nc x nc: direct coupling's contact matrix, its factors
+    std::vector<int> piv;        // nc: LU's row exchanges
+    bool regular = true;         // A was regular
+  };
+  // Per lane: the deck's modal state and predictors (nm x W).
+  struct DeckState {
+    LaneMatrix q, qd, qdd, qt, ud, qn;
+  };
+  // Per lane: the vehicle's state and predictors (nv x W).
+  struct VehicleState {
+    LaneMatrix Z, Zd, Zdd, Zt, uv, tmp;
+  };
+  // Per lane and contact (nc x W): road, contact law, forces, statistics.
+  struct ContactState {
+    LaneMatrix r, rp, wt, wxt, wu, b, P, Pn, w, w_res, dP;
+    LaneMatrix p_max, p_min, p_sum, p_sum2;
+    std::vector<unsigned char> active;  // nc x W: on the road (unilateral contact)
+    std::vector<long> lift;             // nc x W: steps off the road
+    std::vector<double> A, x;           // nc x nc, nc: one lane's own system
+  };
+  // Per lane and output (no x W): value, extremes.
+  struct OutputState {
+    LaneMatrix value, max_abs, t_max;
+  };
+  // Per lane: how the run is going.
+  struct LaneStatus {
+    bool ok = true;
+    std::string error;
+    long lift_steps = 0, iterations = 0;
+    double deck_max = 0, p_abs_max = 0;
+  };
+
+ private:
+  template <int W>
+  friend class BatchRun;
+  friend class Crossing;
+  int nm_ = -1, nv_ = -1, nc_ = -1, no_ = -1, width_ = -1, cw_ = -1;
+  Geometry geometry_;
+  DeckState deck_;
+  VehicleState vehicle_;
+  ContactState contact_;
+  OutputState output_;
+  std::vector<LaneStatus> lanes_;
+};
 
 }  // namespace bridgemc

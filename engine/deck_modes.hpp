@@ -54,6 +54,18 @@ class ModeTrack {
   void Evaluate(double x, double* phi, double* dphidx) const {
     Evaluate(beam_->At(x), phi, dphidx);
   }
+  // The same, row m written at phi[m * stride] (a column of a row-major table).
+  void EvaluateStrided(const MeshPoint& p, double* __restrict phi, double* __restrict dphidx,
+                       int stride) const {
+    const int n = mode_count();
+    const double* __restrict c = dofs_.data() + static_cast<std::ptrdiff_t>(2 * p.element) * n;
+    for (int m = 0; m < n; ++m) {
+      phi[m * stride] =
+          p.n[0] * c[m] + p.n[1] * c[n + m] + p.n[2] * c[2 * n + m] + p.n[3] * c[3 * n + m];
+      dphidx[m * stride] =
+          p.dn[0] * c[m] + p.dn[1] * c[n + m] + p.dn[2] * c[2 * n + m] + p.dn[3] * c[3 * n + m];
+    }
+  }
   // Values only.
   void EvaluateValues(const MeshPoint& p, double* __restrict value) const {
     const int n = mode_count();

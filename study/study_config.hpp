@@ -31,6 +31,10 @@ struct StoppingRule {
   bool IsValid(std::string* error) const;
 };
 
+// Samples of one cell that run in lockstep (a batch): 16, the fastest width measured (README,
+// "Performance": 1190 sims/s on one core against 950 at 8 and 180 at 1).
+constexpr int kDefaultBatch = 16;
+
 struct WriterConfig {
   // A transaction commits after this many samples ...
   int batch_samples = 64;

@@ -209,38 +209,60 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const 
   SignalGuard signals;
   writer.Start();
   const auto start = std::chrono::steady_clock::now();
-  // Tasks in the order (sample, cell), interleaved by sample index so that every cell's
-  // statistics grow together; enumerated on the fly, never held as a list.
-  const long ntasks = static_cast<long>(config.samples_per_cell) * ncells;
+  // Tasks are batches of one cell: samples b B .. (b + 1) B - 1 of cell c, in the order
+  // (b, c), so that every cell's statistics grow together; enumerated on the fly, never held as
+  // a list. A batch's lanes are the samples of its range still needed (a resumed cell's batch may
+  // be short); a sample's numbers do not depend on its batch (crossing.hpp).
+  const int batch = std::clamp(options.batch, 1, kMaxBatch);
+  const long per_cell = (config.samples_per_cell + batch - 1) / batch;
+  const long ntasks = per_cell * ncells;
 
 #pragma omp parallel num_threads(options.threads)
   {
     RunWorkspace ws;
+    std::vector<RoadSample> roads(batch);
+    std::vector<RunSummary> runs(batch);
+    std::vector<int> samples;
+    samples.reserve(batch);
 #pragma omp for schedule(dynamic, 1)
     for (long t = 0; t < ntasks; ++t) {
       if (g_signal.load(std::memory_order_relaxed) != 0 || writer.failed()) continue;
-      const Task task{static_cast<int>(t % ncells), static_cast<int>(t / ncells)};
-      const Cell& cell = cells[task.cell];
-      if (task.sample >= CellBudget(config, cell)) continue;
-      if (std::binary_search(have[task.cell].begin(), have[task.cell].end(), task.sample)) continue;
-      if (!writer.Needed(task.cell, task.sample)) continue;
-      storage::SampleRecord record;
-      try {
-        const auto sample = static_cast<std::uint32_t>(task.sample);
-        const double ar = SampleAr(config, cell, sample);
-        const SampleRandom random(config.master_seed, static_cast<std::uint32_t>(cell.index),
-                                  sample);
-        const RoadSample road = DrawRoadSample(config.base.road, runner.terms(), ar, random);
-        RunSummary run = runner.Run(plan.crossing(cell.index), cell.speed_kmh, road, &ws);
-        if (options.inject) options.inject(cell, task.sample, &run);
-        record = ToRecord(cell, task.sample, ar, run);
-      } catch (const std::exception& e) {
-        record.cell_index = cell.index;
-        record.sample_index = task.sample;
-        record.ok = false;
-        record.error = std::string("exception: ") + e.what();
+      const int c = static_cast<int>(t % ncells);
+      const Cell& cell = cells[c];
+      const int first = static_cast<int>(t / ncells) * batch;
+      const int last = std::min(first + batch, CellBudget(config, cell));
+      samples.clear();
+      for (int i = first; i < last; ++i) {
+        if (!std::binary_search(have[c].begin(), have[c].end(), i) && writer.Needed(c, i))
+          samples.push_back(i);
       }
-      writer.Submit(std::move(record));
+      if (samples.empty()) continue;
+      const int lanes = static_cast<int>(samples.size());
+      std::vector<storage::SampleRecord> records(lanes);
+      try {
+        for (int l = 0; l < lanes; ++l) {
+          const auto sample = static_cast<std::uint32_t>(samples[l]);
+          const double ar = SampleAr(config, cell, sample);
+          const SampleRandom random(config.master_seed, static_cast<std::uint32_t>(cell.index),
+                                    sample);
+          roads[l] = DrawRoadSample(config.base.road, runner.terms(), ar, random);
+        }
+        runner.RunBatch(plan.crossing(cell.index), cell.speed_kmh, roads.data(), lanes, &ws,
+                        runs.data());
+        for (int l = 0; l < lanes; ++l) {
+          if (options.inject) options.inject(cell, samples[l], &runs[l]);
+          records[l] = ToRecord(cell, samples[l], roads[l].A_r, runs[l]);
+        }
+      } catch (const std::exception& e) {
+        for (int l = 0; l < lanes; ++l) {
+          records[l] = storage::SampleRecord{};
+          records[l].cell_index = cell.index;
+          records[l].sample_index = samples[l];
+          records[l].ok = false;
+          records[l].error = std::string("exception: ") + e.what();
+        }
+      }
+      for (auto& r : records) writer.Submit(std::move(r));
     }
   }
   const double wall =
@@ -266,23 +288,34 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const 
     return Finished(report, msg.str());
   }
   // What this run added to the file, counted in the file: samples a stopped cell dropped are
-  // not in it, so this agrees with `study status`.
-  report.samples_run = store.SamplesDone() - done_before;
-  report.sims_per_s = wall > 0 ? writer.submitted() / wall : 0;
-  if (g_signal != 0) {
-    report.outcome = RunReport::kInterrupted;
-    UpdateStatistics(store);
-    store.MarkState(StudyState::kInterrupted,
-                    "stopped by signal " + std::to_string(g_signal.load()));
-    msg << "interrupted: " << store.SamplesDone()
-        << " samples are in the file; resume with: " << options.resume_command;
-  } else {
-    report.outcome = RunReport::kComplete;
-    UpdateStatistics(store);
-    store.MarkState(StudyState::kComplete);
-    msg << "study complete: " << report.samples_run << " samples stored in " << wall << " s ("
-        << report.sims_per_s << " sims/s on " << options.threads << " thread"
-        << (options.threads > 1 ? "s" : "") << ")";
+  // not in it, so this agrees with `study status`. The statistics and the final state are
+  // writes too: a storage error there is reported like one during the run (every sample is
+  // committed; the next resume recomputes the statistics and completes the study).
+  try {
+    report.samples_run = store.SamplesDone() - done_before;
+    report.sims_per_s = wall > 0 ? writer.submitted() / wall : 0;
+    if (g_signal != 0) {
+      report.outcome = RunReport::kInterrupted;
+      UpdateStatistics(store);
+      store.MarkState(StudyState::kInterrupted,
+                      "stopped by signal " + std::to_string(g_signal.load()));
+      msg << "interrupted: " << store.SamplesDone()
+          << " samples are in the file; resume with: " << options.resume_command;
+    } else {
+      report.outcome = RunReport::kComplete;
+      UpdateStatistics(store);
+      store.MarkState(StudyState::kComplete);
+      msg << "study complete: " << report.samples_run << " samples stored in " << wall << " s ("
+          << report.sims_per_s << " sims/s on " << options.threads << " thread"
+          << (options.threads > 1 ? "s" : "") << ")";
+    }
+  } catch (const storage::SqliteError& e) {
+    report.outcome = RunReport::kStorageError;
+    report.storage_condition = e.disk_full() || e.read_only() || e.io_error();
+    msg.str("");
+    msg << "the study file cannot be written: " << e.what()
+        << "\nno committed sample is lost; when the file is writable again, resume with: "
+        << options.resume_command;
   }
   return Finished(report, msg.str());
 }

@@ -18,6 +18,8 @@ namespace bridgemc::study {
 struct RunOptions {
   // Worker threads (OpenMP).
   int threads = 1;
+  // Samples of one cell run in lockstep (1..kMaxBatch): a matter of speed only.
+  int batch = kDefaultBatch;
   // Draw a progress bar (a terminal) instead of plain progress lines.
   bool tty = false;
   // Where progress and the final line go.

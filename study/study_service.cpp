@@ -28,6 +28,7 @@ ServiceResult Execute(StudyStore& store, const StudyConfig& config, const StudyP
                       const std::string& db, const ServiceOptions& options) {
   RunOptions opt;
   opt.threads = options.threads;
+  opt.batch = options.batch;
   opt.tty = options.tty;
   opt.out = options.out;
   opt.resume_command = "bridgemc study resume --db " + db;

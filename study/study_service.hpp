@@ -30,6 +30,7 @@ struct ServiceResult {
 
 struct ServiceOptions {
   int threads = 1;
+  int batch = kDefaultBatch;    // samples in lockstep
   bool tty = false;             // progress bar on a terminal
   std::ostream* out = nullptr;  // progress
   // Printed as they are found, before the run starts (may be null).

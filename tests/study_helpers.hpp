@@ -26,12 +26,13 @@ inline json Study(int samples, std::vector<std::string> classes = {"C"},
 }
 
 // arm: called once the study is marked running, just before its samples run (fault injection).
-// inject: see RunOptions::inject.
+// inject: see RunOptions::inject; batch: samples in lockstep.
 inline bridgemc::study::RunReport RunInProcess(
     const std::string& db, const json& study, int threads, const char* vfs = nullptr,
     bool create = true, const std::function<void()>& arm = {},
     const std::function<void(const bridgemc::study::Cell&, int, bridgemc::RunSummary*)>& inject =
-        {}) {
+        {},
+    int batch = bridgemc::study::kDefaultBatch) {
   const auto config = bridgemc::study::ParseStudyConfig(study);
   std::unique_ptr<bridgemc::storage::StudyStore> store =
       create ? bridgemc::storage::StudyStore::Create(
@@ -45,6 +46,7 @@ inline bridgemc::study::RunReport RunInProcess(
   opt.out = &out;
   opt.resume_command = "resume";
   opt.inject = inject;
+  opt.batch = batch;
   return bridgemc::study::RunStudy(*store, config, opt);
 }
 
@@ -63,6 +65,23 @@ inline std::vector<StatsRow> DafStats(const std::string& db) {
     for (int c = 0; c < 12; ++c) r.push_back(s.IsNull(c) ? std::nan("") : s.Double(c));
     r.push_back(static_cast<double>(
         std::hash<std::string>{}(s.Text(12) + "|" + s.Text(13) + "|" + s.Text(14))));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// Every stored result, (cell, sample, point, daf, w_dyn, w_sta) in that order, as numbers.
+inline std::vector<StatsRow> SamplePoints(const std::string& db) {
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  auto s = store->db().Prepare(
+      "SELECT c.cell_index, s.sample_index, p.point_index, sp.daf, sp.w_dyn_max_abs, "
+      "sp.w_sta_max_abs FROM sample_points sp JOIN samples s ON s.id = sp.sample_id JOIN cells c "
+      "ON c.id = s.cell_id JOIN points p ON p.id = sp.point_id ORDER BY c.cell_index, "
+      "s.sample_index, p.point_index");
+  std::vector<StatsRow> rows;
+  while (s.Step()) {
+    StatsRow r;
+    for (int c = 0; c < 6; ++c) r.push_back(s.Double(c));
     rows.push_back(r);
   }
   return rows;

@@ -41,3 +41,26 @@ TEST_CASE("the time loop does not allocate", "[unit]") {
     CHECK(fast_allocs < 100);
   }
 }
+
+TEST_CASE("a batch's time loop does not allocate either", "[unit]") {
+  bridgemc::CaseConfig c = testcase::Paper();
+  testcase::Runner run(c);
+  std::vector<bridgemc::RoadSample> roads;
+  for (int i = 0; i < 16; ++i)
+    roads.push_back(bridgemc::DrawRoadSample(c.road, run.runner.terms(), c.road.EffectiveAr(),
+                                             bridgemc::SampleRandom(1, 0, i)));
+  std::vector<bridgemc::RunSummary> out(16);
+  auto batch = [&](double kmh) {
+    run.runner.RunBatch(*run.crossing, kmh, roads.data(), 16, &run.ws, out.data());
+  };
+  batch(100.0);  // warm the workspace
+  long before = g_allocations;
+  batch(100.0);
+  const long fast = g_allocations - before;
+  const long fast_steps = out[0].steps;
+  before = g_allocations;
+  batch(50.0);
+  const long slow = g_allocations - before;
+  REQUIRE(out[0].steps > fast_steps + 3000);
+  CHECK(fast == slow);
+}

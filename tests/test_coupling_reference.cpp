@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "engine_cases.hpp"
+#include "road_profile.hpp"
 
 using namespace bridgemc;
 

@@ -334,7 +334,7 @@ TEST_CASE("a study reached through a symbolic link is the same study, locked onc
 TEST_CASE("a study file removed while it runs is reported, not called complete", "[study][cli]") {
   testutil::TempDir dir;
   const std::string db = dir.File("gone.sqlite");
-  const std::string study = Study(dir, [](json& j) { j["samples_per_cell"] = 600; });
+  const std::string study = Study(dir, [](json& j) { j["samples_per_cell"] = 6000; });
   const pid_t pid = testutil::Spawn({"study", "run", study, "--db", db}, dir.File("log.txt"));
   bool running = false;
   for (int i = 0; i < 200 && !running; ++i) {

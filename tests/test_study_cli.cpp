@@ -41,10 +41,14 @@ TEST_CASE("SIGKILL at random moments, resumed each time: statistics identical to
           "[study][long]") {
   // Short form: 3 kills; BRIDGEMC_LONG=1: 10 kills, alternating 1 and 2 threads on resume.
   testutil::TempDir dir;
-  const std::string study = WriteStudy(dir, 800);
+  const std::string study = WriteStudy(dir, 2400);
   const std::string log = dir.File("log.txt");
+  const auto t0 = std::chrono::steady_clock::now();
   REQUIRE(Run(Exe() + " study run " + study + " --db " + dir.File("ref2.sqlite") + " --threads 2")
               .exit_code == 0);
+  // Kills fall inside the run: the window scales with how long an undisturbed run takes here.
+  const double duration =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   REQUIRE(Run(Exe() + " study run " + study + " --db " + dir.File("ref1.sqlite") + " --threads 1")
               .exit_code == 0);
   const auto ref = studytest::DafStats(dir.File("ref2.sqlite"));
@@ -54,7 +58,7 @@ TEST_CASE("SIGKILL at random moments, resumed each time: statistics identical to
   const int kills = LongForm() ? 10 : 3;
   std::random_device rd;
   std::mt19937 rng(rd());
-  std::uniform_real_distribution<double> when(0.05, 1.0);
+  std::uniform_real_distribution<double> when(0.05 * duration, 0.8 * duration);
   int killed_mid_run = 0;
   for (int k = 0; k <= kills; ++k) {
     const std::string threads = (LongForm() && k % 2) ? "1" : "2";
@@ -79,13 +83,13 @@ TEST_CASE("SIGKILL at random moments, resumed each time: statistics identical to
   CHECK(killed_mid_run >= 1);
   auto store = bridgemc::storage::StudyStore::Open(db, true);
   CHECK(store->Study().state == bridgemc::storage::StudyState::kComplete);
-  CHECK(store->SamplesDone() == 800);  // every sample exactly once (and UNIQUE forbids twice)
+  CHECK(store->SamplesDone() == 2400);  // every sample exactly once (and UNIQUE forbids twice)
   CHECK(studytest::Identical(studytest::DafStats(db), ref));
 }
 
 TEST_CASE("a second run or resume of a running study is refused", "[study][cli]") {
   testutil::TempDir dir;
-  const std::string study = WriteStudy(dir, 1000);
+  const std::string study = WriteStudy(dir, 8000);  // ~8 s on one thread: still running below
   const std::string db = dir.File("s.sqlite");
   const pid_t pid =
       testutil::Spawn({"study", "run", study, "--db", db, "--threads", "1"}, dir.File("log.txt"));
@@ -101,8 +105,8 @@ TEST_CASE("a second run or resume of a running study is refused", "[study][cli]"
   const json j = json::parse(status.out);
   CHECK(j["state"] == "running");
   CHECK(j["running"] == true);
-  CHECK(j["samples_needed"] == 1000);
-  CHECK(j["samples_done"].get<long>() < 1000);
+  CHECK(j["samples_needed"] == 8000);
+  CHECK(j["samples_done"].get<long>() < 8000);
   kill(pid, SIGKILL);
   testutil::Wait(pid);
   const json after = json::parse(Run(Exe() + " study status --db " + db + " --json").out);
@@ -113,7 +117,7 @@ TEST_CASE("a second run or resume of a running study is refused", "[study][cli]"
 TEST_CASE("SIGTERM finishes the samples in flight, commits, and says how to resume",
           "[study][cli]") {
   testutil::TempDir dir;
-  const std::string study = WriteStudy(dir, 1000);
+  const std::string study = WriteStudy(dir, 6000);  // ~3 s on two threads: SIGTERM lands mid-run
   const std::string db = dir.File("s.sqlite");
   const std::string log = dir.File("log.txt");
   const pid_t pid = testutil::Spawn({"study", "run", study, "--db", db, "--threads", "2"}, log);
@@ -129,10 +133,10 @@ TEST_CASE("SIGTERM finishes the samples in flight, commits, and says how to resu
     auto store = bridgemc::storage::StudyStore::Open(db, true);
     CHECK(store->Study().state == bridgemc::storage::StudyState::kInterrupted);
     CHECK(store->SamplesDone() > 0);
-    CHECK(store->SamplesDone() < 1000);
+    CHECK(store->SamplesDone() < 6000);
   }
   CHECK(Run(Exe() + " study resume --db " + db + " --threads 2").exit_code == 0);
-  CHECK(bridgemc::storage::StudyStore::Open(db, true)->SamplesDone() == 1000);
+  CHECK(bridgemc::storage::StudyStore::Open(db, true)->SamplesDone() == 6000);
   const auto done = Run(Exe() + " study resume --db " + db);
   CHECK(done.exit_code == 0);
   CHECK_THAT(done.out, Catch::Contains("complete already"));
@@ -189,7 +193,7 @@ TEST_CASE("a read-only study file stops resume with a clear error", "[study][cli
   testutil::TempDir dir;
   const std::string db = dir.File("s.sqlite");
   const pid_t pid =
-      testutil::Spawn({"study", "run", WriteStudy(dir, 400), "--db", db}, dir.File("log.txt"));
+      testutil::Spawn({"study", "run", WriteStudy(dir, 4000), "--db", db}, dir.File("log.txt"));
   Sleep(0.5);
   kill(pid, SIGKILL);
   testutil::Wait(pid);

@@ -207,13 +207,31 @@ TEST_CASE("a full disk or a read-only file stops the study, and nothing committe
   // study must stop with a storage error, leave a consistent file, and complete on resume with
   // exactly the statistics of an undisturbed run.
   testutil::TempDir dir;
-  const json s = studytest::Study(40, {"C"}, {100.0});
+  json s = studytest::Study(40, {"C"}, {100.0});
+  // Commits by count (every 4 samples), not by time.
+  s["writer"] = {{"batch_samples", 4}, {"batch_seconds", 3600}};
   REQUIRE(studytest::RunInProcess(dir.File("base.sqlite"), s, 2).outcome ==
           study::RunReport::kComplete);
   const auto baseline = studytest::DafStats(dir.File("base.sqlite"));
   const char* vfs = faultvfs::Name();
+  // How many writes an undisturbed run makes through the VFS: the faults fall at fractions of
+  // it (a faster engine commits fewer times; fixed counts would fall after the end).
+  long writes = 0;
+  {
+    const auto config = study::ParseStudyConfig(s);
+    storage::StudyStore::Create(dir.File("count.sqlite"),
+                                study::DescribeNewStudy(config, s.dump()));
+    REQUIRE(studytest::RunInProcess(dir.File("count.sqlite"), s, 2, vfs, false, [] {
+              faultvfs::FailAfter(1L << 40, SQLITE_FULL);
+            }).outcome == study::RunReport::kComplete);
+    writes = faultvfs::Writes();
+    faultvfs::Disarm();
+  }
+  REQUIRE(writes > 20);
   for (int code : {SQLITE_FULL, SQLITE_READONLY, SQLITE_IOERR_WRITE}) {
-    for (long after : {3L, 17L, 40L, 90L}) {
+    // The writer commits what has queued when it wakes, so the count varies from run to run by
+    // some tens of percent: the faults stay within the first half.
+    for (long after : {3L, writes / 6, writes / 3, writes / 2}) {
       INFO("code " << code << ", failing after " << after << " writes");
       std::string name = "f";  // appended: GCC 12 warns falsely (-Wrestrict) on "f" + std::string&&
       name += std::to_string(code) + "_" + std::to_string(after) + ".sqlite";

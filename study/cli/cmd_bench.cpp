@@ -1,8 +1,10 @@
-// bridgemc bench [CONFIG] [--threads N] [--seconds S] [--json]
+// bridgemc bench [CONFIG] [--threads N] [--batch B] [--seconds S] [--json]
 //
 // Runs the default paper case (100 km/h, load case 3, ISO class C, 25 modes, dt = 1 ms) or the
-// given case over and over, each run on a new random road as a study would, and reports the
-// throughput. Setup (modes, static reference) is timed apart: a study pays it once.
+// given case over and over, each run on a new random road as a study would, in batches of B runs
+// in lockstep (the study's default unless given), and reports the throughput. Setup (modes,
+// static reference) is timed apart: a study pays it once. The road's FFT is timed apart too, as
+// a share of a run.
 #include <omp.h>
 
 #include <chrono>
@@ -11,6 +13,7 @@
 
 #include "case_runner.hpp"
 #include "cli_common.hpp"
+#include "study_config.hpp"
 
 namespace bridgemc::cli {
 
@@ -33,14 +36,19 @@ int RunBench(const std::vector<std::string>& args) {
   o.add_options()("config", po::value<std::string>(),
                   "case configuration (default: the paper case)")(
       "threads", po::value<int>()->default_value(1), "worker threads")(
+      "batch", po::value<int>()->default_value(study::kDefaultBatch), "runs in lockstep (1..16)")(
       "seconds", po::value<double>()->default_value(3.0),
       "approximate duration of the measurement")("json", "print JSON");
   po::positional_options_description pos;
   pos.add("config", 1);
   po::variables_map vm;
-  if (!Parse(args, o, pos, "bridgemc bench [CONFIG] [--threads N] [--seconds S] [--json]", &vm))
+  if (!Parse(args, o, pos,
+             "bridgemc bench [CONFIG] [--threads N] [--batch B] [--seconds S] [--json]", &vm))
     return kOk;
   const int threads = ThreadsOption(vm, "bench");
+  const int batch = vm["batch"].as<int>();
+  if (batch < 1 || batch > kMaxBatch)
+    throw UsageError("--batch: must be from 1 to " + std::to_string(kMaxBatch));
   const double seconds = vm["seconds"].as<double>();
   if (!(seconds > 0) || !(seconds <= 3600)) throw UsageError("--seconds: must be > 0 and <= 3600");
 
@@ -59,41 +67,70 @@ int RunBench(const std::vector<std::string>& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double A_r = config.road.EffectiveAr();
 
-  // Calibrate on one run, then size the batch for the requested duration.
+  // Calibrate on one batch, then size the measurement for the requested duration.
+  auto roads_of = [&](long first, std::vector<RoadSample>* roads) {
+    for (int l = 0; l < batch; ++l)
+      (*roads)[l] =
+          DrawRoadSample(config.road, runner.terms(), A_r,
+                         SampleRandom(config.road.seed, 0, static_cast<std::uint32_t>(first + l)));
+  };
+  std::vector<RoadSample> probe(batch);
+  std::vector<RunSummary> probe_out(batch);
   RunWorkspace probe_ws;
-  const RoadSample probe =
-      DrawRoadSample(config.road, runner.terms(), A_r, SampleRandom(config.road.seed, 0, 0));
-  const RunSummary first = runner.Run(*crossing, config.run.speed_kmh, probe, &probe_ws);
-  if (!first.ok) throw std::runtime_error("the benchmark case fails: " + first.error);
-  const long total =
-      std::max<long>(2L * threads, static_cast<long>(seconds * threads / first.wall_s));
+  roads_of(0, &probe);
+  runner.RunBatch(*crossing, config.run.speed_kmh, probe.data(), batch, &probe_ws,
+                  probe_out.data());
+  if (!probe_out[0].ok) throw std::runtime_error("the benchmark case fails: " + probe_out[0].error);
+  const double per_run = probe_out[0].wall_s;  // the batch's time per run
+  const long batches =
+      std::max<long>(2L * threads, static_cast<long>(seconds * threads / (per_run * batch)));
+  const long total = batches * batch;
+
+  // The road of one run alone: its phases drawn and its grid built by one FFT.
+  double road_s = 0;
+  {
+    RoadBatch grid(runner.terms(), runner.period(), config.contact.patch_length, 1);
+    const int n = 200;
+    const auto t = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) {
+      const RoadSample r =
+          DrawRoadSample(config.road, runner.terms(), A_r, SampleRandom(config.road.seed, 1, i));
+      grid.Build(0, r.A_r, r.left.data());
+    }
+    road_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() / n;
+  }
 
   long steps = 0, failed = 0;
-  double busy = 0;
   const auto start = std::chrono::steady_clock::now();
-#pragma omp parallel num_threads(threads) reduction(+ : steps, failed, busy)
+#pragma omp parallel num_threads(threads) reduction(+ : steps, failed)
   {
     RunWorkspace ws;
+    std::vector<RoadSample> roads(batch);
+    std::vector<RunSummary> out(batch);
 #pragma omp for schedule(dynamic)
-    for (long i = 0; i < total; ++i) {
-      const RoadSample road =
-          DrawRoadSample(config.road, runner.terms(), A_r,
-                         SampleRandom(config.road.seed, 0, static_cast<std::uint32_t>(i)));
-      const RunSummary s = runner.Run(*crossing, config.run.speed_kmh, road, &ws);
-      steps += s.steps;
-      busy += s.wall_s;
-      failed += s.ok ? 0 : 1;
+    for (long b = 0; b < batches; ++b) {
+      roads_of(b * batch, &roads);
+      runner.RunBatch(*crossing, config.run.speed_kmh, roads.data(), batch, &ws, out.data());
+      for (const RunSummary& s : out) {
+        steps += s.steps;
+        failed += s.ok ? 0 : 1;
+      }
     }
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double sims_per_s = total / wall;
-  const double ns_per_step = 1e9 * busy / steps;
+  // Time per step of one run on one thread: the wall time of all threads over all runs' steps.
+  const double ns_per_step = 1e9 * wall * threads / steps;
+  const double road_share = road_s * sims_per_s / threads;
 
   if (vm.count("json")) {
     PrintJson({{"sims_per_s", sims_per_s},
                {"ns_per_step", ns_per_step},
                {"threads", threads},
+               {"batch", batch},
+               {"road_fft_us", 1e6 * road_s},
+               {"road_share", road_share},
                {"sims", total},
                {"failed", failed},
                {"steps_per_sim", static_cast<double>(steps) / total},
@@ -104,8 +141,10 @@ int RunBench(const std::vector<std::string>& args) {
     std::printf("case: %s, %.0f km/h, load path y = %.4f m, %d modes, dt = %g s, A_r = %.3g\n",
                 crossing->vehicle().name.c_str(), config.run.speed_kmh, crossing->path_y(),
                 runner.modes()->count(), config.solver.dt, A_r);
-    std::printf("threads: %d, sims: %ld (%ld failed), %.0f steps each, setup %.3f s\n", threads,
-                total, failed, static_cast<double>(steps) / total, setup_s);
+    std::printf("threads: %d, batch: %d, sims: %ld (%ld failed), %.0f steps each, setup %.3f s\n",
+                threads, batch, total, failed, static_cast<double>(steps) / total, setup_s);
+    std::printf("road of one run (phases and FFT): %.1f us, %.1f %% of a run\n", 1e6 * road_s,
+                100 * road_share);
     std::printf("sims_per_s: %.1f\nns_per_step: %.1f\n", sims_per_s, ns_per_step);
   }
   return kOk;

@@ -1,5 +1,5 @@
-// bridgemc study run STUDY.json --db FILE [--threads N] [--replace]
-// bridgemc study resume --db FILE [--threads N]
+// bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace]
+// bridgemc study resume --db FILE [--threads N] [--batch B]
 // bridgemc study status --db FILE [--json]
 // bridgemc study report --db FILE [--csv]
 // bridgemc study verify --db FILE [--json]
@@ -27,8 +27,8 @@ using storage::StudyStore;
 
 const char* kStudyUsage =
     "usage:\n"
-    "  bridgemc study run STUDY.json --db FILE [--threads N] [--replace]\n"
-    "  bridgemc study resume --db FILE [--threads N]\n"
+    "  bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace]\n"
+    "  bridgemc study resume --db FILE [--threads N] [--batch B]\n"
     "  bridgemc study status --db FILE [--json]\n"
     "  bridgemc study report --db FILE [--csv]\n"
     "  bridgemc study verify --db FILE [--json]";
@@ -66,6 +66,9 @@ int ExitCode(const study::ServiceResult& r, const std::string& db) {
 study::ServiceOptions Options(const po::variables_map& vm) {
   study::ServiceOptions o;
   o.threads = ThreadsOption(vm, "study");
+  o.batch = vm["batch"].as<int>();
+  if (o.batch < 1 || o.batch > kMaxBatch)
+    throw UsageError("--batch: must be from 1 to " + std::to_string(kMaxBatch));
   o.tty = isatty(STDERR_FILENO);
   o.out = &std::cerr;
   o.on_warnings = PrintStudyWarnings;
@@ -77,12 +80,14 @@ int Run(const std::vector<std::string>& args) {
   o.add_options()("study", po::value<std::string>()->required(), "study file (JSON)")(
       "db", po::value<std::string>()->required(), "SQLite study file to create")(
       "threads", po::value<int>()->default_value(1), "worker threads")(
-      "replace", "replace a study file that exists already");
+      "batch", po::value<int>()->default_value(study::kDefaultBatch),
+      "samples of a cell run in lockstep (1..16)")("replace",
+                                                   "replace a study file that exists already");
   po::positional_options_description pos;
   pos.add("study", 1);
   po::variables_map vm;
-  if (!Parse(args, o, pos, "bridgemc study run STUDY.json --db FILE [--threads N] [--replace]",
-             &vm))
+  if (!Parse(args, o, pos,
+             "bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace]", &vm))
     return kOk;
   const std::string db = vm["db"].as<std::string>();
   const auto r =
@@ -93,9 +98,12 @@ int Run(const std::vector<std::string>& args) {
 int Resume(const std::vector<std::string>& args) {
   po::options_description o("study resume options");
   o.add_options()("db", po::value<std::string>()->required(), "SQLite study file")(
-      "threads", po::value<int>()->default_value(1), "worker threads");
+      "threads", po::value<int>()->default_value(1), "worker threads")(
+      "batch", po::value<int>()->default_value(study::kDefaultBatch),
+      "samples of a cell run in lockstep (1..16)");
   po::variables_map vm;
-  if (!Parse(args, o, {}, "bridgemc study resume --db FILE [--threads N]", &vm)) return kOk;
+  if (!Parse(args, o, {}, "bridgemc study resume --db FILE [--threads N] [--batch B]", &vm))
+    return kOk;
   const std::string db = vm["db"].as<std::string>();
   return ExitCode(study::ResumeStudy(db, Options(vm)), db);
 }

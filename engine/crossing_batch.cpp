@@ -1,0 +1,681 @@
+// The time loop of a batch of lanes (crossing.hpp gives the stages and the invariants).
+//
+// W is the batch's width, fixed at compile time (1, 2, 4, 8 or 16), so that every per-lane loop
+// `for (l = 0; l < W; ++l)` is a fixed number of vector instructions (AVX2: four lanes each). A
+// batch of fewer lanes than W fills the rest with flat-road lanes whose results are dropped.
+// Per-lane loops do the same operations in the same order for every W, and each multiply-add is
+// an explicit std::fma: a lane's bits cannot depend on W or on its neighbours.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "crossing.hpp"
+#include "lane_ops.hpp"
+#include "small_solve.hpp"
+
+namespace bridgemc {
+
+namespace {
+
+std::string At(double t) {
+  std::ostringstream s;
+  s << "t = " << t << " s";
+  return s.str();
+}
+
+}  // namespace
+
+template <int W>
+class BatchRun {
+  static constexpr int kBlock = 8;  // wheels per block of G and H accumulated at once
+
+ public:
+  BatchRun(const Crossing& c, BatchWorkspace& ws, double speed, const RoadBatch& left,
+           const RoadBatch& right, int lanes, StepObserver* observer)
+      : c_(c),
+        g_(ws.geometry_),
+        deck_(ws.deck_),
+        veh_(ws.vehicle_),
+        con_(ws.contact_),
+        out_(ws.output_),
+        status_(ws.lanes_),
+        left_(left),
+        right_(right),
+        v_(speed),
+        lanes_(lanes),
+        observer_(observer),
+        nm_(c.nm_),
+        nv_(c.nv_),
+        nc_(c.nc_),
+        no_(c.no_),
+        unilateral_(c.contact_.model == ContactModel::kUnilateral),
+        iterative_(c.solver_.coupling == Coupling::kIterative) {
+    for (int j = 0; j < nc_; ++j) g_.cv[j] = c.c_[j] * v_;
+    w_limit_ = 1e3 * c.static_.w_scale;
+    p_limit_ = 1e3 * (c.w_ref_ + 1.0);
+    p_tol_ = c.solver_.tolerance * c.w_ref_;
+  }
+
+  // Integrates `steps` steps; true while some lane is still running.
+  void Run(long steps) {
+    const double dt = c_.solver_.dt, x0 = -c_.solver_.approach;
+    Start(x0);
+    for (long s = 1; s <= steps && AnyRunning(); ++s) {
+      const double t = s * dt;
+      const double xf = x0 + v_ * t;
+      Kinematics(xf);
+      Road(xf);
+      Predict();
+      ContactLaw();
+      if (!SolveContacts(t)) break;
+      UpdateDeck();
+      UpdateVehicle();
+      Record(t, xf);
+    }
+  }
+
+ private:
+  // t = 0: every DOF at rest, but the road under the wheels already acts through the tyres.
+  void Start(double x0) {
+    deck_.q.Fill(0), deck_.qd.Fill(0), deck_.qdd.Fill(0);
+    veh_.Z.Fill(0), veh_.Zd.Fill(0), veh_.Zdd.Fill(0);
+    con_.w.Fill(0), con_.w_res.Fill(0), con_.p_sum.Fill(0), con_.p_sum2.Fill(0);
+    out_.max_abs.Fill(0), out_.t_max.Fill(0);
+    std::fill(con_.active.begin(), con_.active.end(), 1);
+    std::fill(con_.lift.begin(), con_.lift.end(), 0L);
+    for (int l = 0; l < W; ++l) status_[l] = BatchWorkspace::LaneStatus{};
+    for (int l = lanes_; l < W; ++l) status_[l].ok = false;  // padding: never reported
+    Kinematics(x0);
+    Road(x0);
+    for (int j = 0; j < nc_; ++j) {
+      double* P = con_.P.row(j);
+      const double* r = con_.r.row(j);
+      const double* rp = con_.rp.row(j);
+      double* pmax = con_.p_max.row(j);
+      double* pmin = con_.p_min.row(j);
+      for (int l = 0; l < W; ++l) {
+        double p = std::fma(g_.cv[j], rp[l], std::fma(c_.k_[j], r[l], c_.W_[j]));
+        if (unilateral_ && p < 0) p = 0, con_.active[j * W + l] = 0;
+        P[l] = p;
+        pmax[l] = pmin[l] = c_.W_[j];
+      }
+    }
+    for (int j = 0; j < nc_; ++j) {
+      if (!g_.on[j]) continue;
+      const double* P = con_.P.row(j);
+      for (int n = 0; n < nm_; ++n)
+        FmaRow<W>(-g_.phiT[static_cast<std::size_t>(n) * c_.contact_width_ + j], P,
+                  deck_.qdd.row(n));
+    }
+    for (int j = 0; j < nc_; ++j) {
+      const int d = c_.dof_[j];
+      if (d < 0) continue;
+      const double inv_m = 1 / c_.vstep_.mass[d];
+      const double* P = con_.P.row(j);
+      double* Zdd = veh_.Zdd.row(d);
+      for (int l = 0; l < W; ++l) Zdd[l] = std::fma(P[l] - c_.W_[j], inv_m, Zdd[l]);
+    }
+    Record(0.0, x0);
+  }
+
+  bool AnyRunning() const {
+    for (int l = 0; l < lanes_; ++l) {
+      if (status_[l].ok) return true;
+    }
+    return false;
+  }
+
+  // 1. What the wheel positions alone decide, once for every lane.
+  void Kinematics(double xf) {
+    const DeckModes& deck = *c_.deck_;
+    const std::size_t nc = static_cast<std::size_t>(c_.contact_width_);  // the tables' stride
+    for (int j = 0; j < nc_; ++j) {
+      const double x = xf - c_.behind_[j];
+      const bool on = x > 0 && x < c_.length_;
+      g_.on[j] = on;
+      double* negpb = &g_.negpb[j * static_cast<std::size_t>(nm_)];
+      double* negres = &g_.negres[j * static_cast<std::size_t>(no_)];
+      if (!on) {
+        // A wheel off the deck: zero columns and rows, so that the products below skip it.
+        for (int n = 0; n < nm_; ++n) {
+          g_.phiT[n * nc + j] = g_.psiT[n * nc + j] = g_.phibarT[n * nc + j] = 0.0;
+          negpb[n] = 0.0;
+        }
+        for (int o = 0; o < no_; ++o) negres[o] = 0.0;
+        continue;
+      }
+      g_.mesh[j] = deck.beam().At(x);
+      c_.tracks_[c_.track_of_[j]].EvaluateStrided(g_.mesh[j], &g_.phiT[j], &g_.psiT[j],
+                                                  c_.contact_width_);
+      c_.residual_tracks_[c_.track_of_[j]].EvaluateValues(g_.mesh[j], negres);
+      for (int o = 0; o < no_; ++o) negres[o] = -negres[o];
+      for (int n = 0; n < nm_; ++n) {
+        const double pb = g_.phiT[n * nc + j] * c_.inv_d_[n];
+        g_.phibarT[n * nc + j] = pb;
+        negpb[n] = -pb;
+      }
+    }
+    for (int j = 0; j < nc_; ++j) {
+      for (int k = j; k < nc_; ++k) {
+        const double R = g_.on[j] && g_.on[k]
+                             ? c_.contact_residual_.Evaluate(c_.track_of_[j], g_.mesh[j],
+                                                             c_.track_of_[k], g_.mesh[k])
+                             : 0.0;
+        g_.R[j * nc_ + k] = g_.R[k * nc_ + j] = R;
+      }
+    }
+    // G = Phi D^-1 Phi^T and H = Psi D^-1 Phi^T over the wheels on the deck (the transposed
+    // values are zero for a wheel off it): products over the modes whose "lanes" are the wheels
+    // k (the columns of phibarT, padded with zeros to cw), the kernel of the lanes' products.
+    StepFlexibility(g_.phiT.data(), g_.G.data());
+    StepFlexibility(g_.psiT.data(), g_.H.data());
+    for (int j = 0; j < nc_; ++j)
+      for (int k = 0; k < nc_; ++k) g_.negGT[static_cast<std::size_t>(k) * nc_ + j] = -G(j, k);
+    if (iterative_) return;
+    // The direct coupling's contact matrix: I + diag(k + a1 c) (G + F_v) + diag(c v) H plus the
+    // static correction diag(k) R, and its factors, for every lane at once.
+    for (int j = 0; j < nc_; ++j) {
+      for (int k = 0; k < nc_; ++k) {
+        double a = c_.vstep_.Av[j * nc_ + k];
+        if (g_.on[j] && g_.on[k]) {
+          a = std::fma(c_.kh_[j], G(j, k), a);
+          a = std::fma(g_.cv[j], H(j, k), a);
+          a = std::fma(c_.k_[j], g_.R[j * nc_ + k], a);
+        }
+        g_.A[j * nc_ + k] = a;
+      }
+    }
+    g_.LU = g_.A;
+    g_.regular = FactorLU(nc_, g_.LU.data(), g_.piv.data());
+  }
+
+  // M = X D^-1 Phi^T for X = phi or psi (nm x cw tables), into M (nc x cw).
+  void StepFlexibility(const double* XT, double* M) {
+    const int cw = c_.contact_width_;
+    if (cw == 8) {
+      ProductLanes<8>(XT, cw, g_.phibarT.data(), nm_, nc_, M);
+    } else if (cw == 16) {
+      ProductLanes<16>(XT, cw, g_.phibarT.data(), nm_, nc_, M);
+    } else {
+      for (int i = 0; i < nc_ * cw; ++i) M[i] = 0.0;
+      for (int n = 0; n < nm_; ++n) {
+        const double* __restrict x = XT + static_cast<std::size_t>(n) * cw;
+        const double* __restrict pb = &g_.phibarT[static_cast<std::size_t>(n) * cw];
+        for (int j = 0; j < nc_; ++j) {
+          double* __restrict m = M + static_cast<std::size_t>(j) * cw;
+          for (int k = 0; k < cw; ++k) m[k] = std::fma(x[j], pb[k], m[k]);
+        }
+      }
+    }
+  }
+  double G(int j, int k) const { return g_.G[static_cast<std::size_t>(j) * c_.contact_width_ + k]; }
+  double H(int j, int k) const { return g_.H[static_cast<std::size_t>(j) * c_.contact_width_ + k]; }
+
+  // 2. Every lane's road under every wheel.
+  void Road(double xf) {
+    for (int j = 0; j < nc_; ++j) {
+      const double x = xf - c_.behind_[j];
+      (c_.left_road_[j] ? left_ : right_).template Evaluate<W>(x, con_.r.row(j), con_.rp.row(j));
+    }
+  }
+
+  // 3. Newmark's predictors: the deck (diagonal) and the vehicle (its step matrices).
+  void Predict() {
+    const double a0 = c_.a0_, a1 = c_.a1_, a2 = c_.a2_, a3 = c_.a3_, a4 = c_.a4_, a5 = c_.a5_;
+    for (int n = 0; n < nm_; ++n) {
+      const double* __restrict q = deck_.q.row(n);
+      const double* __restrict qd = deck_.qd.row(n);
+      const double* __restrict qdd = deck_.qdd.row(n);
+      double* __restrict qt = deck_.qt.row(n);
+      double* __restrict ud = deck_.ud.row(n);
+      const double pq = c_.pred_q_[n], pqd = c_.pred_qd_[n], pqdd = c_.pred_qdd_[n];
+      for (int l = 0; l < W; ++l) {
+        qt[l] = std::fma(pqdd, qdd[l], std::fma(pqd, qd[l], pq * q[l]));
+        ud[l] = std::fma(a5, qdd[l], std::fma(a4, qd[l], a1 * q[l]));
+      }
+    }
+    if (nv_ == 0) return;
+    const VehicleStep& vs = c_.vstep_;
+    for (int i = 0; i < nv_; ++i) {
+      const double* __restrict Z = veh_.Z.row(i);
+      const double* __restrict Zd = veh_.Zd.row(i);
+      const double* __restrict Zdd = veh_.Zdd.row(i);
+      double* __restrict uv = veh_.uv.row(i);
+      double* __restrict tmp = veh_.tmp.row(i);
+      const double m = vs.mass[i];
+      for (int l = 0; l < W; ++l) {
+        uv[l] = std::fma(a5, Zdd[l], std::fma(a4, Zd[l], a1 * Z[l]));
+        tmp[l] = m * std::fma(a3, Zdd[l], std::fma(a2, Zd[l], a0 * Z[l]));
+      }
+    }
+    // tmp = M (...) + C uv, then Zt = Kinv tmp (both matrices symmetric: a row is a column).
+    AddProductLanes<W>(vs.C.data(), nv_, veh_.uv.row(0), nv_, nv_, veh_.tmp.row(0));
+    ProductLanes<W>(vs.Kinv.data(), nv_, veh_.tmp.row(0), nv_, nv_, veh_.Zt.row(0));
+  }
+
+  // 4. The known part of the contact law: b_j = W_j + K^_j (F_v W - z~)_j + k_j r_j + c_j v r'_j
+  //    - c_j (w_u - z_u)_j, and the predicted deflection and slope under each wheel.
+  void ContactLaw() {
+    const VehicleStep& vs = c_.vstep_;
+    // Predicted deflection, slope and velocity under every wheel (zero off the deck).
+    const int cw = c_.contact_width_;
+    ProductLanes<W>(g_.phiT.data(), cw, deck_.qt.row(0), nm_, nc_, con_.wt.row(0));
+    ProductLanes<W>(g_.psiT.data(), cw, deck_.qt.row(0), nm_, nc_, con_.wxt.row(0));
+    ProductLanes<W>(g_.phiT.data(), cw, deck_.ud.row(0), nm_, nc_, con_.wu.row(0));
+    for (int j = 0; j < nc_; ++j) {
+      const double* wu = con_.wu.row(j);
+      const int d = c_.dof_[j];
+      const double* zt = d >= 0 ? veh_.Zt.row(d) : nullptr;
+      const double* zu = d >= 0 ? veh_.uv.row(d) : nullptr;
+      const double* r = con_.r.row(j);
+      const double* rp = con_.rp.row(j);
+      double* b = con_.b.row(j);
+      const double kh = c_.kh_[j], k = c_.k_[j], cj = c_.c_[j], cv = g_.cv[j];
+      const double base = std::fma(kh, vs.FW[j], c_.W_[j]);
+      for (int l = 0; l < W; ++l) {
+        const double z = zt ? zt[l] : 0.0, u = zu ? zu[l] : 0.0;
+        double x = std::fma(-kh, z, base);
+        x = std::fma(k, r[l], x);
+        x = std::fma(cv, rp[l], x);
+        b[l] = std::fma(-cj, wu[l] - u, x);
+      }
+    }
+  }
+
+  // 5. The contact forces of the step.
+  bool SolveContacts(double t) {
+    if (iterative_) {
+      for (int l = 0; l < lanes_; ++l) {
+        if (status_[l].ok) Iterate(l, t);
+      }
+      return true;
+    }
+    if (!g_.regular) {
+      for (int l = 0; l < lanes_; ++l) Fail(l, "the contact-force system is singular at " + At(t));
+      return false;
+    }
+    // bfull_j = b_j + K^_j w~_j + c_j v w~_x,j, solved for every lane on the shared factors.
+    for (int j = 0; j < nc_; ++j) {
+      const double* b = con_.b.row(j);
+      const double* wt = con_.wt.row(j);
+      const double* wxt = con_.wxt.row(j);
+      double* P = con_.P.row(j);
+      double* bfull = con_.Pn.row(j);  // kept: a lane that solves its own system needs it
+      const double kh = c_.kh_[j], cv = g_.cv[j];
+      for (int l = 0; l < W; ++l) P[l] = bfull[l] = std::fma(cv, wxt[l], std::fma(kh, wt[l], b[l]));
+    }
+    SolveLU<W>(nc_, g_.LU.data(), g_.piv.data(), con_.P.row(0), W);
+    if (unilateral_) {
+      for (int l = 0; l < lanes_; ++l) {
+        if (status_[l].ok && !ActiveSet(l, g_.A.data(), g_.LU.data(), g_.piv.data()))
+          Fail(l, "unilateral contact: the set of wheels on the road did not settle at " + At(t));
+      }
+    }
+    // The deflection under each wheel, exact for the step: w_j = w~_j - sum_k G_jk P_k (zero for
+    // a wheel off the deck: its w~ and its row of G are zero).
+    for (int j = 0; j < nc_; ++j) {
+      const double* wt = con_.wt.row(j);
+      double* w = con_.w.row(j);
+      for (int l = 0; l < W; ++l) w[l] = wt[l];
+    }
+    AddProductLanes<W>(g_.negGT.data(), nc_, con_.P.row(0), nc_, nc_, con_.w.row(0));
+    return true;
+  }
+
+  // Unilateral contact of lane l, whose right-hand side is in Pn and whose forces for "every
+  // wheel on the road" are in P: an active set over the full matrix A (LU its factors). A lane
+  // whose set is "every wheel on the road" keeps the shared solution; otherwise it solves its
+  // own system, rows of airborne wheels replaced by P_j = 0. False if the set does not settle.
+  bool ActiveSet(int l, const double* A, const double* LU, const int* piv) {
+    const int n = nc_;
+    unsigned char* active = &con_.active[0];
+    auto all_active = [&] {
+      for (int j = 0; j < n; ++j) {
+        if (!active[j * W + l]) return false;
+      }
+      return true;
+    };
+    for (int pass = 0; pass < 2 * n + 2; ++pass) {
+      if (all_active()) {
+        if (pass > 0) {
+          for (int j = 0; j < n; ++j) con_.P(j, l) = con_.Pn(j, l);
+          SolveLU<1>(n, LU, piv, con_.P.row(0) + l, W);
+        }
+      } else {
+        double* a = con_.A.data();
+        double* x = con_.x.data();
+        for (int j = 0; j < n; ++j) {
+          for (int k = 0; k < n; ++k)
+            a[j * n + k] = active[j * W + l] ? A[j * n + k] : (j == k ? 1.0 : 0.0);
+          x[j] = active[j * W + l] ? con_.Pn(j, l) : 0.0;
+        }
+        if (!SolveSmall(n, a, x)) return false;
+        for (int j = 0; j < n; ++j) con_.P(j, l) = x[j];
+      }
+      bool changed = false;
+      for (int j = 0; j < n; ++j) {
+        if (active[j * W + l] && con_.P(j, l) < 0) {
+          active[j * W + l] = 0;
+          changed = true;
+        } else if (!active[j * W + l]) {
+          // The force the contact law would give with the wheel on the road.
+          double lin = con_.Pn(j, l);
+          for (int k = 0; k < n; ++k)
+            lin = std::fma(-(A[j * n + k] - (j == k ? 1.0 : 0.0)), con_.P(k, l), lin);
+          if (lin > 0) {
+            active[j * W + l] = 1;
+            changed = true;
+          }
+        }
+      }
+      if (!changed) return true;
+    }
+    return false;
+  }
+
+  // The paper's iterative coupling for lane l: the deck for the current forces, then the vehicle
+  // with its tyres for that deck motion, until max |dP| <= tolerance x (largest static load).
+  void Iterate(int l, double t) {
+    const VehicleStep& vs = c_.vstep_;
+    const int n = nc_;
+    if (!vs.Av_regular) {
+      Fail(l, "the contact-force system is singular at " + At(t));
+      return;
+    }
+    // P from the last step is the first guess.
+    for (int it = 1; it <= c_.solver_.max_iterations; ++it) {
+      ++status_[l].iterations;
+      DeckSolveLane(l);  // the deck, for the current contact forces
+      // The vehicle with its tyres, for that deck motion (modal part and static correction):
+      // its right-hand side into Pn, the current forces kept in w_res.
+      for (int j = 0; j < n; ++j) {
+        double wr = 0;
+        for (int k = 0; k < n; ++k) wr = std::fma(-g_.R[j * n + k], con_.P(k, l), wr);
+        double w = 0, wx = 0;
+        if (g_.on[j]) {
+          for (int m = 0; m < nm_; ++m) {
+            const std::size_t at = static_cast<std::size_t>(m) * c_.contact_width_ + j;
+            w = std::fma(g_.phiT[at], deck_.qn(m, l), w);
+            wx = std::fma(g_.psiT[at], deck_.qn(m, l), wx);
+          }
+        }
+        double rhs = std::fma(c_.kh_[j], w, con_.b(j, l));
+        rhs = std::fma(g_.cv[j], wx, rhs);
+        con_.Pn(j, l) = std::fma(c_.k_[j], wr, rhs);
+      }
+      for (int j = 0; j < n; ++j) {
+        con_.w_res(j, l) = con_.P(j, l);
+        con_.P(j, l) = con_.Pn(j, l);
+      }
+      SolveLU<1>(n, vs.Av_lu.data(), vs.Av_piv.data(), con_.P.row(0) + l, W);
+      if (unilateral_ && !ActiveSet(l, vs.Av.data(), vs.Av_lu.data(), vs.Av_piv.data())) {
+        Fail(l, "unilateral contact: the set of wheels on the road did not settle at " + At(t));
+        return;
+      }
+      double change = 0;
+      for (int j = 0; j < n; ++j)
+        change = std::max(change, std::abs(con_.P(j, l) - con_.w_res(j, l)));
+      if (change <= p_tol_) return;
+    }
+    Fail(l, "iterative coupling did not converge in " + std::to_string(c_.solver_.max_iterations) +
+                " iterations at " + At(t));
+  }
+
+  // qn = q~ - sum_k phibar_k P_k for one lane (the iterative coupling's deck step).
+  void DeckSolveLane(int l) {
+    for (int m = 0; m < nm_; ++m) {
+      double q = deck_.qt(m, l);
+      for (int k = 0; k < nc_; ++k) {
+        if (g_.on[k])
+          q = std::fma(g_.negpb[static_cast<std::size_t>(k) * nm_ + m], con_.P(k, l), q);
+      }
+      deck_.qn(m, l) = q;
+    }
+  }
+
+  // Newmark's update of a state (x, x', x'') to the step's displacement xn, row by row.
+  void NewmarkUpdate(const LaneMatrix& xn, int rows, LaneMatrix* x, LaneMatrix* xd,
+                     LaneMatrix* xdd) const {
+    const double a0 = c_.a0_, a1 = c_.a1_, a2 = c_.a2_, a3 = c_.a3_, a4 = c_.a4_, a5 = c_.a5_;
+    for (int i = 0; i < rows; ++i) {
+      const double* __restrict n = xn.row(i);
+      double* __restrict u = x->row(i);
+      double* __restrict ud = xd->row(i);
+      double* __restrict udd = xdd->row(i);
+      for (int l = 0; l < W; ++l) {
+        const double du = n[l] - u[l];
+        const double v = std::fma(-a5, udd[l], std::fma(-a4, ud[l], a1 * du));
+        const double a = std::fma(-a3, udd[l], std::fma(-a2, ud[l], a0 * du));
+        u[l] = n[l];
+        ud[l] = v;
+        udd[l] = a;
+      }
+    }
+  }
+
+  // 6. Newmark's updates of the deck and the vehicle with the step's forces.
+  void UpdateDeck() {
+    // qn = q~ - sum_k phibar_k P_k, the wheels in the outer loop (one chain per mode and lane).
+    for (int n = 0; n < nm_; ++n) {
+      double* __restrict qn = deck_.qn.row(n);
+      const double* __restrict qt = deck_.qt.row(n);
+      for (int l = 0; l < W; ++l) qn[l] = qt[l];
+    }
+    AddProductLanes<W>(g_.negpb.data(), nm_, con_.P.row(0), nc_, nm_, deck_.qn.row(0));
+    NewmarkUpdate(deck_.qn, nm_, &deck_.q, &deck_.qd, &deck_.qdd);
+    if (iterative_)
+      ProductLanes<W>(g_.phiT.data(), c_.contact_width_, deck_.q.row(0), nm_, nc_, con_.w.row(0));
+  }
+
+  void UpdateVehicle() {
+    const VehicleStep& vs = c_.vstep_;
+    // zn = z~ + B (P - W), the contacts in the outer loop; zn kept in tmp.
+    for (int i = 0; i < nv_; ++i) {
+      double* __restrict zn = veh_.tmp.row(i);
+      const double* __restrict Zt = veh_.Zt.row(i);
+      for (int l = 0; l < W; ++l) zn[l] = Zt[l];
+    }
+    for (int k = 0; k < nc_; ++k) {
+      const double* __restrict P = con_.P.row(k);
+      double* __restrict d = con_.dP.row(k);
+      const double Wk = c_.W_[k];
+      for (int l = 0; l < W; ++l) d[l] = P[l] - Wk;
+    }
+    AddProductLanes<W>(vs.BT.data(), nv_, con_.dP.row(0), nc_, nv_, veh_.tmp.row(0));
+    NewmarkUpdate(veh_.tmp, nv_, &veh_.Z, &veh_.Zd, &veh_.Zdd);
+  }
+
+  // 7. Outputs of the state at time t, their extremes, the contact statistics, and the checks.
+  void Record(double t, double xf) {
+    double w_abs[W], p_abs[W];
+    bool lifted[W];
+    for (int l = 0; l < W; ++l) w_abs[l] = p_abs[l] = 0.0, lifted[l] = false;
+    // Every output: its modal part, then the static correction of the wheels on the deck.
+    ProductLanes<W>(c_.output_modes_T_.data(), no_, deck_.q.row(0), nm_, no_, out_.value.row(0));
+    AddProductLanes<W>(g_.negres.data(), no_, con_.P.row(0), nc_, no_, out_.value.row(0));
+    for (int o = 0; o < no_; ++o) {
+      const double* value = out_.value.row(o);
+      double* mx = out_.max_abs.row(o);
+      double* tm = out_.t_max.row(o);
+      for (int l = 0; l < W; ++l) {
+        const double a = std::abs(value[l]);
+        if (a > mx[l]) mx[l] = a, tm[l] = t;
+        w_abs[l] = std::max(w_abs[l], a);
+      }
+    }
+    for (int j = 0; j < nc_; ++j) {
+      const double* P = con_.P.row(j);
+      const double* w = con_.w.row(j);
+      double* pmax = con_.p_max.row(j);
+      double* pmin = con_.p_min.row(j);
+      double* ps = con_.p_sum.row(j);
+      double* ps2 = con_.p_sum2.row(j);
+      const double Wj = c_.W_[j];
+      const bool on = g_.on[j];
+      for (int l = 0; l < W; ++l) {
+        if (on) w_abs[l] = std::max(w_abs[l], std::abs(w[l]));
+        pmax[l] = std::max(pmax[l], P[l]);
+        pmin[l] = std::min(pmin[l], P[l]);
+        const double d = P[l] - Wj;
+        ps[l] += d;
+        ps2[l] = std::fma(d, d, ps2[l]);
+        const bool off = unilateral_ ? !con_.active[j * W + l] : P[l] < 0;
+        if (off) ++con_.lift[j * W + l], lifted[l] = true;
+        p_abs[l] = std::max(p_abs[l], std::abs(P[l]));
+      }
+    }
+    for (int l = 0; l < lanes_; ++l) {
+      BatchWorkspace::LaneStatus& s = status_[l];
+      if (!s.ok) continue;
+      s.deck_max = std::max(s.deck_max, w_abs[l]);
+      s.p_abs_max = std::max(s.p_abs_max, p_abs[l]);
+      if (lifted[l]) ++s.lift_steps;
+      if (!(p_abs[l] < p_limit_)) {
+        Fail(l, std::isfinite(p_abs[l])
+                    ? "diverged at " + At(t) +
+                          ": a contact force exceeded 1000 x the largest static wheel load"
+                    : "non-finite contact force at " + At(t));
+      } else if (!(w_abs[l] <= w_limit_) && w_limit_ > 0) {
+        Fail(l, std::isfinite(w_abs[l])
+                    ? "diverged at " + At(t) + ": |w| exceeded 1000 x the largest static deflection"
+                    : "non-finite deck displacement at " + At(t));
+      }
+    }
+    if (observer_) observer_->Step(t, xf, out_.value.row(0), con_.P.row(0));
+  }
+
+  void Fail(int l, const std::string& why) {
+    if (!status_[l].ok) return;
+    status_[l].ok = false;
+    status_[l].error = why;
+  }
+
+  const Crossing& c_;
+  BatchWorkspace::Geometry& g_;
+  BatchWorkspace::DeckState& deck_;
+  BatchWorkspace::VehicleState& veh_;
+  BatchWorkspace::ContactState& con_;
+  BatchWorkspace::OutputState& out_;
+  std::vector<BatchWorkspace::LaneStatus>& status_;
+  const RoadBatch& left_;
+  const RoadBatch& right_;
+  const double v_;
+  const int lanes_;
+  StepObserver* observer_;
+  const int nm_, nv_, nc_, no_;
+  const bool unilateral_, iterative_;
+  double w_limit_ = 0, p_limit_ = 0, p_tol_ = 0;
+};
+
+void Crossing::RunBatch(double speed, const RoadBatch& left, const RoadBatch& right, int lanes,
+                        BatchWorkspace* ws, RunSummary* out, StepObserver* observer) const {
+  const auto start = std::chrono::steady_clock::now();
+  const int width = left.lanes();
+  for (int l = 0; l < lanes; ++l) {
+    RunSummary& s = out[l];
+    s = RunSummary{};
+    s.speed_kmh = speed * 3.6;
+    s.points.resize(no_);
+    s.wheels.resize(nc_);
+    for (int p = 0; p < no_; ++p) {
+      s.points[p].label = points_[p].label;
+      s.points[p].x = points_[p].x;
+      s.points[p].y = points_[p].y;
+      s.points[p].w_sta_max_abs = static_.w_max_abs[p];
+    }
+    for (int j = 0; j < nc_; ++j) {
+      s.wheels[j].wheel = vehicle_.contacts[j].label;
+      s.wheels[j].static_N = W_[j];
+    }
+  }
+  auto fail_all = [&](const std::string& why) {
+    for (int l = 0; l < lanes; ++l) out[l].ok = false, out[l].error = why;
+  };
+  if (lanes < 1 || lanes > width || right.lanes() != width || (observer && lanes != 1)) {
+    fail_all("a batch of " + std::to_string(lanes) + " lanes cannot run on roads of " +
+             std::to_string(width));
+    return;
+  }
+  if (!(speed > 0) || !std::isfinite(speed)) {
+    fail_all("speed must be > 0");
+    return;
+  }
+  const long steps = StepCount(speed);
+  if (steps < 1) {
+    fail_all("a run at " + std::to_string(speed * 3.6) +
+             " km/h needs more time steps than the bound allows");
+    return;
+  }
+  ws->Prepare(*this, width);
+  if (observer) observer->Begin(steps + 1, no_, nc_);
+  switch (width) {
+    case 1:
+      BatchRun<1>(*this, *ws, speed, left, right, lanes, observer).Run(steps);
+      break;
+    case 2:
+      BatchRun<2>(*this, *ws, speed, left, right, lanes, observer).Run(steps);
+      break;
+    case 4:
+      BatchRun<4>(*this, *ws, speed, left, right, lanes, observer).Run(steps);
+      break;
+    case 8:
+      BatchRun<8>(*this, *ws, speed, left, right, lanes, observer).Run(steps);
+      break;
+    case 16:
+      BatchRun<16>(*this, *ws, speed, left, right, lanes, observer).Run(steps);
+      break;
+    default:
+      fail_all("a batch's width must be 1, 2, 4, 8 or 16, not " + std::to_string(width));
+      return;
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double samples = static_cast<double>(steps + 1);
+  for (int l = 0; l < lanes; ++l) {
+    RunSummary& s = out[l];
+    const BatchWorkspace::LaneStatus& st = ws->lanes_[l];
+    s.steps = steps;
+    s.ok = st.ok;
+    s.error = st.error;
+    s.lift_off_steps = st.lift_steps;
+    s.w_max_abs_deck = st.deck_max;
+    s.max_contact_N = st.p_abs_max;
+    s.mean_iterations =
+        static_cast<double>(solver_.coupling == Coupling::kIterative ? st.iterations : steps) /
+        static_cast<double>(std::max<long>(1, steps));
+    for (int p = 0; p < no_; ++p) {
+      PointResult& r = s.points[p];
+      r.w_dyn_max_abs = ws->output_.max_abs(p, l);
+      r.t_at_max = ws->output_.t_max(p, l);
+      r.daf = r.w_dyn_max_abs / r.w_sta_max_abs;  // the reference is > 0 (Crossing's invariant)
+      if (s.ok && !std::isfinite(r.daf)) {
+        s.ok = false;
+        s.error = "the DAF at " + r.label + " is not a finite number";
+      }
+    }
+    for (int j = 0; j < nc_; ++j) {
+      WheelResult& w = s.wheels[j];
+      w.max_N = ws->contact_.p_max(j, l);
+      w.min_N = ws->contact_.p_min(j, l);
+      const double mean = ws->contact_.p_sum(j, l) / samples;
+      const double var = std::max(0.0, ws->contact_.p_sum2(j, l) / samples - mean * mean);
+      w.dlc = W_[j] > 0 ? std::sqrt(var) / W_[j] : 0.0;
+      w.lift_off_steps = ws->contact_.lift[static_cast<std::size_t>(j) * width + l];
+    }
+    if (!s.ok) {
+      // A failed run carries its reason only: no number of it may be used.
+      for (auto& p : s.points) p.daf = p.w_dyn_max_abs = 0;
+    }
+    s.wall_s = wall / lanes;
+  }
+}
+
+RunSummary Crossing::Run(double speed, const RoadBatch& left, const RoadBatch& right,
+                         BatchWorkspace* ws, StepObserver* observer) const {
+  RunSummary s;
+  RunBatch(speed, left, right, 1, ws, &s, observer);
+  return s;
+}
+
+}  // namespace bridgemc
