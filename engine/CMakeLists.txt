@@ -16,6 +16,7 @@ add_library(bridgemc_engine STATIC
   road_profile.cpp
   run_summary.cpp
   solver_config.cpp
+  static_basis.cpp
   transverse_basis.cpp
   validation.cpp
   vehicle_config.cpp

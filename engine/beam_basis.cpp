@@ -1,5 +1,6 @@
 #include "beam_basis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -29,6 +30,9 @@ BeamBasis::BeamBasis(const std::vector<double>& spans, int elements_per_span, in
   std::vector<bool> support(nodes, false);
   for (std::size_t s = 0; s < spans.size(); ++s) support[span_first_element_[s]] = true;
   support[nodes - 1] = true;
+  for (int n = 0; n < nodes; ++n) {
+    if (support[n]) support_nodes_.push_back(n);
+  }
   std::vector<int> free_of(ndof, -1);
   int nfree = 0;
   for (int n = 0; n < nodes; ++n) {
@@ -94,6 +98,15 @@ BeamBasis::BeamBasis(const std::vector<double>& spans, int elements_per_span, in
   for (int d = 0; d < ndof; ++d) {
     if (free_of[d] >= 0) nodal_.row(d) = V.row(free_of[d]);
   }
+}
+
+int BeamBasis::NodeAt(double x) const {
+  const auto it = std::lower_bound(node_x_.begin(), node_x_.end(), x);
+  const double tol = 1e-9 * length();
+  for (auto c : {it, it == node_x_.begin() ? it : it - 1}) {
+    if (c != node_x_.end() && std::abs(*c - x) <= tol) return static_cast<int>(c - node_x_.begin());
+  }
+  return -1;
 }
 
 }  // namespace bridgemc

@@ -37,6 +37,11 @@ class BeamBasis {
   // Hermite nodal values: row 2n is w at node n, row 2n+1 is dw/dx at node n; one column per mode.
   const Eigen::MatrixXd& nodal() const { return nodal_; }
   const std::vector<double>& node_x() const { return node_x_; }
+  int element_count() const { return node_count() - 1; }
+  // The nodes on the support lines, from x = 0 to x = L (n spans: n + 1 supports).
+  const std::vector<int>& support_nodes() const { return support_nodes_; }
+  // The node at x if x is one (within 1e-9 of the deck's length), else -1.
+  int NodeAt(double x) const;
 
   // Element containing x (clamped to the beam) and the local coordinate s in [0, 1].
   void Locate(double x, int* element, double* s) const {
@@ -57,6 +62,7 @@ class BeamBasis {
 
  private:
   std::vector<double> node_x_;
+  std::vector<int> support_nodes_;
   std::vector<double> span_start_;
   std::vector<int> span_first_element_;
   std::vector<double> span_h_, span_inv_h_;

@@ -23,6 +23,7 @@ void ReadBasis(ObjectReader r, RitzBasis* b) {
   r.Optional("beam_modes", &b->beam_modes);
   r.Optional("transverse_terms", &b->transverse_terms);
   r.Optional("elements_per_span", &b->elements_per_span);
+  r.Optional("static_transverse_terms", &b->static_transverse_terms);
   r.Finish();
 }
 
@@ -110,6 +111,7 @@ SolverConfig ReadSolver(ObjectReader r) {
   r.Optional("tail", &s.tail);
   r.Optional("approach", &s.approach);
   r.Optional("static_step", &s.static_step);
+  r.Optional("static_correction", &s.static_correction);
   r.Finish();
   return s;
 }

@@ -38,10 +38,13 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
   a4_ = g / be - 1;
   a5_ = dt / 2 * (g / be - 2);
 
+  // The outputs as functionals of the static basis: today the deflection at every point.
+  const StaticBasis& statics = deck_->statics();
+  Eigen::MatrixXd G(statics.size(), no_);
+  for (int p = 0; p < no_; ++p) G.col(p) = statics.Value(points_[p].x, points_[p].y);
+
   // Contacts and the wheel tracks they run on (one ModeTrack per distinct y).
   std::vector<double> track_y;
-  std::vector<std::pair<double, double>> point_xy;
-  for (const auto& p : points_) point_xy.emplace_back(p.x, p.y);
   for (int k = 0; k < nc_; ++k) {
     const VehicleContact& c = vehicle_.contacts[k];
     const double y_wheel = path_y_ + c.y_offset;
@@ -65,18 +68,18 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, VehicleModel vehicle, 
     if (t == static_cast<int>(track_y.size())) {
       track_y.push_back(y);
       tracks_.push_back(deck_->Track(y));
-      residual_tracks_.push_back(deck_->ResidualTrack(point_xy, y));
+      residual_tracks_.push_back(solver_.static_correction ? deck_->ResidualTrack(G, y)
+                                                           : deck_->ZeroTrack(no_, y));
     }
     track_of_.push_back(t);
   }
 
-  contact_residual_ = ResidualCoupling(*deck_, track_y);
+  contact_residual_ = ResidualCoupling(*deck_, track_y, solver_.static_correction);
 
+  const Eigen::MatrixXd C = G.transpose() * deck_->static_modes();  // no x nm
   output_modes_.assign(static_cast<std::size_t>(no_) * nm_, 0.0);
-  std::vector<double> dx(nm_);
   for (int p = 0; p < no_; ++p)
-    deck_->Evaluate(points_[p].x, points_[p].y, &output_modes_[static_cast<std::size_t>(p) * nm_],
-                    dx.data());
+    for (int n = 0; n < nm_; ++n) output_modes_[static_cast<std::size_t>(p) * nm_ + n] = C(p, n);
 
   output_modes_T_.assign(output_modes_.size(), 0.0);
   for (int p = 0; p < no_; ++p)

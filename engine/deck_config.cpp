@@ -1,5 +1,6 @@
 #include "deck_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -28,12 +29,17 @@ bool RitzBasis::IsValid(std::string* error) const {
     return false;
   if (!AtMost(error, "basis.elements_per_span", elements_per_span, lim::kMaxElementsPerSpan))
     return false;
+
   if (beam_modes * transverse_terms > lim::kMaxRitzSize)
     return Fail(error, "basis: beam_modes x transverse_terms = " +
                            std::to_string(beam_modes * transverse_terms) +
                            " must be <= " + std::to_string(lim::kMaxRitzSize) +
                            " (the dense eigenproblem grows as its cube)");
   return true;
+}
+
+int RitzBasis::StaticTerms() const {
+  return static_transverse_terms > 0 ? static_transverse_terms : std::max(20, transverse_terms);
 }
 
 double DeckConfig::length() const { return std::accumulate(spans.begin(), spans.end(), 0.0); }

@@ -23,8 +23,13 @@ struct RitzBasis {
   int transverse_terms = 14;
   // Cubic Hermite elements per span that discretise the continuous-beam modes.
   int elements_per_span = 40;
+  // Legendre terms of the static solver (static_basis.hpp), which computes the quasi-static
+  // reference and the static correction; 0 means max(20, transverse_terms): 20 converge a far
+  // girder's static deflection to 0.01 %.
+  int static_transverse_terms = 0;
 
   bool IsValid(std::string* error) const;
+  int StaticTerms() const;
 };
 
 struct DeckConfig {

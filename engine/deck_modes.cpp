@@ -70,8 +70,7 @@ DeckModes::DeckModes(const DeckConfig& config)
   // the rigidities cannot hold (rounding with extreme ratios of D_x, D_y and D_xy).
   if (!K.allFinite())
     throw ConfigError("deck", "the Ritz stiffness is not finite; check the rigidities");
-  stiffness_.compute(K);
-  if (stiffness_.info() != Eigen::Success)
+  if (Eigen::LLT<Eigen::MatrixXd>(K).info() != Eigen::Success)
     throw ConfigError("deck",
                       "the Ritz stiffness is not positive definite (the ratios of D_x, "
                       "D_y and D_xy are beyond what a double resolves)");
@@ -87,9 +86,6 @@ DeckModes::DeckModes(const DeckConfig& config)
   const int kept = KeptModeCount(config, all_hz_);
   omega_ = w2.head(kept).cwiseSqrt();
 
-  kept_vectors_.resize(n, kept);
-  kept_lambda_ = eig.eigenvalues().head(kept);
-
   // Mass normalisation: the basis is orthonormal, so phi = c / sqrt(m) for unit-norm c.
   const Eigen::MatrixXd& nodal = beam_.nodal();
   const int ndof = static_cast<int>(nodal.rows());
@@ -99,13 +95,21 @@ DeckModes::DeckModes(const DeckConfig& config)
     Eigen::Index big = 0;
     c.cwiseAbs().maxCoeff(&big);
     if (c(big) < 0) c = -c;
-    kept_vectors_.col(mode) = c * std::sqrt(m);
     const Eigen::Map<const Eigen::MatrixXd> C(c.data(), ny, nx);  // C(k, i)
     const Eigen::MatrixXd S = nodal * C.transpose();              // ndof x ny
     for (int d = 0; d < ndof; ++d) {
       for (int k = 0; k < ny; ++k) shape_(d * ny + k, mode) = S(d, k);
     }
   }
+  // The static solver, and the kept modes in its basis (the same Hermite DOFs; its transverse
+  // terms include the dynamics' ones, the rest are zero).
+  statics_ = std::make_unique<StaticBasis>(config, beam_, config.basis.StaticTerms());
+  const int ks = statics_->terms();
+  static_modes_ = Eigen::MatrixXd::Zero(statics_->size(), kept);
+  for (int mode = 0; mode < kept; ++mode)
+    for (int d = 0; d < ndof; ++d)
+      for (int k = 0; k < std::min(ny, ks); ++k)
+        static_modes_(statics_->Index(d, k), mode) = shape_(d * ny + k, mode);
 }
 
 Eigen::VectorXd DeckModes::frequencies_hz() const { return omega_ / (2 * std::numbers::pi); }
@@ -209,74 +213,53 @@ ModeTrack DeckModes::Track(double y) const {
   return ModeTrack(&beam_, std::move(dofs), y);
 }
 
-Eigen::VectorXd DeckModes::LoadVector(double x, double y) const {
-  const int nx = beam_.count(), ny = transverse_.count();
-  std::vector<double> yv(ny);
-  transverse_.Evaluate(y, yv.data(), nullptr, nullptr);
-  int e;
-  double s;
-  beam_.Locate(std::clamp(x, 0.0, length()), &e, &s);
-  const HermiteShape h = HermiteShape::At(s, beam_.element_length(e));
-  Eigen::VectorXd f(nx * ny);
-  for (int i = 0; i < nx; ++i) {
-    double X = 0;
-    for (int a = 0; a < 4; ++a) X += h.n[a] * beam_.nodal()(2 * e + a, i);
-    for (int k = 0; k < ny; ++k) f(i * ny + k) = X * yv[k];
-  }
-  return f;
-}
-
-Eigen::VectorXd DeckModes::ResidualResponse(double x, double y) const {
-  // With the Ritz mass m I: sum_kept phi phi^T / omega^2 = V V^T / Lambda in Ritz coordinates.
-  const Eigen::VectorXd f = LoadVector(x, y);
-  Eigen::VectorXd u = stiffness_.solve(f);
-  u -= kept_vectors_ * ((kept_vectors_.transpose() * f).cwiseQuotient(kept_lambda_));
-  return u;
-}
-
-ModeTrack DeckModes::ResidualTrack(const std::vector<std::pair<double, double>>& points,
-                                   double track_y) const {
-  const int nx = beam_.count(), ny = transverse_.count();
-  std::vector<double> yv(ny);
-  transverse_.Evaluate(track_y, yv.data(), nullptr, nullptr);
-  const Eigen::MatrixXd& nodal = beam_.nodal();
-  const int ndof = static_cast<int>(nodal.rows());
-  Eigen::MatrixXd dofs(static_cast<int>(points.size()), ndof);
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    // Maxwell-Betti: the deflection at P under a force at (x, y) is the deflection at (x, y)
-    // under a force at P, so one solve per point gives the whole track.
-    const Eigen::VectorXd u = ResidualResponse(points[p].first, points[p].second);
-    Eigen::VectorXd along(nx);  // sum_k u_ik Y_k(track_y)
-    for (int i = 0; i < nx; ++i) {
-      double sum = 0;
-      for (int k = 0; k < ny; ++k) sum += u(i * ny + k) * yv[k];
-      along(i) = sum;
+ModeTrack DeckModes::ResidualTrack(const Eigen::MatrixXd& G, double track_y) const {
+  const StaticBasis& st = *statics_;
+  const int ks = st.terms(), ndof = static_cast<int>(beam_.nodal().rows());
+  std::vector<double> Y(ks);
+  st.transverse().Evaluate(track_y, Y.data(), nullptr, nullptr);
+  const Eigen::MatrixXd U = st.Solve(G);                    // the full static response's functional
+  const Eigen::MatrixXd C = G.transpose() * static_modes_;  // the functionals of the modes
+  const ModeTrack modes = Track(track_y);
+  Eigen::MatrixXd dofs(G.cols(), ndof);
+  for (int e = 0; e < G.cols(); ++e) {
+    for (int d = 0; d < ndof; ++d) {
+      double full = 0;
+      for (int k = 0; k < ks; ++k) full += U(st.Index(d, k), e) * Y[k];
+      double kept = 0;
+      for (int n = 0; n < count(); ++n) kept += C(e, n) * modes.dof(n, d) / (omega_(n) * omega_(n));
+      dofs(e, d) = full - kept;
     }
-    dofs.row(static_cast<int>(p)) = (nodal * along).transpose();
   }
   return ModeTrack(&beam_, std::move(dofs), track_y);
 }
 
-Eigen::MatrixXd DeckModes::DofLoads(double y) const {
-  const int nx = beam_.count(), ny = transverse_.count();
-  std::vector<double> yv(ny);
-  transverse_.Evaluate(y, yv.data(), nullptr, nullptr);
-  const Eigen::MatrixXd& nodal = beam_.nodal();
-  Eigen::MatrixXd F(nx * ny, nodal.rows());
-  for (int d = 0; d < nodal.rows(); ++d) {
-    for (int i = 0; i < nx; ++i) {
-      for (int k = 0; k < ny; ++k) F(i * ny + k, d) = nodal(d, i) * yv[k];
-    }
+std::vector<Eigen::MatrixXd> DeckModes::ResidualPairs(const std::vector<double>& track_y) const {
+  const StaticBasis& st = *statics_;
+  const int ks = st.terms(), ndof = static_cast<int>(beam_.nodal().rows());
+  const int tracks = static_cast<int>(track_y.size());
+  // Per line: a unit force at each of its Hermite DOFs, halfway solved (Z), and the modes on it.
+  std::vector<Eigen::MatrixXd> Z;
+  std::vector<Eigen::MatrixXd> T;  // nm x ndof, divided by omega for the kept part
+  for (double y : track_y) {
+    std::vector<double> Y(ks);
+    st.transverse().Evaluate(y, Y.data(), nullptr, nullptr);
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(st.size(), ndof);
+    for (int d = 0; d < ndof; ++d)
+      for (int k = 0; k < ks; ++k) F(st.Index(d, k), d) = Y[k];
+    Z.push_back(st.HalfSolve(F));
+    const ModeTrack t = Track(y);
+    Eigen::MatrixXd Tt(count(), ndof);
+    for (int n = 0; n < count(); ++n)
+      for (int d = 0; d < ndof; ++d) Tt(n, d) = t.dof(n, d) / omega_(n);
+    T.push_back(std::move(Tt));
   }
-  return F;
-}
-
-Eigen::MatrixXd DeckModes::ResidualPair(double ya, double yb) const {
-  const Eigen::MatrixXd Fa = DofLoads(ya), Fb = ya == yb ? Fa : DofLoads(yb);
-  Eigen::MatrixXd U = stiffness_.solve(Fb);
-  U -=
-      kept_vectors_ * (kept_lambda_.cwiseInverse().asDiagonal() * (kept_vectors_.transpose() * Fb));
-  return Fa.transpose() * U;
+  std::vector<Eigen::MatrixXd> pairs;
+  for (int a = 0; a < tracks; ++a) {
+    for (int b = a; b < tracks; ++b)
+      pairs.push_back(Z[a].transpose() * Z[b] - T[a].transpose() * T[b]);
+  }
+  return pairs;
 }
 
 ModeShapeInfo DeckModes::Describe(int mode) const {

@@ -13,11 +13,13 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "beam_basis.hpp"
 #include "deck_config.hpp"
+#include "static_basis.hpp"
 #include "transverse_basis.hpp"
 
 namespace bridgemc {
@@ -40,6 +42,8 @@ class ModeTrack {
 
   int mode_count() const { return static_cast<int>(dofs_.rows()); }
   double y() const { return y_; }
+  // Row r's Hermite DOF d (value at node d / 2 or slope, d odd).
+  double dof(int r, int d) const { return dofs_(r, d); }
 
   // Value and x-slope of every row at a mesh point (callers skip wheels off the deck).
   void Evaluate(const MeshPoint& p, double* __restrict phi, double* __restrict dphidx) const {
@@ -111,17 +115,28 @@ class DeckModes {
   ModeTrack Track(double y) const;
   ModeShapeInfo Describe(int mode) const;
 
-  // Residual static flexibility: row p is, as a function of x along the line y = track_y, the
-  // deflection at points[p] under a unit upward force at (x, track_y) that the kept modes miss,
-  // i.e. the full-basis static response minus sum_kept phi_n(P) phi_n(x, y) / omega_n^2.
-  // Added to the modal response it makes the quasi-static part of a run exact whatever the
-  // truncation (the static correction, or mode-acceleration method).
-  ModeTrack ResidualTrack(const std::vector<std::pair<double, double>>& points,
-                          double track_y) const;
-  // Residual static flexibility between two lines y = ya and y = yb in bicubic Hermite form:
-  // R(xa, xb) = sum_{d,d'} N_d(xa) N_d'(xb) Q(d, d'), the deflection at (xa, ya) under a unit
-  // upward force at (xb, yb) that the kept modes miss. Q is exact for the Ritz basis.
-  Eigen::MatrixXd ResidualPair(double ya, double yb) const;
+  // The static solver (static_basis.hpp): the quasi-static reference and the static correction.
+  const StaticBasis& statics() const { return *statics_; }
+  // The kept modes in the static basis's coefficients: column n is mode n (size x count).
+  const Eigen::MatrixXd& static_modes() const { return static_modes_; }
+
+  // Residual static flexibility of linear functionals (columns of G, over the static basis; their
+  // values on the kept modes are the rows of C = G^T static_modes()): row e is, as a function of x
+  // along the line y = track_y, functional e of the deflection under a unit upward force at
+  // (x, track_y) that the kept modes miss, i.e. the full static response's value minus
+  // sum_kept C(e, n) phi_n(x, y) / omega_n^2. Added to the modal response it makes the
+  // quasi-static part of a run exact whatever the truncation (the static correction, or
+  // mode-acceleration method). Maxwell-Betti: one solve per functional gives the whole track.
+  ModeTrack ResidualTrack(const Eigen::MatrixXd& G, double track_y) const;
+  // A track of `rows` zero rows (no static correction).
+  ModeTrack ZeroTrack(int rows, double track_y) const {
+    return ModeTrack(&beam_, Eigen::MatrixXd::Zero(rows, 2 * beam_.node_count()), track_y);
+  }
+  // Residual static flexibility between the lines y = track_y[a] and track_y[b], a <= b, in
+  // bicubic Hermite form: R(xa, xb) = sum_{d,d'} N_d(xa) N_d'(xb) Q_ab(d, d'), the deflection at
+  // (xa, ya) under a unit upward force at (xb, yb) that the kept modes miss; exact for the static
+  // basis. The pairs in the order (0,0), (0,1), .., (1,1), ...
+  std::vector<Eigen::MatrixXd> ResidualPairs(const std::vector<double>& track_y) const;
   // The mesh the Hermite forms live on (for callers that evaluate them directly).
   const BeamBasis& beam() const { return beam_; }
 
@@ -133,18 +148,8 @@ class DeckModes {
   Eigen::VectorXd all_hz_;
   // shape_(d * Ny + k, n): coefficient of (Hermite DOF d) x Y_k in mode n, mass-normalised.
   Eigen::MatrixXd shape_;
-  // The Ritz stiffness (factored) and the kept eigenvectors in Ritz coordinates (unit norm)
-  // with their eigenvalues: what the static correction needs.
-  Eigen::LLT<Eigen::MatrixXd> stiffness_;
-  Eigen::MatrixXd kept_vectors_;
-  Eigen::VectorXd kept_lambda_;
-
-  // Ritz load vector of a unit force at (x, y): X_i(x) Y_k(y).
-  Eigen::VectorXd LoadVector(double x, double y) const;
-  // Full-basis static response minus its kept-mode part, in Ritz coordinates.
-  Eigen::VectorXd ResidualResponse(double x, double y) const;
-  // Ritz load vectors of the Hermite DOFs along the line y: column d is X_i(dof d) Y_k(y).
-  Eigen::MatrixXd DofLoads(double y) const;
+  std::unique_ptr<StaticBasis> statics_;
+  Eigen::MatrixXd static_modes_;
 };
 
 }  // namespace bridgemc

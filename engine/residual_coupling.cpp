@@ -2,11 +2,16 @@
 
 namespace bridgemc {
 
-ResidualCoupling::ResidualCoupling(const DeckModes& deck, const std::vector<double>& track_y)
+ResidualCoupling::ResidualCoupling(const DeckModes& deck, const std::vector<double>& track_y,
+                                   bool on)
     : tracks_(static_cast<int>(track_y.size())) {
-  for (int a = 0; a < tracks_; ++a) {
-    for (int b = a; b < tracks_; ++b) pairs_.push_back(deck.ResidualPair(track_y[a], track_y[b]));
+  if (on) {
+    pairs_ = deck.ResidualPairs(track_y);
+    return;
   }
+  const int ndof = 2 * deck.beam().node_count();
+  pairs_.assign(static_cast<std::size_t>(tracks_) * (tracks_ + 1) / 2,
+                Eigen::MatrixXd::Zero(ndof, ndof));
 }
 
 }  // namespace bridgemc

@@ -17,8 +17,9 @@ namespace bridgemc {
 class ResidualCoupling {
  public:
   ResidualCoupling() = default;
-  // track_y: the distinct wheel lines; Q matrices for every pair of them.
-  ResidualCoupling(const DeckModes& deck, const std::vector<double>& track_y);
+  // track_y: the distinct wheel lines; Q matrices for every pair of them (zero when `on` is false:
+  // no static correction).
+  ResidualCoupling(const DeckModes& deck, const std::vector<double>& track_y, bool on = true);
 
   // R between a wheel on track ta at a and a wheel on track tb at b (m/N).
   double Evaluate(int ta, const MeshPoint& a, int tb, const MeshPoint& b) const {

@@ -38,6 +38,10 @@ struct SolverConfig {
   double approach = 0.0;
   // Spacing of the vehicle positions of the quasi-static reference (m).
   double static_step = 0.02;
+  // Add the truncated modes' static flexibility to every output and under the wheels (the static
+  // correction). Off, the run and its quasi-static reference see the kept modes alone: for
+  // convergence studies and for checks against modal references.
+  bool static_correction = true;
 
   bool IsValid(std::string* error) const;
 };

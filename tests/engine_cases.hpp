@@ -32,6 +32,7 @@ inline CaseConfig Beam(double L, double EI, double m, int modes) {
   c.deck.modes.count = modes;
   c.deck.basis.beam_modes = std::max(modes, 10);
   c.deck.basis.transverse_terms = 1;
+  c.deck.basis.static_transverse_terms = 1;  // the static solver sees the same beam
   c.deck.basis.elements_per_span = 60;
   c.points = {{"mid", L / 2, 0.5}};
   c.load_paths = {{"centre", 0.5}};

@@ -33,7 +33,8 @@ TEST_CASE("coupled crossing equals an independent Runge-Kutta integration", "[ph
   const double v = 30.0, ar = 4e-5, Lc = 40.0, xp = L / 3;
   const std::vector<double> phases = {0.3, 2.1, 4.4};
   CaseConfig cfg = testcase::Beam(L, EI, m, 2);
-  cfg.deck.basis.beam_modes = 2;  // the basis is the two kept modes: no static correction
+  cfg.deck.basis.beam_modes = 2;
+  cfg.solver.static_correction = false;  // the reference is the two modes alone
   cfg.deck.basis.elements_per_span = 200;
   cfg.deck.damping_ratio = xi;
   cfg.points = {{"P", xp, 0.5}};
