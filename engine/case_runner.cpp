@@ -190,6 +190,14 @@ bool CaseRunner::TrafficDependsOnSpeed() const {
       .speed_dependent();
 }
 
+std::vector<VehicleConfig> CaseRunner::VehiclesFor(double mass) const {
+  const VehicleConfig vehicle = mass > 0 ? config_.vehicle.WithMass(mass) : config_.vehicle;
+  if (config_.traffic.empty()) return {vehicle};
+  std::vector<VehicleConfig> out;
+  for (const TrafficEntry& e : config_.traffic) out.push_back(e.own_vehicle ? e.vehicle : vehicle);
+  return out;
+}
+
 int BatchWidth(int count) {
   for (int w : {1, 2, 4, 8, 16}) {
     if (count <= w) return w;
@@ -263,10 +271,11 @@ RunSummary CaseRunner::Run(const Crossing& crossing, double speed_kmh, const Roa
 }
 
 void CaseRunner::RunBatch(const Crossing& crossing, double speed_kmh, const RoadSample* roads,
-                          int count, RunWorkspace* ws, RunSummary* out) const {
+                          int count, RunWorkspace* ws, RunSummary* out,
+                          const VehicleVariant* const* variants) const {
   const int width = BatchWidth(count);
   const auto tracks = BuildRoads(crossing, roads, count, width, ws);
-  crossing.RunBatch(speed_kmh / 3.6, tracks.data(), count, &ws->crossing, out);
+  crossing.RunBatch(speed_kmh / 3.6, tracks.data(), count, &ws->crossing, out, nullptr, variants);
   for (int l = 0; l < count; ++l) out[l].A_r = roads[l].A_r;
 }
 

@@ -58,13 +58,18 @@ class CaseRunner {
   // (<= 0: run.speed_kmh); TrafficDependsOnSpeed says whether it is.
   std::shared_ptr<Crossing> MakeCrossingFor(double mass, double path_y, double speed_kmh = 0) const;
   bool TrafficDependsOnSpeed() const;
+  // The descriptions of the vehicles MakeCrossingFor(mass, ...) places, in the traffic's order
+  // (the case's vehicle with that mass where a traffic entry has none of its own).
+  std::vector<VehicleConfig> VehiclesFor(double mass) const;
   // One run of `crossing` at speed_kmh on `road`: a batch of one.
   RunSummary Run(const Crossing& crossing, double speed_kmh, const RoadSample& road,
                  RunWorkspace* ws, StepObserver* observer = nullptr) const;
-  // `count` (1..kMaxBatch) runs of `crossing` at speed_kmh in lockstep, run i on roads[i],
-  // summaries into out[0..count). Each run's numbers are those it has alone, bit for bit.
+  // `count` (1..kMaxBatch) runs of `crossing` at speed_kmh in lockstep, run i on roads[i] (and,
+  // if given, with the vehicles variants[i]: Crossing::MakeVariant), summaries into
+  // out[0..count). Each run's numbers are those it has alone, bit for bit.
   void RunBatch(const Crossing& crossing, double speed_kmh, const RoadSample* roads, int count,
-                RunWorkspace* ws, RunSummary* out) const;
+                RunWorkspace* ws, RunSummary* out,
+                const VehicleVariant* const* variants = nullptr) const;
 
  private:
   void ResolveShearSides();

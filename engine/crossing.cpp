@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "config_error.hpp"
 #include "limits.hpp"
@@ -70,13 +71,8 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, Traffic traffic,
     }
     const double y = std::clamp(y_wheel, 0.0, b);
     behind_.push_back(c.behind_front);
-    k_.push_back(c.k_tyre);
-    c_.push_back(c.c_tyre);
-    kh_.push_back(c.k_tyre + a1_ * c.c_tyre);
-    W_.push_back(c.static_load);
     dof_.push_back(c.dof);
     road_of_.push_back(2 * pv.lane + (c.y_offset >= 0 ? 0 : 1));
-    w_ref_ = std::max(w_ref_, c.static_load);
     int t = 0;
     while (t < static_cast<int>(track_y.size()) && std::abs(track_y[t] - y) > 1e-12) ++t;
     if (t == static_cast<int>(track_y.size())) {
@@ -166,8 +162,19 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, Traffic traffic,
     step_tracks_.emplace_back(residual_tracks_[t].beam(), -dofs, tracks_[t].y());
   }
 
-  // The vehicle's step.
-  const Eigen::MatrixXd E = vehicle_.ContactMap();
+  own_ = BuildVariant(vehicle_);
+}
+
+VehicleVariant Crossing::BuildVariant(const VehicleModel& vehicle, bool tabulated) const {
+  VehicleVariant v;
+  for (const VehicleContact& c : vehicle.contacts) {
+    v.k.push_back(c.k_tyre);
+    v.c.push_back(c.c_tyre);
+    v.kh.push_back(c.k_tyre + a1_ * c.c_tyre);
+    v.W.push_back(c.static_load);
+    v.w_ref = std::max(v.w_ref, c.static_load);
+  }
+  const Eigen::MatrixXd E = vehicle.ContactMap();
   Eigen::MatrixXd Fv = Eigen::MatrixXd::Zero(nc_, nc_);
   auto row_major = [](const Eigen::MatrixXd& m) {
     std::vector<double> v(static_cast<std::size_t>(m.rows()) * m.cols());
@@ -176,38 +183,68 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, Traffic traffic,
     return v;
   };
   if (nv_ > 0) {
-    const Eigen::MatrixXd Khat = vehicle_.K + a1_ * vehicle_.C + a0_ * vehicle_.M;
+    const Eigen::MatrixXd Khat = vehicle.K + a1_ * vehicle.C + a0_ * vehicle.M;
     const Eigen::MatrixXd Kinv = Khat.inverse();
     const Eigen::MatrixXd B = Kinv * E;
     Fv = E.transpose() * B;
-    vstep_.Kinv = row_major(Kinv);
-    vstep_.C = row_major(vehicle_.C);
-    vstep_.B = row_major(B);
-    vstep_.BT = row_major(B.transpose());
-    const Eigen::VectorXd m = vehicle_.M.diagonal();
-    vstep_.mass.assign(m.data(), m.data() + m.size());
-    const Eigen::MatrixXd off = vehicle_.M - Eigen::MatrixXd(m.asDiagonal());
+    v.step.Kinv = row_major(Kinv);
+    v.step.C = row_major(vehicle.C);
+    v.step.B = row_major(B);
+    v.step.BT = row_major(B.transpose());
+    const Eigen::VectorXd m = vehicle.M.diagonal();
+    v.step.mass.assign(m.data(), m.data() + m.size());
+    const Eigen::MatrixXd off = vehicle.M - Eigen::MatrixXd(m.asDiagonal());
     if (off.cwiseAbs().maxCoeff() > 0) {
-      vstep_.M = row_major(vehicle_.M);
-      vstep_.Minv = row_major(vehicle_.M.inverse());
+      v.step.M = row_major(vehicle.M);
+      v.step.Minv = row_major(vehicle.M.inverse());
     }
-    const Eigen::MatrixXd Kt = vehicle_.TyreStiffness().asDiagonal();
-    const Eigen::MatrixXd Ktot = vehicle_.K + E * Kt * E.transpose();
-    S_ = Kt - Kt * E.transpose() * Ktot.ldlt().solve(E * Kt);
+    const Eigen::MatrixXd Kt = vehicle.TyreStiffness().asDiagonal();
+    const Eigen::MatrixXd Ktot = vehicle.K + E * Kt * E.transpose();
+    v.S = Kt - Kt * E.transpose() * Ktot.ldlt().solve(E * Kt);
   } else {
-    S_ = Eigen::MatrixXd::Zero(nc_, nc_);
+    v.S = Eigen::MatrixXd::Zero(nc_, nc_);
   }
-  vstep_.Fv = row_major(Fv);
-  const Eigen::VectorXd FW = Fv * Eigen::Map<const Eigen::VectorXd>(W_.data(), nc_);
-  vstep_.FW.assign(FW.data(), FW.data() + FW.size());
-  vstep_.Av.assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
+  v.step.Fv = row_major(Fv);
+  const Eigen::VectorXd FW = Fv * Eigen::Map<const Eigen::VectorXd>(v.W.data(), nc_);
+  v.step.FW.assign(FW.data(), FW.data() + FW.size());
+  v.step.Av.assign(static_cast<std::size_t>(nc_) * nc_, 0.0);
   for (int j = 0; j < nc_; ++j) {
-    for (int k = 0; k < nc_; ++k) vstep_.Av[j * nc_ + k] = (j == k ? 1.0 : 0.0) + kh_[j] * Fv(j, k);
+    for (int k = 0; k < nc_; ++k)
+      v.step.Av[j * nc_ + k] = (j == k ? 1.0 : 0.0) + v.kh[j] * Fv(j, k);
   }
-  vstep_.Av_lu = vstep_.Av;
-  vstep_.Av_piv.assign(nc_, 0);
-  vstep_.Av_regular = FactorLU(nc_, vstep_.Av_lu.data(), vstep_.Av_piv.data());
-  ComputeStaticReference();
+  v.step.Av_lu = v.step.Av;
+  v.step.Av_piv.assign(nc_, 0);
+  v.step.Av_regular = FactorLU(nc_, v.step.Av_lu.data(), v.step.Av_piv.data());
+  ComputeStaticReference(&v, tabulated);
+  return v;
+}
+
+VehicleVariant Crossing::MakeVariant(const std::vector<VehicleModel>& vehicles) const {
+  const auto& placed = traffic_.vehicles();
+  if (vehicles.size() != placed.size())
+    throw ConfigError("vehicle", "a variant needs " + std::to_string(placed.size()) +
+                                     " vehicles, not " + std::to_string(vehicles.size()));
+  Traffic traffic = traffic_;
+  for (std::size_t i = 0; i < vehicles.size(); ++i)
+    traffic.SetModel(static_cast<int>(i), vehicles[i]);
+  std::vector<int> vehicle_of;
+  const VehicleModel combined = CombineVehicles(traffic, &vehicle_of);
+  // The layout must be the crossing's: the deck's side of every step (wheel positions, tracks,
+  // mode values) is shared with it.
+  bool same =
+      combined.dof_count() == nv_ && combined.contact_count() == nc_ && vehicle_of == vehicle_of_;
+  for (int k = 0; same && k < nc_; ++k) {
+    const VehicleContact &a = combined.contacts[k], &b = vehicle_.contacts[k];
+    same = a.dof == b.dof && a.behind_front == b.behind_front && a.y_offset == b.y_offset;
+  }
+  if (!same)
+    throw ConfigError("vehicle", "a drawn vehicle must keep the layout of " + vehicle_.name +
+                                     " (its DOFs, wheels, axle positions and track widths)");
+  VehicleVariant v = BuildVariant(combined, static_table_ != nullptr);
+  if (v.step.M.empty() != own_.step.M.empty())
+    throw ConfigError("vehicle", "a drawn vehicle must keep the pattern of " + vehicle_.name +
+                                     "'s mass matrix (diagonal or coupled by a hitch)");
+  return v;
 }
 
 double Crossing::Approach(double speed) const { return traffic_.Approach(speed, solver_); }
@@ -221,35 +258,41 @@ long Crossing::StepCount(double speed) const {
 
 void Crossing::StaticEffects(double front_x, double* w_points, double* w_contacts,
                              double* forces) const {
-  // (I + S G) P = W with G_jk = sum_n phi_jn phi_kn / omega_n^2 over the wheels on the deck;
-  // then the deck's static modal coordinates q_n = -sum_k phi_kn P_k / omega_n^2.
-  std::vector<double> phi(static_cast<std::size_t>(nc_) * nm_, 0.0), dphi(nm_);
-  std::vector<int> on;
-  std::vector<MeshPoint> mesh(nc_);
+  StaticEffects(own_, front_x, w_points, w_contacts, forces);
+}
+
+void Crossing::StaticGeometryAt(double front_x, StaticGeometry* geo) const {
+  geo->phi.assign(static_cast<std::size_t>(nc_) * nm_, 0.0);
+  geo->on.clear();
+  geo->mesh.assign(nc_, MeshPoint{});
+  std::vector<double> dphi(nm_);
   const double v = traffic_.design_speed();
   std::vector<double> fronts(traffic_.vehicles().size());
   traffic_.FrontsAt(front_x, v, Approach(v), fronts.data());
   for (int k = 0; k < nc_; ++k) {
     const double x = fronts[vehicle_of_[k]] - behind_[k];
     if (x > 0 && x < length_) {
-      mesh[k] = deck_->beam().At(x);
-      tracks_[track_of_[k]].Evaluate(mesh[k], &phi[static_cast<std::size_t>(k) * nm_], dphi.data());
-      on.push_back(k);
+      geo->mesh[k] = deck_->beam().At(x);
+      tracks_[track_of_[k]].Evaluate(geo->mesh[k], &geo->phi[static_cast<std::size_t>(k) * nm_],
+                                     dphi.data());
+      geo->on.push_back(k);
     }
   }
-  std::vector<double> A(static_cast<std::size_t>(nc_) * nc_, 0.0), P(W_);
-  for (int j = 0; j < nc_; ++j) A[j * nc_ + j] = 1.0;
-  for (int j : on) {
-    for (int k : on) {
-      // Full static flexibility between the wheels: kept modes plus the residual.
-      double g = contact_residual_.Evaluate(track_of_[j], mesh[j], track_of_[k], mesh[k]);
-      for (int n = 0; n < nm_; ++n) g += phi[j * nm_ + n] * phi[k * nm_ + n] / omega2_[n];
-      for (int i = 0; i < nc_; ++i) A[i * nc_ + k] += S_(i, j) * g;
-    }
-  }
-  SolveSmall(nc_, A.data(), P.data());
+}
+
+double Crossing::StaticFlexibility(const StaticGeometry& geo, int j, int k) const {
+  // Full static flexibility between the wheels: kept modes plus the residual.
+  const std::vector<double>& phi = geo.phi;
+  double g = contact_residual_.Evaluate(track_of_[j], geo.mesh[j], track_of_[k], geo.mesh[k]);
+  for (int n = 0; n < nm_; ++n) g += phi[j * nm_ + n] * phi[k * nm_ + n] / omega2_[n];
+  return g;
+}
+
+void Crossing::StaticValues(const StaticGeometry& geo, const double* P, double* w_points) const {
+  // The deck's static modal coordinates q_n = -sum_k phi_kn P_k / omega_n^2, then every effect.
+  const std::vector<double>& phi = geo.phi;
   std::vector<double> q(nm_, 0.0);
-  for (int k : on) {
+  for (int k : geo.on) {
     for (int n = 0; n < nm_; ++n) q[n] -= phi[k * nm_ + n] * P[k] / omega2_[n];
   }
   for (int p = 0; p < no_; ++p) {
@@ -264,75 +307,160 @@ void Crossing::StaticEffects(double front_x, double* w_points, double* w_contact
       w_points[inertia_rows_[i]] += inertia_modes_[i * nm_ + n] * omega2_[n] * q[n];
   }
   std::vector<double> res(no_);
-  for (int k : on) {
-    residual_tracks_[track_of_[k]].EvaluateValues(mesh[k], res.data());
+  for (int k : geo.on) {
+    residual_tracks_[track_of_[k]].EvaluateValues(geo.mesh[k], res.data());
     for (int p = 0; p < no_; ++p) w_points[p] -= res[p] * P[k];
     // The loads on the elements an end-force effect is taken over (effects.hpp).
     for (std::size_t t = 0; t < load_terms_.size(); ++t) {
       const LoadTerm& lt = load_terms_[t];
-      if (mesh[k].element != lt.element) continue;
-      w_points[lt.effect] +=
-          lt.sign * mesh[k].n[lt.local] * psi_at_track_[t * tracks_count_ + track_of_[k]] * P[k];
+      if (geo.mesh[k].element != lt.element) continue;
+      w_points[lt.effect] += lt.sign * geo.mesh[k].n[lt.local] *
+                             psi_at_track_[t * tracks_count_ + track_of_[k]] * P[k];
     }
   }
+}
+
+void Crossing::StaticEffects(const VehicleVariant& variant, double front_x, double* w_points,
+                             double* w_contacts, double* forces) const {
+  // (I + S G) P = W with G_jk the full static flexibility between the wheels on the deck.
+  StaticGeometry geo;
+  StaticGeometryAt(front_x, &geo);
+  std::vector<double> A(static_cast<std::size_t>(nc_) * nc_, 0.0), P(variant.W);
+  for (int j = 0; j < nc_; ++j) A[j * nc_ + j] = 1.0;
+  for (int j : geo.on) {
+    for (int k : geo.on) {
+      const double g = StaticFlexibility(geo, j, k);
+      for (int i = 0; i < nc_; ++i) A[i * nc_ + k] += variant.S(i, j) * g;
+    }
+  }
+  SolveSmall(nc_, A.data(), P.data());
+  StaticValues(geo, P.data(), w_points);
   if (forces) std::copy(P.begin(), P.end(), forces);
   if (w_contacts) {
     for (int j = 0; j < nc_; ++j) w_contacts[j] = 0;
-    for (int j : on) {
+    for (int j : geo.on) {
       double w = 0;
-      for (int k : on) {
-        double g = contact_residual_.Evaluate(track_of_[j], mesh[j], track_of_[k], mesh[k]);
-        for (int n = 0; n < nm_; ++n) g += phi[j * nm_ + n] * phi[k * nm_ + n] / omega2_[n];
-        w -= g * P[k];
-      }
+      for (int k : geo.on) w -= StaticFlexibility(geo, j, k) * P[k];
       w_contacts[j] = w;
     }
   }
 }
 
-void Crossing::ComputeStaticReference() {
-  static_.step = solver_.static_step;
-  static_.max.assign(no_, -std::numeric_limits<double>::infinity());
-  static_.min.assign(no_, std::numeric_limits<double>::infinity());
-  static_.w_max_abs.assign(no_, 0.0);
-  static_.at_front_x.assign(no_, 0.0);
+void Crossing::TabulateStatics() {
+  auto table = std::make_shared<StaticTable>();
   double begin = 0, end = 0;
   const double v = traffic_.design_speed();
   traffic_.LeaderRange(v, Approach(v), length_, &begin, &end);
-  const long count = static_cast<long>(std::ceil((end - begin) / static_.step));
-  std::vector<double> w(no_), wc(nc_);
+  const long count = static_cast<long>(std::ceil((end - begin) / solver_.static_step));
+  const std::size_t n2 = static_cast<std::size_t>(nc_) * nc_,
+                    ne = static_cast<std::size_t>(no_) * nc_;
+  table->positions = count + 1;
+  table->flex.assign(table->positions * n2, 0.0);
+  table->influence.assign(table->positions * ne, 0.0);
+  table->on.assign(table->positions * nc_, 0);
+  StaticGeometry geo;
+  std::vector<double> unit(nc_, 0.0), w(no_);
   for (long i = 0; i <= count; ++i) {
-    const double x = std::min(end, begin + i * static_.step);
-    StaticEffects(x, w.data(), wc.data());
-    for (int p = 0; p < no_; ++p) {
-      static_.max[p] = std::max(static_.max[p], w[p]);
-      static_.min[p] = std::min(static_.min[p], w[p]);
-      if (std::abs(w[p]) > static_.w_max_abs[p]) {
-        static_.w_max_abs[p] = std::abs(w[p]);
-        static_.at_front_x[p] = x;
-      }
-      if (is_deflection_[p]) static_.w_scale = std::max(static_.w_scale, std::abs(w[p]));
+    StaticGeometryAt(std::min(end, begin + i * solver_.static_step), &geo);
+    double* flex = &table->flex[i * n2];
+    double* infl = &table->influence[i * ne];
+    for (int j : geo.on) {
+      table->on[i * nc_ + j] = 1;
+      for (int k : geo.on) flex[j * nc_ + k] = StaticFlexibility(geo, j, k);
+      unit[j] = 1.0;
+      StaticValues(geo, unit.data(), w.data());
+      unit[j] = 0.0;
+      for (int p = 0; p < no_; ++p) infl[p * nc_ + j] = w[p];
     }
-    for (int j = 0; j < nc_; ++j) static_.w_scale = std::max(static_.w_scale, std::abs(wc[j]));
+  }
+  static_table_ = std::move(table);
+}
+
+void Crossing::StaticFromTable(const VehicleVariant& variant, long i, double* w_points,
+                               double* w_contacts, std::vector<double>* scratch) const {
+  const StaticTable& t = *static_table_;
+  const std::size_t n2 = static_cast<std::size_t>(nc_) * nc_;
+  const double* flex = &t.flex[i * n2];
+  const double* infl = &t.influence[i * static_cast<std::size_t>(no_) * nc_];
+  const char* on = &t.on[i * nc_];
+  // The system and the forces as StaticEffects makes them (the same flexibilities, in the same
+  // order); the effects as the tabulated linear map of the forces.
+  scratch->assign(n2 + nc_, 0.0);
+  double* A = scratch->data();
+  double* P = A + n2;
+  std::copy(variant.W.begin(), variant.W.end(), P);
+  for (int j = 0; j < nc_; ++j) A[j * nc_ + j] = 1.0;
+  for (int j = 0; j < nc_; ++j) {
+    if (!on[j]) continue;
+    for (int k = 0; k < nc_; ++k) {
+      if (!on[k]) continue;
+      const double g = flex[j * nc_ + k];
+      for (int r = 0; r < nc_; ++r) A[r * nc_ + k] += variant.S(r, j) * g;
+    }
+  }
+  SolveSmall(nc_, A, P);
+  for (int p = 0; p < no_; ++p) {
+    double w = 0;
+    for (int k = 0; k < nc_; ++k) w += infl[p * nc_ + k] * P[k];
+    w_points[p] = w;
+  }
+  for (int j = 0; j < nc_; ++j) {
+    double w = 0;
+    for (int k = 0; k < nc_; ++k) w -= flex[j * nc_ + k] * P[k];
+    w_contacts[j] = on[j] ? w : 0.0;
+  }
+}
+
+void Crossing::ComputeStaticReference(VehicleVariant* variant, bool tabulated) const {
+  StaticReference& ref = variant->statics;
+  ref.step = solver_.static_step;
+  ref.max.assign(no_, -std::numeric_limits<double>::infinity());
+  ref.min.assign(no_, std::numeric_limits<double>::infinity());
+  ref.w_max_abs.assign(no_, 0.0);
+  ref.at_front_x.assign(no_, 0.0);
+  double begin = 0, end = 0;
+  const double v = traffic_.design_speed();
+  traffic_.LeaderRange(v, Approach(v), length_, &begin, &end);
+  const long count = static_cast<long>(std::ceil((end - begin) / ref.step));
+  if (tabulated && count + 1 != static_table_->positions)
+    throw std::logic_error("the static table was made for other positions");
+  std::vector<double> w(no_), wc(nc_), scratch;
+  for (long i = 0; i <= count; ++i) {
+    const double x = std::min(end, begin + i * ref.step);
+    if (tabulated)
+      StaticFromTable(*variant, i, w.data(), wc.data(), &scratch);
+    else
+      StaticEffects(*variant, x, w.data(), wc.data());
+    for (int p = 0; p < no_; ++p) {
+      ref.max[p] = std::max(ref.max[p], w[p]);
+      ref.min[p] = std::min(ref.min[p], w[p]);
+      if (std::abs(w[p]) > ref.w_max_abs[p]) {
+        ref.w_max_abs[p] = std::abs(w[p]);
+        ref.at_front_x[p] = x;
+      }
+      if (is_deflection_[p]) ref.w_scale = std::max(ref.w_scale, std::abs(w[p]));
+    }
+    for (int j = 0; j < nc_; ++j) ref.w_scale = std::max(ref.w_scale, std::abs(wc[j]));
   }
   // Post-condition: a DAF divides by these, so each must be a positive, finite number.
   for (int p = 0; p < no_; ++p) {
-    if (!(static_.w_max_abs[p] > 0) || !std::isfinite(static_.w_max_abs[p]))
+    if (!(ref.w_max_abs[p] > 0) || !std::isfinite(ref.w_max_abs[p]))
       throw ConfigError("effects[" + std::to_string(p) + "]",
                         "the quasi-static reference of " + effects_[p].label + " is " +
-                            Num(static_.w_max_abs[p]) + " " + Info(effects_[p].kind).unit +
+                            Num(ref.w_max_abs[p]) + " " + Info(effects_[p].kind).unit +
                             ": no DAF can be formed there");
   }
-  if (!(static_.w_scale > 0) || !std::isfinite(static_.w_scale))
-    throw ConfigError("vehicle", "the quasi-static response of the deck is " +
-                                     Num(static_.w_scale) + " m: no DAF can be formed");
+  if (!(ref.w_scale > 0) || !std::isfinite(ref.w_scale))
+    throw ConfigError("vehicle", "the quasi-static response of the deck is " + Num(ref.w_scale) +
+                                     " m: no DAF can be formed");
 }
 
-void BatchWorkspace::Prepare(const Crossing& c, int width) {
+void BatchWorkspace::Prepare(const Crossing& c, int width, bool each_lane) {
   const int ni = static_cast<int>(c.inertia_rows_.size());
   if (nm_ == c.nm_ && nv_ == c.nv_ && nc_ == c.nc_ && no_ == c.no_ && width_ == width &&
-      cw_ == c.contact_width_ && ni_ == ni)
+      cw_ == c.contact_width_ && ni_ == ni && each_lane_ == each_lane)
     return;
+  each_lane_ = each_lane;
   cw_ = c.contact_width_;
   ni_ = ni;
   nm_ = c.nm_, nv_ = c.nv_, nc_ = c.nc_, no_ = c.no_, width_ = width;
@@ -340,7 +468,6 @@ void BatchWorkspace::Prepare(const Crossing& c, int width) {
   Geometry& g = geometry_;
   g.x.assign(nc, 0.0);
   g.on.assign(nc, 0);
-  g.cv.assign(nc, 0.0);
   g.mesh.assign(nc, MeshPoint{});
   const std::size_t cw = static_cast<std::size_t>(c.contact_width_);
   for (auto* v : {&g.phiT, &g.psiT, &g.phibarT}) v->assign(cw * nm, 0.0);
@@ -364,6 +491,17 @@ void BatchWorkspace::Prepare(const Crossing& c, int width) {
   k.x.assign(nc, 0.0);
   for (auto* m : {&output_.value, &output_.max, &output_.min, &output_.max_abs, &output_.t_max})
     m->Resize(no_, width);
+  for (auto* m : {&tyres_.k, &tyres_.c, &tyres_.kh, &tyres_.W, &tyres_.base, &tyres_.cv})
+    m->Resize(nc_, width);
+  LaneVehicles& lv = lane_vehicles_;
+  const int nv = each_lane ? nv_ : 0, ncl = each_lane ? nc_ : 0;
+  for (auto* m : {&lv.Kinv, &lv.C, &lv.M, &lv.Minv}) m->Resize(nv * nv, width);
+  lv.BT.Resize(ncl * nv, width);
+  lv.mass.Resize(nv, width);
+  lv.A.assign(static_cast<std::size_t>(ncl) * ncl * width, 0.0);
+  lv.LU = lv.A;
+  lv.piv.assign(static_cast<std::size_t>(ncl) * width, 0);
+  lv.regular.assign(each_lane ? width : 0, 1);
 
   lanes_.assign(width, LaneStatus{});
 }

@@ -5,13 +5,16 @@
 // (mode values along every wheel track and at the outputs, the vehicle's matrices, the Newmark
 // constants, the quasi-static reference); it is immutable after construction and shared
 // read-only by all threads. A BatchWorkspace holds one thread's mutable state for a batch of
-// lanes: runs of the same crossing at the same speed on different roads, integrated in lockstep.
+// lanes: runs of the same crossing at the same speed on different roads, integrated in lockstep,
+// with the crossing's vehicles or (a study's drawn vehicles) each lane with its own of the same
+// layout (VehicleVariant).
 //
 // One step of a batch, in order (crossing_batch.cpp; each stage a function of that name):
 //   1. Kinematics    the wheels' positions, and everything that depends on them alone, once for
 //                    the batch: mode values and slopes under each wheel, the residual (static
 //                    correction) flexibilities, the step flexibilities G and H, the direct
-//                    coupling's contact matrix and its LU factors;
+//                    coupling's contact matrix and its LU factors (per lane when the lanes
+//                    have vehicles of their own);
 //   2. Road          every lane's road height and slope under every wheel;
 //   3. Predict       every lane's Newmark predictors of the deck and the vehicle;
 //   4. ContactLaw    every lane's known part of the contact law;
@@ -30,11 +33,13 @@
 //    correction of the truncated modes (the full-basis static flexibility minus its kept-mode
 //    part), in the outputs and in the contact law alike, so the quasi-static part of every result
 //    is exact whatever the number of modes;
-//  - a lane's numbers are a function of (crossing, speed, its road) alone, bit for bit: the lanes
-//    of a batch do the same operations in the same order, nothing sums across lanes, every fused
-//    multiply-add is written as std::fma (the build contracts none), and what the lanes share is
-//    computed from the wheel positions alone; so batch size, batch mates, thread and order never
-//    change a bit;
+//  - a lane's numbers are a function of (crossing, speed, its road, its vehicles) alone, bit for
+//    bit: the lanes of a batch do the same operations in the same order, nothing sums across
+//    lanes, every fused multiply-add is written as std::fma (the build contracts none), and what
+//    the lanes share is computed from the wheel positions alone; so batch size, batch mates,
+//    thread and order never change a bit, and a lane given the crossing's own vehicles as its
+//    variant has the bits of a lane without (its own factors and products are the shared
+//    arithmetic lane by lane);
 //  - the time loop neither allocates nor locks.
 #pragma once
 
@@ -80,8 +85,7 @@ class StepObserver {
 };
 
 // The vehicle's part of a Newmark step, from its matrices: what the lanes of a batch share when
-// they share a vehicle. (Traffic with parameters drawn per sample gives each lane its own; the
-// batch then factors one contact matrix per distinct vehicle.)
+// they share a vehicle (VehicleVariant: when they do not).
 struct VehicleStep {
   // Zt = Kinv (M (a0 Z + a2 Zd + a3 Zdd) + C (a1 Z + a4 Zd + a5 Zdd)), row-major nv x nv.
   std::vector<double> Kinv, C, mass;
@@ -97,6 +101,21 @@ struct VehicleStep {
   std::vector<double> Av, Av_lu;
   std::vector<int> Av_piv;
   bool Av_regular = true;
+};
+
+// The vehicle's side of a crossing: everything that changes with the vehicles' masses,
+// inertias, suspensions and tyres while their layout (DOFs, wheels, axle positions, track
+// widths) stays: the Newmark step matrices, the tyre coefficients and static loads of every
+// contact, the vehicle's static stiffness at the contacts, and the quasi-static reference. A
+// crossing has its own (the configured vehicles); Crossing::MakeVariant builds one for vehicles
+// drawn per sample, and RunBatch can give every lane its own (a study with vehicle_parameters).
+struct VehicleVariant {
+  VehicleStep step;
+  std::vector<double> k, c, kh, W;  // per contact: tyre k, c, k + a1 c, static load (N)
+  // S = K_t - K_t E^T (K + E K_t E^T)^-1 E K_t: the vehicle's static stiffness at the contacts.
+  Eigen::MatrixXd S;
+  double w_ref = 0;  // largest static wheel load: the scale of contact-force tolerances
+  StaticReference statics;
 };
 
 class BatchWorkspace;
@@ -117,8 +136,13 @@ class Crossing {
                 BatchWorkspace* ws, RunSummary* out, StepObserver* observer = nullptr) const;
   // The same on the road tracks of every traffic lane: roads[2 t] and roads[2 t + 1] are lane t's
   // left and right track (the same batch twice for shared tracks).
+  // `variants`, if given, holds every lane's vehicles (variants[l], made by MakeVariant of this
+  // crossing); else every lane runs the crossing's own. A lane's numbers are a function of
+  // (crossing, speed, its road, its variant) alone: lanes with variants share the deck's side of
+  // every step and nothing else.
   void RunBatch(double speed, const RoadBatch* const* roads, int lanes, BatchWorkspace* ws,
-                RunSummary* out, StepObserver* observer = nullptr) const;
+                RunSummary* out, StepObserver* observer = nullptr,
+                const VehicleVariant* const* variants = nullptr) const;
   // Road tracks a run reads: 2 per traffic lane.
   int road_tracks() const { return 2 * traffic_.lanes(); }
   const Traffic& traffic() const { return traffic_; }
@@ -126,7 +150,20 @@ class Crossing {
   RunSummary Run(double speed, const RoadBatch& left, const RoadBatch& right, BatchWorkspace* ws,
                  StepObserver* observer = nullptr) const;
 
-  const StaticReference& static_reference() const { return static_; }
+  const StaticReference& static_reference() const { return own_.statics; }
+  // The crossing's own vehicle side (the configured vehicles).
+  const VehicleVariant& own_variant() const { return own_; }
+  // The vehicle side of `vehicles`, one per traffic vehicle in traffic() order, each of the
+  // layout of the traffic's (the same DOFs, wheels, axle positions and track widths: ConfigError
+  // otherwise). Its static reference is computed as the crossing's is.
+  VehicleVariant MakeVariant(const std::vector<VehicleModel>& vehicles) const;
+  // Tabulates what the static reference of every variant shares (per position: the wheels'
+  // flexibilities and the effects per unit wheel force), so that MakeVariant solves one small
+  // system per position instead of evaluating the deck there: 25x faster for the paper's truck.
+  // Its effects then sum the tabulated map instead of going through the modes: the same values
+  // to rounding (a variant of the configured vehicles differs from static_reference() by ~1e-15
+  // relative). Call before the crossing is shared; memory positions x nc x (nc + effects) doubles.
+  void TabulateStatics();
   const VehicleModel& vehicle() const { return vehicle_; }
   const DeckModes& deck() const { return *deck_; }
   const std::vector<EffectConfig>& effects() const { return effects_; }
@@ -147,12 +184,40 @@ class Crossing {
   // implied: a wheel off the deck keeps its static load W).
   void StaticEffects(double front_x, double* values, double* w_contacts = nullptr,
                      double* forces = nullptr) const;
+  // The same for a variant's vehicles.
+  void StaticEffects(const VehicleVariant& variant, double front_x, double* values,
+                     double* w_contacts = nullptr, double* forces = nullptr) const;
 
  private:
   friend class BatchWorkspace;
-  template <int W>
+  template <int W, bool kEach>
   friend class BatchRun;
-  void ComputeStaticReference();
+  // The vehicle side of `vehicle` (the traffic's vehicles combined), static reference included
+  // (`tabulated`: from TabulateStatics' table).
+  VehicleVariant BuildVariant(const VehicleModel& vehicle, bool tabulated = false) const;
+  void ComputeStaticReference(VehicleVariant* variant, bool tabulated) const;
+  // The quasi-static problem at one leader position, in three parts: where the wheels stand and
+  // their mode values; the full static flexibility between wheels j and k there; every effect
+  // for wheel forces P (linear in P).
+  struct StaticGeometry {
+    std::vector<double> phi;  // nc x nm
+    std::vector<int> on;
+    std::vector<MeshPoint> mesh;
+  };
+  void StaticGeometryAt(double front_x, StaticGeometry* geo) const;
+  double StaticFlexibility(const StaticGeometry& geo, int j, int k) const;
+  void StaticValues(const StaticGeometry& geo, const double* P, double* w_points) const;
+  // Position i of the reference from the table.
+  void StaticFromTable(const VehicleVariant& variant, long i, double* w_points, double* w_contacts,
+                       std::vector<double>* scratch) const;
+  // Per position of the static reference: which wheels are on the deck, the flexibility between
+  // them (nc x nc), and every effect per unit force of each (no x nc).
+  struct StaticTable {
+    long positions = 0;
+    std::vector<double> flex, influence;
+    std::vector<char> on;
+  };
+  std::shared_ptr<const StaticTable> static_table_;
 
   std::shared_ptr<const DeckModes> deck_;
   Traffic traffic_;
@@ -168,7 +233,7 @@ class Crossing {
   int contact_width_ = 0;                  // nc rounded up to 8 or 16 (the tables' stride)
   double length_ = 0;                      // deck length
   // Contacts.
-  std::vector<double> behind_, k_, c_, kh_, W_;
+  std::vector<double> behind_;
   std::vector<int> dof_, track_of_, road_of_;  // road_of_: index into RunBatch's roads
   std::vector<ModeTrack> tracks_;
   // Effects (outputs): modal coefficients, row-major no x nm (and transposed), and per wheel
@@ -197,15 +262,10 @@ class Crossing {
   // Residual static flexibility between every pair of wheels: the static correction at the
   // contacts, so that the tyres meet a deck as flexible as the full basis makes it.
   ResidualCoupling contact_residual_;
-  double w_ref_ = 0;  // largest static wheel load: the scale of contact-force tolerances
   // Newmark constants and the deck's modal step (diagonal).
   double a0_, a1_, a2_, a3_, a4_, a5_;
   std::vector<double> omega2_, inv_d_, damp_, pred_q_, pred_qd_, pred_qdd_;
-  VehicleStep vstep_;
-  // Quasi-static: S = K_t - K_t E^T (K + E K_t E^T)^-1 E K_t, the vehicle's static stiffness
-  // seen at the contacts.
-  Eigen::MatrixXd S_;
-  StaticReference static_;
+  VehicleVariant own_;  // the configured vehicles
 };
 
 // Builds the crossing of a case on its load path `load_case` (1-based), or at `path_y` (m) when
@@ -235,14 +295,14 @@ class LaneMatrix {
 
 class BatchWorkspace {
  public:
-  // Sizes every buffer for `crossing` and `width` lanes; only this allocates.
-  void Prepare(const Crossing& crossing, int width);
+  // Sizes every buffer for `crossing` and `width` lanes (`each_lane`: lanes with vehicles of
+  // their own); only this allocates.
+  void Prepare(const Crossing& crossing, int width, bool each_lane = false);
 
   // What depends on the wheel positions alone, shared by the lanes.
   struct Geometry {
     std::vector<double> x;        // nc: where the wheel is (m along the deck)
     std::vector<int> on;          // nc: the wheel is on the deck
-    std::vector<double> cv;       // nc: c_j v, the tyre dashpots at the batch's speed
     std::vector<MeshPoint> mesh;  // nc: where it stands on the element mesh
     // nm x cw (Crossing::contact_width_), a column per wheel, zero for a wheel off the deck and
     // in the padding: mode values and x-slopes under each wheel, and phibar = phi / d, the
@@ -256,6 +316,20 @@ class BatchWorkspace {
     std::vector<double> A, LU;   // nc x nc: direct coupling's contact matrix, its factors
     std::vector<int> piv;        // nc: LU's row exchanges
     bool regular = true;         // A was regular
+  };
+  // Per lane and contact (nc x W): every lane's tyres and static loads (its vehicle's), the
+  // known part W + K^ (F_v W) of its contact law, and its tyre dashpots at the speed of the moment.
+  struct TyreState {
+    LaneMatrix k, c, kh, W, base, cv;
+  };
+  // Lanes with vehicles of their own (VehicleVariant): their step matrices entry by entry (one
+  // row of W lanes per entry: AddProductEachLane's layout) and masses, and every lane's contact
+  // matrix with its factors (lane l's at l nc^2); empty when the lanes share the crossing's.
+  struct LaneVehicles {
+    LaneMatrix Kinv, C, M, Minv, BT, mass;
+    std::vector<double> A, LU;
+    std::vector<int> piv;
+    std::vector<char> regular;
   };
   // Per lane: the deck's modal state and predictors (nm x W).
   struct DeckState {
@@ -287,11 +361,14 @@ class BatchWorkspace {
   };
 
  private:
-  template <int W>
+  template <int W, bool kEach>
   friend class BatchRun;
   friend class Crossing;
   int nm_ = -1, nv_ = -1, nc_ = -1, no_ = -1, width_ = -1, cw_ = -1, ni_ = -1;
+  bool each_lane_ = false;
   Geometry geometry_;
+  TyreState tyres_;
+  LaneVehicles lane_vehicles_;
   DeckState deck_;
   VehicleState vehicle_;
   ContactState contact_;

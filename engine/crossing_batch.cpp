@@ -28,15 +28,19 @@ std::string At(double t) {
 
 }  // namespace
 
-template <int W>
+// kEach: the lanes have vehicles of their own (VehicleVariant), a compile-time choice so that
+// the shared path carries no branch of it.
+template <int W, bool kEach>
 class BatchRun {
   static constexpr int kBlock = 8;  // wheels per block of G and H accumulated at once
 
  public:
   BatchRun(const Crossing& c, BatchWorkspace& ws, double speed, const RoadBatch* const* roads,
-           int lanes, StepObserver* observer)
+           int lanes, StepObserver* observer, const VehicleVariant* const* variants)
       : c_(c),
         g_(ws.geometry_),
+        tyre_(ws.tyres_),
+        lv_(ws.lane_vehicles_),
         deck_(ws.deck_),
         veh_(ws.vehicle_),
         con_(ws.contact_),
@@ -58,10 +62,69 @@ class BatchRun {
       accelerating_ = accelerating_ || motions_.back().a != 0;
     }
     fronts_.assign(vs.size(), 0.0);
-    for (int j = 0; j < nc_; ++j) g_.cv[j] = c.c_[j] * motions_[c.vehicle_of_[j]].v0;
-    w_limit_ = 1e3 * c.static_.w_scale;
-    p_limit_ = 1e3 * (c.w_ref_ + 1.0);
-    p_tol_ = c.solver_.tolerance * c.w_ref_;
+    // Padding lanes run lane 0's vehicles.
+    for (int l = 0; l < W; ++l) variant_[l] = kEach ? variants[l < lanes ? l : 0] : &c.own_;
+    LoadVehicles();
+    for (int j = 0; j < nc_; ++j) {
+      const double v0 = motions_[c.vehicle_of_[j]].v0;
+      for (int l = 0; l < W; ++l) tyre_.cv(j, l) = tyre_.c(j, l) * v0;
+    }
+  }
+
+  // Every lane's vehicle into the workspace: its tyres and static loads, the divergence and
+  // convergence scales, and (lanes with vehicles of their own) its matrices entry by entry.
+  void LoadVehicles() {
+    for (int l = 0; l < W; ++l) {
+      const VehicleVariant& v = *variant_[l];
+      for (int j = 0; j < nc_; ++j) {
+        tyre_.k(j, l) = v.k[j], tyre_.c(j, l) = v.c[j], tyre_.kh(j, l) = v.kh[j];
+        tyre_.W(j, l) = v.W[j];
+        tyre_.base(j, l) = std::fma(v.kh[j], v.step.FW[j], v.W[j]);
+      }
+      w_limit_[l] = 1e3 * v.statics.w_scale;
+      p_limit_[l] = 1e3 * (v.w_ref + 1.0);
+      p_tol_[l] = c_.solver_.tolerance * v.w_ref;
+      if (!kEach) continue;
+      auto entries = [l](const std::vector<double>& from, LaneMatrix* to) {
+        for (std::size_t e = 0; e < from.size(); ++e) (*to)(static_cast<int>(e), l) = from[e];
+      };
+      entries(v.step.Kinv, &lv_.Kinv);
+      entries(v.step.C, &lv_.C);
+      entries(v.step.M, &lv_.M);
+      entries(v.step.Minv, &lv_.Minv);
+      entries(v.step.BT, &lv_.BT);
+      entries(v.step.mass, &lv_.mass);
+    }
+  }
+
+  // A contact's coefficient across the lanes: every lane's own (kEach: its row of tyre_), or
+  // the one value the lanes share, read once (the shared path multiplies by a scalar).
+  struct Coef {
+    const double* __restrict p;
+    double v;
+    double operator[](int l) const {
+      if constexpr (kEach)
+        return p[l];
+      else
+        return v;
+    }
+  };
+  Coef Of(const LaneMatrix& m, int j) const {
+    if constexpr (kEach)
+      return {m.row(j), 0.0};
+    else
+      return {nullptr, m(j, 0)};
+  }
+
+  // y (+)= A x for the vehicle matrix `shared` (the crossing's, row-major n x n or its BT) or,
+  // for lanes with vehicles of their own, `each` (theirs, entry by entry).
+  template <bool kFromZero>
+  void VehicleProduct(const std::vector<double>& shared, const LaneMatrix& each, int lda,
+                      const double* x, int n, int m, double* y) const {
+    if constexpr (kEach)
+      AddProductEachLane<W, kFromZero>(each.row(0), lda, x, n, m, y);
+    else
+      AddProductLanes<W, kFromZero>(shared.data(), lda, x, n, m, y);
   }
 
   // Integrates `steps` steps; true while some lane is still running.
@@ -94,7 +157,10 @@ class BatchRun {
       fronts_[v] = starts_[v] + motions_[v].Distance(t);
     for (int j = 0; j < nc_; ++j) g_.x[j] = fronts_[c_.vehicle_of_[j]] - c_.behind_[j];
     if (accelerating_) {
-      for (int j = 0; j < nc_; ++j) g_.cv[j] = c_.c_[j] * motions_[c_.vehicle_of_[j]].Speed(t);
+      for (int j = 0; j < nc_; ++j) {
+        const double v = motions_[c_.vehicle_of_[j]].Speed(t);
+        for (int l = 0; l < W; ++l) tyre_.cv(j, l) = tyre_.c(j, l) * v;
+      }
     }
   }
   // Statistics are of the crossing: from the moment the first vehicle reaches the deck.
@@ -131,11 +197,12 @@ class BatchRun {
       const double* rp = con_.rp.row(j);
       double* pmax = con_.p_max.row(j);
       double* pmin = con_.p_min.row(j);
+      const Coef k = Of(tyre_.k, j), cv = Of(tyre_.cv, j), Wj = Of(tyre_.W, j);
       for (int l = 0; l < W; ++l) {
-        double p = std::fma(g_.cv[j], rp[l], std::fma(c_.k_[j], r[l], c_.W_[j]));
+        double p = std::fma(cv[l], rp[l], std::fma(k[l], r[l], Wj[l]));
         if (unilateral_ && p < 0) p = 0, con_.active[j * W + l] = 0;
         P[l] = p;
-        pmax[l] = pmin[l] = c_.W_[j];
+        pmax[l] = pmin[l] = Wj[l];
       }
     }
     for (int j = 0; j < nc_; ++j) {
@@ -145,14 +212,17 @@ class BatchRun {
         FmaRow<W>(-g_.phiT[static_cast<std::size_t>(n) * c_.contact_width_ + j], P,
                   deck_.qdd.row(n));
     }
-    if (c_.vstep_.Minv.empty()) {
+    if (c_.own_.step.Minv.empty()) {
       for (int j = 0; j < nc_; ++j) {
         const int d = c_.dof_[j];
         if (d < 0) continue;
-        const double inv_m = 1 / c_.vstep_.mass[d];
         const double* P = con_.P.row(j);
+        const Coef Wj = Of(tyre_.W, j);
         double* Zdd = veh_.Zdd.row(d);
-        for (int l = 0; l < W; ++l) Zdd[l] = std::fma(P[l] - c_.W_[j], inv_m, Zdd[l]);
+        for (int l = 0; l < W; ++l) {
+          const double inv_m = 1 / variant_[l]->step.mass[d];
+          Zdd[l] = std::fma(P[l] - Wj[l], inv_m, Zdd[l]);
+        }
       }
     } else if (nv_ > 0) {
       // Z'' = M^-1 E (P - W): the wheel forces into tmp, then the product.
@@ -161,10 +231,12 @@ class BatchRun {
         const int d = c_.dof_[j];
         if (d < 0) continue;
         const double* P = con_.P.row(j);
+        const Coef Wj = Of(tyre_.W, j);
         double* f = veh_.tmp.row(d);
-        for (int l = 0; l < W; ++l) f[l] += P[l] - c_.W_[j];
+        for (int l = 0; l < W; ++l) f[l] += P[l] - Wj[l];
       }
-      ProductLanes<W>(c_.vstep_.Minv.data(), nv_, veh_.tmp.row(0), nv_, nv_, veh_.Zdd.row(0));
+      VehicleProduct<true>(c_.own_.step.Minv, lv_.Minv, nv_, veh_.tmp.row(0), nv_, nv_,
+                           veh_.Zdd.row(0));
     }
     Record(0.0);
   }
@@ -234,20 +306,39 @@ class BatchRun {
       for (int k = 0; k < nc_; ++k) g_.negGT[static_cast<std::size_t>(k) * nc_ + j] = -G(j, k);
     if (iterative_) return;
     // The direct coupling's contact matrix: I + diag(k + a1 c) (G + F_v) + diag(c v) H plus the
-    // static correction diag(k) R, and its factors, for every lane at once.
+    // static correction diag(k) R, and its factors: once for every lane, or (lanes with vehicles
+    // of their own) once per lane.
+    if constexpr (!kEach) {
+      ContactMatrix(0, g_.A.data());
+      g_.LU = g_.A;
+      g_.regular = FactorLU(nc_, g_.LU.data(), g_.piv.data());
+      return;
+    }
+    const std::size_t n2 = static_cast<std::size_t>(nc_) * nc_;
+    for (int l = 0; l < lanes_; ++l) {
+      double* A = &lv_.A[l * n2];
+      double* LU = &lv_.LU[l * n2];
+      ContactMatrix(l, A);
+      std::copy(A, A + n2, LU);
+      lv_.regular[l] = FactorLU(nc_, LU, &lv_.piv[static_cast<std::size_t>(l) * nc_]);
+    }
+  }
+
+  // Lane l's contact matrix into A (nc x nc).
+  void ContactMatrix(int l, double* A) const {
+    const std::vector<double>& Av = variant_[l]->step.Av;
     for (int j = 0; j < nc_; ++j) {
+      const double kh = tyre_.kh(j, l), cv = tyre_.cv(j, l), kj = tyre_.k(j, l);
       for (int k = 0; k < nc_; ++k) {
-        double a = c_.vstep_.Av[j * nc_ + k];
+        double a = Av[j * nc_ + k];
         if (g_.on[j] && g_.on[k]) {
-          a = std::fma(c_.kh_[j], G(j, k), a);
-          a = std::fma(g_.cv[j], H(j, k), a);
-          a = std::fma(c_.k_[j], g_.R[j * nc_ + k], a);
+          a = std::fma(kh, G(j, k), a);
+          a = std::fma(cv, H(j, k), a);
+          a = std::fma(kj, g_.R[j * nc_ + k], a);
         }
-        g_.A[j * nc_ + k] = a;
+        A[j * nc_ + k] = a;
       }
     }
-    g_.LU = g_.A;
-    g_.regular = FactorLU(nc_, g_.LU.data(), g_.piv.data());
   }
 
   // M = X D^-1 Phi^T for X = phi or psi (nm x cw tables), into M (nc x cw).
@@ -299,7 +390,7 @@ class BatchRun {
       }
     }
     if (nv_ == 0) return;
-    const VehicleStep& vs = c_.vstep_;
+    const VehicleStep& vs = c_.own_.step;
     const bool diagonal = vs.M.empty();
     for (int i = 0; i < nv_; ++i) {
       const double* __restrict Z = veh_.Z.row(i);
@@ -308,22 +399,31 @@ class BatchRun {
       double* __restrict uv = veh_.uv.row(i);
       // With a full M, the bracket goes to Zt first (a scratch row until the product below).
       double* __restrict tmp = diagonal ? veh_.tmp.row(i) : veh_.Zt.row(i);
+      if (kEach && diagonal) {
+        // The mass of DOF i, every lane's own.
+        const double* __restrict m = lv_.mass.row(i);
+        for (int l = 0; l < W; ++l) {
+          uv[l] = std::fma(a5, Zdd[l], std::fma(a4, Zd[l], a1 * Z[l]));
+          tmp[l] = m[l] * std::fma(a3, Zdd[l], std::fma(a2, Zd[l], a0 * Z[l]));
+        }
+        continue;
+      }
       const double m = diagonal ? vs.mass[i] : 1.0;
       for (int l = 0; l < W; ++l) {
         uv[l] = std::fma(a5, Zdd[l], std::fma(a4, Zd[l], a1 * Z[l]));
         tmp[l] = m * std::fma(a3, Zdd[l], std::fma(a2, Zd[l], a0 * Z[l]));
       }
     }
-    if (!diagonal) ProductLanes<W>(vs.M.data(), nv_, veh_.Zt.row(0), nv_, nv_, veh_.tmp.row(0));
+    if (!diagonal)
+      VehicleProduct<true>(vs.M, lv_.M, nv_, veh_.Zt.row(0), nv_, nv_, veh_.tmp.row(0));
     // tmp = M (...) + C uv, then Zt = Kinv tmp (both matrices symmetric: a row is a column).
-    AddProductLanes<W>(vs.C.data(), nv_, veh_.uv.row(0), nv_, nv_, veh_.tmp.row(0));
-    ProductLanes<W>(vs.Kinv.data(), nv_, veh_.tmp.row(0), nv_, nv_, veh_.Zt.row(0));
+    VehicleProduct<false>(vs.C, lv_.C, nv_, veh_.uv.row(0), nv_, nv_, veh_.tmp.row(0));
+    VehicleProduct<true>(vs.Kinv, lv_.Kinv, nv_, veh_.tmp.row(0), nv_, nv_, veh_.Zt.row(0));
   }
 
   // 4. The known part of the contact law: b_j = W_j + K^_j (F_v W - z~)_j + k_j r_j + c_j v r'_j
   //    - c_j (w_u - z_u)_j, and the predicted deflection and slope under each wheel.
   void ContactLaw(bool deck_at_rest) {
-    const VehicleStep& vs = c_.vstep_;
     // Predicted deflection, slope and velocity under every wheel (zero off the deck, and while
     // the deck is at rest: the zeros Start wrote).
     const int cw = c_.contact_width_;
@@ -333,21 +433,21 @@ class BatchRun {
       ProductLanes<W>(g_.phiT.data(), cw, deck_.ud.row(0), nm_, nc_, con_.wu.row(0));
     }
     for (int j = 0; j < nc_; ++j) {
-      const double* wu = con_.wu.row(j);
+      const double* __restrict wu = con_.wu.row(j);
       const int d = c_.dof_[j];
       const double* zt = d >= 0 ? veh_.Zt.row(d) : nullptr;
       const double* zu = d >= 0 ? veh_.uv.row(d) : nullptr;
-      const double* r = con_.r.row(j);
-      const double* rp = con_.rp.row(j);
-      double* b = con_.b.row(j);
-      const double kh = c_.kh_[j], k = c_.k_[j], cj = c_.c_[j], cv = g_.cv[j];
-      const double base = std::fma(kh, vs.FW[j], c_.W_[j]);
+      const double* __restrict r = con_.r.row(j);
+      const double* __restrict rp = con_.rp.row(j);
+      double* __restrict b = con_.b.row(j);
+      const Coef kh = Of(tyre_.kh, j), k = Of(tyre_.k, j), cj = Of(tyre_.c, j);
+      const Coef cv = Of(tyre_.cv, j), base = Of(tyre_.base, j);
       for (int l = 0; l < W; ++l) {
         const double z = zt ? zt[l] : 0.0, u = zu ? zu[l] : 0.0;
-        double x = std::fma(-kh, z, base);
-        x = std::fma(k, r[l], x);
-        x = std::fma(cv, rp[l], x);
-        b[l] = std::fma(-cj, wu[l] - u, x);
+        double x = std::fma(-kh[l], z, base[l]);
+        x = std::fma(k[l], r[l], x);
+        x = std::fma(cv[l], rp[l], x);
+        b[l] = std::fma(-cj[l], wu[l] - u, x);
       }
     }
   }
@@ -360,7 +460,7 @@ class BatchRun {
       }
       return true;
     }
-    if (!g_.regular) {
+    if (!kEach && !g_.regular) {
       for (int l = 0; l < lanes_; ++l) Fail(l, "the contact-force system is singular at " + At(t));
       return false;
     }
@@ -371,13 +471,32 @@ class BatchRun {
       const double* wxt = con_.wxt.row(j);
       double* P = con_.P.row(j);
       double* bfull = con_.Pn.row(j);  // kept: a lane that solves its own system needs it
-      const double kh = c_.kh_[j], cv = g_.cv[j];
-      for (int l = 0; l < W; ++l) P[l] = bfull[l] = std::fma(cv, wxt[l], std::fma(kh, wt[l], b[l]));
+      const Coef kh = Of(tyre_.kh, j), cv = Of(tyre_.cv, j);
+      for (int l = 0; l < W; ++l)
+        P[l] = bfull[l] = std::fma(cv[l], wxt[l], std::fma(kh[l], wt[l], b[l]));
     }
-    SolveLU<W>(nc_, g_.LU.data(), g_.piv.data(), con_.P.row(0), W);
-    if (unilateral_) {
+    if constexpr (!kEach) {
+      SolveLU<W>(nc_, g_.LU.data(), g_.piv.data(), con_.P.row(0), W);
+      if (unilateral_) {
+        for (int l = 0; l < lanes_; ++l) {
+          if (status_[l].ok && !ActiveSet(l, g_.A.data(), g_.LU.data(), g_.piv.data()))
+            Fail(l, "unilateral contact: the set of wheels on the road did not settle at " + At(t));
+        }
+      }
+    } else {
+      // Every lane on its own factors (the same arithmetic as the shared ones, lane by lane).
+      const std::size_t n2 = static_cast<std::size_t>(nc_) * nc_;
       for (int l = 0; l < lanes_; ++l) {
-        if (status_[l].ok && !ActiveSet(l, g_.A.data(), g_.LU.data(), g_.piv.data()))
+        if (!status_[l].ok) continue;
+        if (!lv_.regular[l]) {
+          Fail(l, "the contact-force system is singular at " + At(t));
+          continue;
+        }
+        const double* A = &lv_.A[l * n2];
+        const double* LU = &lv_.LU[l * n2];
+        const int* piv = &lv_.piv[static_cast<std::size_t>(l) * nc_];
+        SolveLU<1>(nc_, LU, piv, con_.P.row(0) + l, W);
+        if (unilateral_ && !ActiveSet(l, A, LU, piv))
           Fail(l, "unilateral contact: the set of wheels on the road did not settle at " + At(t));
       }
     }
@@ -446,7 +565,7 @@ class BatchRun {
   // The paper's iterative coupling for lane l: the deck for the current forces, then the vehicle
   // with its tyres for that deck motion, until max |dP| <= tolerance x (largest static load).
   void Iterate(int l, double t) {
-    const VehicleStep& vs = c_.vstep_;
+    const VehicleStep& vs = variant_[l]->step;
     const int n = nc_;
     if (!vs.Av_regular) {
       Fail(l, "the contact-force system is singular at " + At(t));
@@ -469,9 +588,9 @@ class BatchRun {
             wx = std::fma(g_.psiT[at], deck_.qn(m, l), wx);
           }
         }
-        double rhs = std::fma(c_.kh_[j], w, con_.b(j, l));
-        rhs = std::fma(g_.cv[j], wx, rhs);
-        con_.Pn(j, l) = std::fma(c_.k_[j], wr, rhs);
+        double rhs = std::fma(tyre_.kh(j, l), w, con_.b(j, l));
+        rhs = std::fma(tyre_.cv(j, l), wx, rhs);
+        con_.Pn(j, l) = std::fma(tyre_.k(j, l), wr, rhs);
       }
       for (int j = 0; j < n; ++j) {
         con_.w_res(j, l) = con_.P(j, l);
@@ -485,7 +604,7 @@ class BatchRun {
       double change = 0;
       for (int j = 0; j < n; ++j)
         change = std::max(change, std::abs(con_.P(j, l) - con_.w_res(j, l)));
-      if (change <= p_tol_) return;
+      if (change <= p_tol_[l]) return;
     }
     Fail(l, "iterative coupling did not converge in " + std::to_string(c_.solver_.max_iterations) +
                 " iterations at " + At(t));
@@ -538,7 +657,6 @@ class BatchRun {
   }
 
   void UpdateVehicle() {
-    const VehicleStep& vs = c_.vstep_;
     // zn = z~ + B (P - W), the contacts in the outer loop; zn kept in tmp.
     for (int i = 0; i < nv_; ++i) {
       double* __restrict zn = veh_.tmp.row(i);
@@ -548,10 +666,10 @@ class BatchRun {
     for (int k = 0; k < nc_; ++k) {
       const double* __restrict P = con_.P.row(k);
       double* __restrict d = con_.dP.row(k);
-      const double Wk = c_.W_[k];
-      for (int l = 0; l < W; ++l) d[l] = P[l] - Wk;
+      const Coef Wk = Of(tyre_.W, k);
+      for (int l = 0; l < W; ++l) d[l] = P[l] - Wk[l];
     }
-    AddProductLanes<W>(vs.BT.data(), nv_, con_.dP.row(0), nc_, nv_, veh_.tmp.row(0));
+    VehicleProduct<false>(c_.own_.step.BT, lv_.BT, nv_, con_.dP.row(0), nc_, nv_, veh_.tmp.row(0));
     NewmarkUpdate(veh_.tmp, nv_, &veh_.Z, &veh_.Zd, &veh_.Zdd);
   }
 
@@ -584,7 +702,7 @@ class BatchRun {
       double* pmin = con_.p_min.row(j);
       double* ps = con_.p_sum.row(j);
       double* ps2 = con_.p_sum2.row(j);
-      const double Wj = c_.W_[j];
+      const Coef Wj = Of(tyre_.W, j);
       const bool on = g_.on[j];
       for (int l = 0; l < W; ++l) {
         if (on) w_abs[l] = std::max(w_abs[l], std::abs(w[l]));
@@ -592,7 +710,7 @@ class BatchRun {
         if (!measured) continue;
         pmax[l] = std::max(pmax[l], P[l]);
         pmin[l] = std::min(pmin[l], P[l]);
-        const double d = P[l] - Wj;
+        const double d = P[l] - Wj[l];
         ps[l] += d;
         ps2[l] = std::fma(d, d, ps2[l]);
         const bool off = unilateral_ ? !con_.active[j * W + l] : P[l] < 0;
@@ -605,12 +723,12 @@ class BatchRun {
       s.deck_max = std::max(s.deck_max, w_abs[l]);
       if (measured) s.p_abs_max = std::max(s.p_abs_max, p_abs[l]);
       if (lifted[l]) ++s.lift_steps;
-      if (!(p_abs[l] < p_limit_)) {
+      if (!(p_abs[l] < p_limit_[l])) {
         Fail(l, std::isfinite(p_abs[l])
                     ? "diverged at " + At(t) +
                           ": a contact force exceeded 1000 x the largest static wheel load"
                     : "non-finite contact force at " + At(t));
-      } else if (!(w_abs[l] <= w_limit_) && w_limit_ > 0) {
+      } else if (!(w_abs[l] <= w_limit_[l]) && w_limit_[l] > 0) {
         Fail(l, std::isfinite(w_abs[l])
                     ? "diverged at " + At(t) + ": |w| exceeded 1000 x the largest static deflection"
                     : "non-finite deck displacement at " + At(t));
@@ -631,6 +749,8 @@ class BatchRun {
 
   const Crossing& c_;
   BatchWorkspace::Geometry& g_;
+  BatchWorkspace::TyreState& tyre_;
+  BatchWorkspace::LaneVehicles& lv_;
   BatchWorkspace::DeckState& deck_;
   BatchWorkspace::VehicleState& veh_;
   BatchWorkspace::ContactState& con_;
@@ -645,7 +765,9 @@ class BatchRun {
   StepObserver* observer_;
   const int nm_, nv_, nc_, no_;
   const bool unilateral_, iterative_;
-  double w_limit_ = 0, p_limit_ = 0, p_tol_ = 0;
+  const VehicleVariant* variant_[W]{};  // every lane's vehicles (the crossing's own if shared)
+  // Per lane: divergence limits (|w|, |P|) and the iterative coupling's tolerance.
+  double w_limit_[W]{}, p_limit_[W]{}, p_tol_[W]{};
 };
 
 void Crossing::RunBatch(double speed, const RoadBatch& left, const RoadBatch& right, int lanes,
@@ -661,10 +783,13 @@ void Crossing::RunBatch(double speed, const RoadBatch& left, const RoadBatch& ri
 }
 
 void Crossing::RunBatch(double speed, const RoadBatch* const* roads, int lanes, BatchWorkspace* ws,
-                        RunSummary* out, StepObserver* observer) const {
+                        RunSummary* out, StepObserver* observer,
+                        const VehicleVariant* const* variants) const {
   const auto start = std::chrono::steady_clock::now();
   const int width = roads[0]->lanes();
   for (int l = 0; l < lanes; ++l) {
+    const VehicleVariant& vehicles = variants ? *variants[l] : own_;
+    const StaticReference& ref = vehicles.statics;
     RunSummary& s = out[l];
     s = RunSummary{};
     s.speed_kmh = speed * 3.6;
@@ -675,15 +800,15 @@ void Crossing::RunBatch(double speed, const RoadBatch* const* roads, int lanes, 
       EffectResult& r = s.effects[e];
       r.label = c.label, r.kind = c.kind, r.x = c.x, r.y = c.y, r.y0 = c.y0, r.y1 = c.y1;
       r.support = c.support, r.side = c.side;
-      r.sta_max = static_.max[e], r.sta_min = static_.min[e];
+      r.sta_max = ref.max[e], r.sta_min = ref.min[e];
       if (!is_deflection_[e]) continue;
       PointResult p;
-      p.label = c.label, p.x = c.x, p.y = c.y, p.w_sta_max_abs = static_.w_max_abs[e];
+      p.label = c.label, p.x = c.x, p.y = c.y, p.w_sta_max_abs = ref.w_max_abs[e];
       s.points.push_back(p);
     }
     for (int j = 0; j < nc_; ++j) {
       s.wheels[j].wheel = vehicle_.contacts[j].label;
-      s.wheels[j].static_N = W_[j];
+      s.wheels[j].static_N = vehicles.W[j];
     }
   }
   auto fail_all = [&](const std::string& why) {
@@ -719,23 +844,47 @@ void Crossing::RunBatch(double speed, const RoadBatch* const* roads, int lanes, 
              " km/h needs more time steps than the bound allows");
     return;
   }
-  ws->Prepare(*this, width);
+  if (variants) {
+    for (int l = 0; l < lanes; ++l) {
+      const VehicleVariant& v = *variants[l];
+      if (v.W.size() != static_cast<std::size_t>(nc_) || v.statics.max.size() != effects_.size()) {
+        fail_all("a lane's vehicle variant was not made for this crossing");
+        return;
+      }
+    }
+  }
+  ws->Prepare(*this, width, variants != nullptr);
   if (observer) observer->Begin(steps + 1, no_, nc_);
   switch (width) {
     case 1:
-      BatchRun<1>(*this, *ws, speed, roads, lanes, observer).Run(steps);
+      if (variants)
+        BatchRun<1, true>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
+      else
+        BatchRun<1, false>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
       break;
     case 2:
-      BatchRun<2>(*this, *ws, speed, roads, lanes, observer).Run(steps);
+      if (variants)
+        BatchRun<2, true>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
+      else
+        BatchRun<2, false>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
       break;
     case 4:
-      BatchRun<4>(*this, *ws, speed, roads, lanes, observer).Run(steps);
+      if (variants)
+        BatchRun<4, true>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
+      else
+        BatchRun<4, false>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
       break;
     case 8:
-      BatchRun<8>(*this, *ws, speed, roads, lanes, observer).Run(steps);
+      if (variants)
+        BatchRun<8, true>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
+      else
+        BatchRun<8, false>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
       break;
     case 16:
-      BatchRun<16>(*this, *ws, speed, roads, lanes, observer).Run(steps);
+      if (variants)
+        BatchRun<16, true>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
+      else
+        BatchRun<16, false>(*this, *ws, speed, roads, lanes, observer, variants).Run(steps);
       break;
     default:
       fail_all("a batch's width must be 1, 2, 4, 8 or 16, not " + std::to_string(width));
@@ -747,6 +896,7 @@ void Crossing::RunBatch(double speed, const RoadBatch* const* roads, int lanes, 
   const double samples = static_cast<double>(ws->contact_.measured_steps + 1);
   for (int l = 0; l < lanes; ++l) {
     RunSummary& s = out[l];
+    const std::vector<double>& static_loads = (variants ? *variants[l] : own_).W;
     const BatchWorkspace::LaneStatus& st = ws->lanes_[l];
     s.steps = steps;
     s.ok = st.ok;
@@ -780,7 +930,7 @@ void Crossing::RunBatch(double speed, const RoadBatch* const* roads, int lanes, 
       w.min_N = ws->contact_.p_min(j, l);
       const double mean = ws->contact_.p_sum(j, l) / samples;
       const double var = std::max(0.0, ws->contact_.p_sum2(j, l) / samples - mean * mean);
-      w.dlc = W_[j] > 0 ? std::sqrt(var) / W_[j] : 0.0;
+      w.dlc = static_loads[j] > 0 ? std::sqrt(var) / static_loads[j] : 0.0;
       w.lift_off_steps = ws->contact_.lift[static_cast<std::size_t>(j) * width + l];
     }
     if (!s.ok) {

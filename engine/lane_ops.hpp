@@ -35,6 +35,24 @@ inline void FmaRow(double a, const double* __restrict x, double* __restrict y) {
   for (int l = 0; l < W; ++l) y[l] = std::fma(a, x[l], y[l]);
 }
 
+// y[l] += a[l] x[l] for l < W: every lane its own coefficient.
+template <int W>
+inline void FmaLanes(const double* __restrict a, const double* __restrict x, double* __restrict y) {
+#ifdef BRIDGEMC_AVX2
+  if constexpr (W % 4 == 0) {
+    for (int v = 0; v < W; v += 4)
+      _mm256_storeu_pd(y + v, _mm256_fmadd_pd(_mm256_loadu_pd(a + v), _mm256_loadu_pd(x + v),
+                                              _mm256_loadu_pd(y + v)));
+    return;
+  }
+  if constexpr (W == 2) {
+    _mm_storeu_pd(y, _mm_fmadd_pd(_mm_loadu_pd(a), _mm_loadu_pd(x), _mm_loadu_pd(y)));
+    return;
+  }
+#endif
+  for (int l = 0; l < W; ++l) y[l] = std::fma(a[l], x[l], y[l]);
+}
+
 // hi[l] = max(hi[l], v[l]), lo[l] = min(lo[l], v[l]): an effect's extremes over time.
 template <int W>
 inline void ExtremesRow(const double* __restrict v, double* __restrict hi, double* __restrict lo) {
@@ -223,6 +241,23 @@ inline void AddProductLanes(const double* __restrict AT, int lda, const double* 
     const double* __restrict a = AT + static_cast<std::ptrdiff_t>(k) * lda;
     const double* __restrict xk = x + static_cast<std::ptrdiff_t>(k) * W;
     for (int i = 0; i < m; ++i) FmaRow<W>(a[i], xk, y + static_cast<std::ptrdiff_t>(i) * W);
+  }
+}
+
+// AddProductLanes with a matrix per lane: AT holds every lane's A^T entry by entry (entry
+// k lda + i, A(i, k), is a row of W lanes). Each lane's sum runs over k in ascending order from
+// y's value (from +0 with kFromZero), as AddProductLanes's: a lane gets the bits AddProductLanes
+// gives it with its own matrix.
+template <int W, bool kFromZero = false>
+inline void AddProductEachLane(const double* __restrict AT, int lda, const double* __restrict x,
+                               int n, int m, double* __restrict y) {
+  if (kFromZero)
+    for (int i = 0; i < m * W; ++i) y[i] = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double* __restrict xk = x + static_cast<std::ptrdiff_t>(k) * W;
+    for (int i = 0; i < m; ++i)
+      FmaLanes<W>(AT + (static_cast<std::ptrdiff_t>(k) * lda + i) * W, xk,
+                  y + static_cast<std::ptrdiff_t>(i) * W);
   }
 }
 

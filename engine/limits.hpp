@@ -49,6 +49,8 @@ constexpr int kMaxTrailers = 4;             // bodies towed by one tractor (a ro
 constexpr int kMaxTrafficVehicles = 8;      // vehicles in one crossing
 constexpr double kMaxTrafficOffset = 1000;  // m behind the leader, or gap to the one ahead
 constexpr double kMaxTrafficGapS = 60;      // s of time gap
+// A drawn factor (vehicle_parameters) beyond this is no longer the configured vehicle.
+constexpr double kMaxVehicleFactor = 100;
 constexpr double kMaxVehicleExtent = 50.0;  // m, |x| of an axle or load from the CG
 constexpr double kMaxLateralOffset = 50.0;  // m, |y| of a load or sprung mass
 constexpr double kMaxTrack = 5.0;           // m between the wheels of an axle

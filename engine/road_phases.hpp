@@ -13,13 +13,17 @@ namespace bridgemc {
 class SampleRandom {
  public:
   // What a number is drawn for; part of the counter, so streams never overlap.
-  enum Purpose : std::uint32_t { kPhaseLeft = 1, kPhaseRight = 2, kRoughness = 3 };
+  enum Purpose : std::uint32_t { kPhaseLeft = 1, kPhaseRight = 2, kRoughness = 3, kSpeed = 4 };
   // Traffic lane k's track (lane 0: kPhaseLeft, kPhaseRight; lane k >= 1: 16 + 2k (+ 1 right),
   // clear of the purposes above).
   static Purpose LaneTrack(int lane, bool right) {
     if (lane == 0) return right ? kPhaseRight : kPhaseLeft;
     return static_cast<Purpose>(16 + 2 * lane + (right ? 1 : 0));
   }
+
+  // The drawn parameters of traffic vehicle v (0-based): 64 + v, clear of the lanes' tracks
+  // (limits::kMaxTrafficVehicles lanes at most).
+  static Purpose VehicleParameters(int vehicle) { return static_cast<Purpose>(64 + vehicle); }
 
   SampleRandom(std::uint64_t seed, std::uint32_t cell, std::uint32_t sample)
       : seed_(seed), cell_(cell), sample_(sample) {}

@@ -71,6 +71,9 @@ class Traffic {
   // Fills every vehicle's run_up (VehicleRunUpTime; throws ConfigError for an undamped mode),
   // once: a traffic placed by CaseConfig::TrafficFor comes to its Crossing with them.
   void ComputeRunUps();
+  // Replaces vehicle v's model, its placement and run-up kept (a vehicle drawn per sample: its
+  // run-up stays the configured vehicle's, so that the lanes of a batch start together).
+  void SetModel(int v, VehicleModel model) { vehicles_.at(v).model = std::move(model); }
   Motion MotionOf(int v, double run_speed) const;
   // Road driven before the deck by the leader: solver.approach, or (solver.approach_auto) the
   // largest of speed_v x run_up_v - offset_v, at least 0.
@@ -94,9 +97,8 @@ class Traffic {
   int lanes_ = 1;
   bool speed_dependent_ = false;
   double design_speed_ = 0;
-  bool common_motion_ = true;
-  bool run_ups_ = false;  // ComputeRunUps has filled run_up  // every vehicle at the run's speed
-                          // and the leader's acceleration
+  bool common_motion_ = true;  // every vehicle at the run's speed and the leader's acceleration
+  bool run_ups_ = false;       // ComputeRunUps has filled run_up
 };
 
 // The vehicles of a traffic as one vehicle: block-diagonal matrices, contacts appended (labels

@@ -345,6 +345,35 @@ VehicleConfig VehicleConfig::WithMass(double mass) const {
   return v;
 }
 
+VehicleConfig VehicleConfig::WithFactors(double mass, double inertia, double suspension_k,
+                                         double suspension_c, double tyre_k, double tyre_c) const {
+  VehicleConfig v = *this;
+  switch (type) {
+    case VehicleType::kRigidChassis:
+    case VehicleType::kArticulated: {
+      std::vector<BodyConfig*> bodies = {&v.body};
+      for (auto& t : v.trailers) bodies.push_back(&t.body);
+      for (BodyConfig* b : bodies) {
+        b->mass *= mass;
+        b->pitch_inertia *= inertia;
+        b->roll_inertia *= inertia;
+      }
+      for (auto& s : v.suspensions) s.k *= suspension_k, s.c *= suspension_c;
+      for (auto& a : v.axles) a.k_tyre *= tyre_k, a.c_tyre *= tyre_c;
+      break;
+    }
+    case VehicleType::kSprungMass:
+      v.sprung.mass *= mass;
+      v.sprung.k *= suspension_k;
+      v.sprung.c *= suspension_c;
+      break;
+    case VehicleType::kMovingForce:
+      for (auto& l : v.loads) l.force *= mass;
+      break;
+  }
+  return v;
+}
+
 VehicleConfig VehicleConfig::PaperTruck() {
   VehicleConfig v;
   // Geometry of MODEL.md: centre of gravity 3.9405 m behind the front axle and 1.6095 m ahead of

@@ -21,6 +21,9 @@ struct SampleRecord {
   // One value per effect, in effect order (the study's `effects`); empty for a failed sample.
   // The DAF, the dynamic extremes and those of the quasi-static reference, in the effect's unit.
   std::vector<double> daf, dyn_max, dyn_min, sta_max, sta_min;
+  // Its drawn parameters, in the study's parameter order (the `parameters` table); empty when the
+  // study draws none. Present for a failed sample too.
+  std::vector<double> parameters;
 };
 
 // A cell the stopping rule closed: its statistics use samples 0..n_used-1 and the file keeps

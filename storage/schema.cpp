@@ -2,7 +2,18 @@
 
 namespace bridgemc::storage {
 
+namespace {
+// Version 2's DDL, which version 3 extends by ParametersSql().
+const std::string& VersionTwoSql();
+}  // namespace
+
 const std::string& SchemaSql() {
+  static const std::string sql = VersionTwoSql() + ParametersSql();
+  return sql;
+}
+
+namespace {
+const std::string& VersionTwoSql() {
   static const std::string sql = R"sql(
 CREATE TABLE studies (
   id              INTEGER PRIMARY KEY,
@@ -164,6 +175,53 @@ SELECT c.study_id, c.cell_index, c.road_class, c.speed_kmh, c.load_path, c.vehic
        AVG(s.max_contact_N) AS mean_max_contact_N
 FROM cells c LEFT JOIN samples s ON s.cell_id = c.id
 GROUP BY c.id;
+)sql";
+  return sql;
+}
+}  // namespace
+
+const std::string& ParametersSql() {
+  static const std::string sql = R"sql(
+-- The quantities a study draws per sample (vehicle_parameters): factors on the configured
+-- vehicle (unit '1'), each vehicle's gross mass, the speed. Names of several traffic vehicles'
+-- parameters start with 'v1/', 'v2/', ...
+CREATE TABLE IF NOT EXISTS parameters (
+  id              INTEGER PRIMARY KEY,
+  study_id        INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  parameter_index INTEGER NOT NULL,
+  name            TEXT NOT NULL,
+  unit            TEXT NOT NULL,
+  UNIQUE (study_id, parameter_index),
+  UNIQUE (study_id, name)
+);
+
+CREATE TABLE IF NOT EXISTS sample_parameters (
+  sample_id    INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
+  parameter_id INTEGER NOT NULL REFERENCES parameters(id) ON DELETE CASCADE,
+  value        REAL NOT NULL,
+  PRIMARY KEY (sample_id, parameter_id)
+) WITHOUT ROWID;
+
+CREATE VIEW IF NOT EXISTS sample_parameter_values AS
+SELECT c.study_id, c.cell_index, s.sample_index, s.id AS sample_id, s.status, p.name, p.unit,
+       sp.value
+FROM sample_parameters sp
+JOIN samples s ON s.id = sp.sample_id
+JOIN cells c ON c.id = s.cell_id
+JOIN parameters p ON p.id = sp.parameter_id;
+)sql";
+  return sql;
+}
+
+const std::string& EmptyParametersViewsSql() {
+  static const std::string sql = R"sql(
+CREATE TEMP VIEW parameters AS
+SELECT NULL AS id, NULL AS study_id, NULL AS parameter_index, NULL AS name, NULL AS unit WHERE 0;
+CREATE TEMP VIEW sample_parameters AS
+SELECT NULL AS sample_id, NULL AS parameter_id, NULL AS value WHERE 0;
+CREATE TEMP VIEW sample_parameter_values AS
+SELECT NULL AS study_id, NULL AS cell_index, NULL AS sample_index, NULL AS sample_id,
+       NULL AS status, NULL AS name, NULL AS unit, NULL AS value WHERE 0;
 )sql";
   return sql;
 }

@@ -4,15 +4,20 @@
 // and state), its cells (one road, speed, load path and vehicle mass each), its load effects
 // (deflections, moments, reactions, shears: kind, unit, location), every sample (one coupled run)
 // and every sample's result for every effect, the statistics derived from them, and a log of
-// commits for progress and rates. Version 2; version 1 (bridgemc 0.1) had `points`,
-// `sample_points` and `cell_point_stats` tables of deflections only: version 2 keeps them as
-// views over the deflection effects, so queries written for version 1 still run.
+// commits for progress and rates, and the vehicle parameters drawn per sample. Version 3;
+// version 2 (bridgemc 0.2) lacked `parameters` and `sample_parameters` (no parameter was drawn):
+// opened for writing it gains them (ParametersSql, the only change), read-only it shows them
+// empty. Version 1 (bridgemc 0.1) had `points`, `sample_points` and `cell_point_stats` tables of
+// deflections only: later versions keep them as views over the deflection effects, so queries
+// written for version 1 still run.
 //
 // Invariants:
 //  - application_id = 'BRMC' and user_version = kSchemaVersion; any other file is refused;
 //  - WAL journal, foreign keys on, synchronous FULL: a committed sample survives a crash;
 //  - a sample row exists only with all its sample_effects rows (one transaction writes both), and
 //    a failed sample has status 'failed', its error text, and no sample_effects rows;
+//  - in a study that draws parameters every sample, failed or not, has one sample_parameters row
+//    per parameter (written in the same transaction); in one that draws none, there are none;
 //  - a stored daf is the DAF rule applied to the stored extremes, bit for bit;
 //  - (cell, sample_index) is unique: no sample is stored twice, whatever resumes happened;
 //  - a cell stopped by the stopping rule at n_used holds samples 0..n_used-1 only;
@@ -24,11 +29,15 @@
 
 namespace bridgemc::storage {
 
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 constexpr int kApplicationId = 0x42524D43;  // "BRMC"
 
 // The DDL of version kSchemaVersion (tables, indexes, views).
 const std::string& SchemaSql();
+// What version 3 added to version 2: the parameters tables and their view (IF NOT EXISTS).
+const std::string& ParametersSql();
+// Temporary empty views of those, for a read-only file of version 1 or 2.
+const std::string& EmptyParametersViewsSql();
 // Temporary views that show a version-1 file as version 2 to this connection (effects,
 // sample_effects, cell_effect_stats, and daf_stats / daf_envelope with their effect columns).
 const std::string& Version1ViewsSql();

@@ -109,6 +109,10 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
         }
         effect.Run();
       }
+      Statement parameter = db.Prepare(
+          "INSERT INTO parameters (study_id, parameter_index, name, unit) VALUES (?, ?, ?, ?)");
+      for (const auto& p : study.parameters)
+        parameter.Bind(1, id).Bind(2, p.parameter_index).Bind(3, p.name).Bind(4, p.unit).Run();
       tx.Commit();
       // Everything into the main file, so that renaming the main file moves the whole study.
       db.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
@@ -154,11 +158,20 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
                           "Run the study again into a new file: bridgemc study run CONFIG "
                           "--db NEW.db (its configuration is in the file's "
                           "studies.config_json)");
-  if (version != kSchemaVersion && version != 1)
-    throw SqliteError(SQLITE_NOTADB,
-                      path + ": study file of schema version " + std::to_string(version) +
-                          ", this bridgemc reads versions 1 and " + std::to_string(kSchemaVersion));
+  if (version < 1 || version > kSchemaVersion)
+    throw SqliteError(SQLITE_NOTADB, path + ": study file of schema version " +
+                                         std::to_string(version) + ", this bridgemc reads 1 to " +
+                                         std::to_string(kSchemaVersion));
   if (!read_only) ConfigureConnection(*db);
+  if (version == 2 && !read_only) {
+    // Version 3 only added the parameters tables: a version-2 study (which draws none) gains
+    // them, empty, and is a version-3 file from then on.
+    Transaction tx(*db);
+    db->Exec(ParametersSql());
+    db->Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+    tx.Commit();
+    version = kSchemaVersion;
+  }
   std::unique_ptr<StudyStore> store(new StudyStore(std::move(db)));
   store->version_ = static_cast<int>(version);
   std::vector<std::string> problems;
@@ -211,6 +224,10 @@ const char* const kRequiredColumns[] = {
     "SELECT id, study_id, point_index, label, x, y FROM points",
     "SELECT sample_id, point_id, daf, w_dyn_max_abs, w_sta_max_abs FROM sample_points",
     "SELECT cell_id, point_id, n, mean, p95 FROM cell_point_stats",
+    "SELECT id, study_id, parameter_index, name, unit FROM parameters",
+    "SELECT sample_id, parameter_id, value FROM sample_parameters",
+    "SELECT study_id, cell_index, sample_index, sample_id, status, name, unit, value FROM "
+    "sample_parameter_values",
 };
 
 }  // namespace
@@ -232,6 +249,10 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
       problems->push_back(std::string("a version-1 file without its tables (") + e.what() + ")");
       return;
     }
+  }
+  if (version_ < 3 && !parameter_views_) {
+    db_->Exec(EmptyParametersViewsSql());
+    parameter_views_ = true;
   }
   for (const char* sql : kRequiredColumns) {
     try {
@@ -335,6 +356,7 @@ void StudyStore::LoadIds() {
     cell_id_[static_cast<int>(c.Int(0))] = c.Int(1);
     cell_budget_.push_back(static_cast<int>(c.Int(2)));
   }
+  for (const ParameterRow& p : Parameters()) parameter_id_.push_back(p.id);
   for (const EffectRow& e : Effects()) {
     effect_id_.push_back(e.id);
     effect_kind_.push_back(e.kind);
@@ -429,6 +451,25 @@ std::vector<EffectRow> StudyStore::Effects() {
     effects.push_back(e);
   }
   return effects;
+}
+
+std::vector<ParameterRow> StudyStore::Parameters() {
+  Statement s = db_->Prepare(
+      "SELECT id, parameter_index, name, unit FROM parameters WHERE study_id = ? ORDER BY "
+      "parameter_index");
+  s.Bind(1, study_id_);
+  std::vector<ParameterRow> rows;
+  while (s.Step()) {
+    ParameterRow p;
+    p.id = s.Int(0);
+    p.parameter_index = static_cast<int>(s.Int(1));
+    p.name = s.Text(2);
+    p.unit = s.Text(3);
+    if (p.parameter_index != static_cast<int>(rows.size()))
+      throw SqliteError(SQLITE_CORRUPT, db_->path() + ": parameters are not numbered 0..n-1");
+    rows.push_back(p);
+  }
+  return rows;
 }
 
 void StudyStore::MarkRunning(long pid, const std::string& host) {
@@ -537,11 +578,13 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
   Statement pt = db_->Prepare(
       "INSERT INTO sample_effects (sample_id, effect_id, daf, dyn_max, dyn_min, sta_max, sta_min) "
       "VALUES (?, ?, ?, ?, ?, ?, ?)");
-  const std::size_t ne = effect_id_.size();
+  Statement par = db_->Prepare(
+      "INSERT INTO sample_parameters (sample_id, parameter_id, value) VALUES (?, ?, ?)");
+  const std::size_t ne = effect_id_.size(), npar = parameter_id_.size();
   for (const SampleRecord& r : samples) {
     const auto cell = cell_id_.find(r.cell_index);
     if (cell == cell_id_.end() || r.sample_index < 0 ||
-        r.sample_index >= CellBudget(r.cell_index) ||
+        r.sample_index >= CellBudget(r.cell_index) || r.parameters.size() != npar ||
         (r.ok && (r.daf.size() != ne || r.dyn_max.size() != ne || r.dyn_min.size() != ne ||
                   r.sta_max.size() != ne || r.sta_min.size() != ne)))
       throw SqliteError(SQLITE_MISUSE, db_->path() + ": refusing a malformed sample record (cell " +
@@ -561,8 +604,11 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
         .Bind(8, r.w_max_abs_deck);
     ins.Bind(9, static_cast<std::int64_t>(r.steps)).Bind(10, r.wall_s);
     ins.Run();
-    if (sqlite3_changes(db_->handle()) == 0 || !r.ok) continue;  // already stored, or no numbers
+    if (sqlite3_changes(db_->handle()) == 0) continue;  // already stored
     const std::int64_t id = db_->LastInsertId();
+    for (std::size_t i = 0; i < npar; ++i)
+      par.Bind(1, id).Bind(2, parameter_id_[i]).Bind(3, r.parameters[i]).Run();
+    if (!r.ok) continue;  // a failed sample has no numbers
     for (std::size_t e = 0; e < ne; ++e) {
       pt.Bind(1, id).Bind(2, effect_id_[e]).Bind(3, r.daf[e]).Bind(4, r.dyn_max[e]);
       pt.Bind(5, r.dyn_min[e]).Bind(6, r.sta_max[e]).Bind(7, r.sta_min[e]).Run();
@@ -735,6 +781,28 @@ std::vector<std::string> StudyStore::CheckInvariants() {
     if (s.Text(7) != "real" && s.Text(7) != "integer") report(at + "A_r is not a number");
   }
   if (bad > 20) problems.push_back(std::to_string(bad - 20) + " more problems with samples");
+  // Every sample has every drawn parameter, a finite number, or none when none is drawn.
+  {
+    const std::string bad_value =
+        "SUM(sp.parameter_id IS NOT NULL AND NOT (typeof(sp.value) IN "
+        "('real', 'integer') AND sp.value" +
+        std::string(finite) + "))";
+    Statement p =
+        db_->Prepare("SELECT c.cell_index, s.sample_index, COUNT(sp.parameter_id), " + bad_value +
+                     " FROM samples s JOIN cells c ON c.id = s.cell_id "
+                     "LEFT JOIN sample_parameters sp ON sp.sample_id = s.id GROUP BY "
+                     "s.id HAVING COUNT(sp.parameter_id) <> ? OR " +
+                     bad_value + " > 0 ORDER BY c.cell_index, s.sample_index LIMIT 20");
+    const auto npar = db_->QueryInt("SELECT COUNT(*) FROM parameters WHERE study_id = " +
+                                    std::to_string(study_id_))
+                          .value_or(0);
+    p.Bind(1, npar);
+    while (p.Step())
+      problems.push_back("cell " + std::to_string(p.Int(0)) + " sample " +
+                         std::to_string(p.Int(1)) + ": " + std::to_string(p.Int(2)) +
+                         " drawn parameters, not " + std::to_string(npar) +
+                         ", or one that is not a finite number");
+  }
   const auto orphans =
       db_->QueryInt("SELECT COUNT(*) FROM samples WHERE cell_id NOT IN (SELECT id FROM cells)")
           .value_or(0);

@@ -53,12 +53,20 @@ struct EffectRow {
   std::optional<ShearSide> side;
 };
 
+// A quantity drawn per sample (a row of `parameters`).
+struct ParameterRow {
+  std::int64_t id = 0;
+  int parameter_index = 0;
+  std::string name, unit;
+};
+
 // What a new study file starts with.
 struct NewStudy {
   std::string name, config_json, program_version;
   std::int64_t master_seed = 0;
-  std::vector<CellRow> cells;      // ids ignored
-  std::vector<EffectRow> effects;  // ids ignored
+  std::vector<CellRow> cells;            // ids ignored
+  std::vector<EffectRow> effects;        // ids ignored
+  std::vector<ParameterRow> parameters;  // ids ignored; empty: none drawn
 };
 
 // Statistics of the DAF of one effect in one cell (a row of cell_effect_stats).
@@ -109,7 +117,9 @@ class StudyStore {
   StudyRow Study();
   std::vector<CellRow> Cells();
   std::vector<EffectRow> Effects();
-  // The file's schema version: kSchemaVersion, or 1 for a read-only file of bridgemc 0.1.
+  std::vector<ParameterRow> Parameters();
+  // The file's schema version: kSchemaVersion, or 1 or 2 for a read-only file of bridgemc 0.1
+  // or 0.2 (a version-2 file opened for writing is brought to version 3).
   int schema_version() const { return version_; }
 
   // Lifecycle writes (see study/lifecycle.hpp for the state machine).
@@ -157,12 +167,14 @@ class StudyStore {
   EffectKind KindOf(const std::string& text, const std::string& label) const;
   std::unique_ptr<Database> db_;
   std::int64_t study_id_ = 0;
-  std::map<int, std::int64_t> cell_id_;  // cell index -> row id
-  std::vector<int> cell_budget_;         // cell index -> samples budget
-  std::vector<std::int64_t> effect_id_;  // effect index -> row id
-  std::vector<EffectKind> effect_kind_;  // effect index -> kind
+  std::map<int, std::int64_t> cell_id_;     // cell index -> row id
+  std::vector<int> cell_budget_;            // cell index -> samples budget
+  std::vector<std::int64_t> effect_id_;     // effect index -> row id
+  std::vector<EffectKind> effect_kind_;     // effect index -> kind
+  std::vector<std::int64_t> parameter_id_;  // parameter index -> row id
   int version_ = kSchemaVersion;
   bool v1_views_ = false;                      // Version1ViewsSql() made on this connection
+  bool parameter_views_ = false;               // EmptyParametersViewsSql() made on it
   unsigned long long device_ = 0, inode_ = 0;  // the file opened
 };
 

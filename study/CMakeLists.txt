@@ -9,6 +9,7 @@ add_library(bridgemc_study STATIC
   result_writer.cpp
   run_lock.cpp
   study_config.cpp
+  vehicle_parameters.cpp
   study_runner.cpp
   study_service.cpp
   study_verify.cpp

@@ -55,6 +55,7 @@ bool StudyConfig::IsValid(std::string* error) const {
         return Fail(error, "grid: road " + roads[i].label + " is listed twice");
     }
   }
+  if (!vehicle_parameters.IsValid(error)) return false;
   if (speeds_kmh.empty()) return Fail(error, "grid.speeds_kmh: must hold at least one speed");
   const struct {
     const char* name;
@@ -73,6 +74,11 @@ bool StudyConfig::IsValid(std::string* error) const {
     if (!(speeds_kmh[i] > 0) || !std::isfinite(speeds_kmh[i]))
       return Fail(error, f + ": must be > 0");
     if (!RunSizeIsValid(base, speeds_kmh[i], f, error)) return false;
+  }
+  if (const auto& v = vehicle_parameters.speed_kmh) {
+    // A drawn speed lies in [min, max]: the run's size is checked at both ends.
+    if (!RunSizeIsValid(base, v->min, "vehicle_parameters.speed_kmh.min", error)) return false;
+    if (!RunSizeIsValid(base, v->max, "vehicle_parameters.speed_kmh.max", error)) return false;
   }
   if (load_cases.empty()) return Fail(error, "grid.load_cases: must hold at least one load case");
   for (std::size_t i = 0; i < load_cases.size(); ++i) {
@@ -230,12 +236,25 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
       c.roads.push_back({ArLabel(ars[i]), ars[i], 0});
     }
   }
-  c.speeds_kmh = g.Numbers("speeds_kmh");
+  if (r.Has("vehicle_parameters"))
+    c.vehicle_parameters = ReadVehicleParameters(r.Object("vehicle_parameters"));
+  if (const auto& v = c.vehicle_parameters.speed_kmh) {
+    // A speed distribution replaces the grid's speeds: one speed "cell", at its centre (each
+    // sample's speed is stored with it).
+    if (g.Has("speeds_kmh"))
+      throw ConfigError(g.Path("speeds_kmh"),
+                        "give either grid.speeds_kmh or vehicle_parameters.speed_kmh, not both");
+    c.speeds_kmh = {v->Centre()};
+  } else {
+    c.speeds_kmh = g.Numbers("speeds_kmh");
+  }
   // The base's own run.speed_kmh plays no part in a study (the grid's speeds do) but for one
   // thing: the road's default period covers what the vehicle drives at it, run-up included
-  // (RoadCover). So it is the grid's fastest speed, and every cell's road covers its run.
+  // (RoadCover). So it is the grid's fastest speed (a distribution's max), and every cell's road
+  // covers its run.
   if (!c.speeds_kmh.empty()) {
-    const double top = *std::max_element(c.speeds_kmh.begin(), c.speeds_kmh.end());
+    double top = *std::max_element(c.speeds_kmh.begin(), c.speeds_kmh.end());
+    if (c.vehicle_parameters.speed_kmh) top = std::max(top, c.vehicle_parameters.speed_kmh->max);
     if (top > 0 && top <= limits::kMaxSpeedKmh) c.base.run.speed_kmh = top;  // else refused
   }
   if (g.Has("load_cases")) {

@@ -1,6 +1,7 @@
 // A study: a base case, a grid of roads x speeds x load paths x vehicle masses (the cells), a
-// number of random samples per cell, a master seed, how a sample's roughness is chosen, and an
-// optional stopping rule. Read from JSON (README, "Studies"); every error names its field.
+// number of random samples per cell, a master seed, how a sample's roughness is chosen, vehicle
+// parameters drawn per sample, and an optional stopping rule. Read from JSON (README, "Studies");
+// every error names its field.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 
 #include "case_config.hpp"
 #include "json_reader.hpp"
+#include "vehicle_parameters.hpp"
 
 namespace bridgemc::study {
 
@@ -65,6 +67,9 @@ struct StudyConfig {
   // The seed of every random number of the study.
   std::uint64_t master_seed = 1;
   RoughnessSampling roughness = RoughnessSampling::kClassMean;
+  // Vehicle parameters (and the speed) drawn per sample; none: the configured vehicles at the
+  // grid's speeds (vehicle_parameters.hpp).
+  VehicleParameters vehicle_parameters;
   StoppingRule stopping;
   WriterConfig writer;
 

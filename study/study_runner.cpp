@@ -53,13 +53,97 @@ struct Task {
   int cell, sample;
 };
 
+// The vehicles of a crossing of the study: its traffic's, or the one vehicle.
+int TrafficVehicleCount(const StudyConfig& config) {
+  return config.base.traffic.empty() ? 1 : static_cast<int>(config.base.traffic.size());
+}
+
+// One sample's drawn vehicles and speed, ready to run: its variant (when vehicles are drawn),
+// its speed, the values the file stores, and why it cannot run (a failed draw or vehicle).
+struct PreparedSample {
+  VehicleVariant variant;
+  bool has_variant = false;
+  double speed_kmh = 0;
+  std::vector<double> parameters;
+  std::string error;  // empty: it runs
+};
+
+PreparedSample PrepareSample(const StudyConfig& config, const StudyPlan& plan, const Cell& cell,
+                             const SampleRandom& random) {
+  PreparedSample p;
+  p.speed_kmh = cell.speed_kmh;
+  const VehicleParameters& vp = config.vehicle_parameters;
+  if (!vp.enabled()) return p;
+  const std::vector<VehicleConfig>& vehicles = plan.vehicles(cell.index);
+  const SampleDraw draw = DrawSample(vp, static_cast<int>(vehicles.size()), random);
+  if (vp.speed_kmh) p.speed_kmh = draw.speed_kmh;
+  std::vector<double> gross;
+  std::vector<VehicleModel> models;
+  try {
+    for (std::size_t i = 0; i < vehicles.size(); ++i) {
+      const VehicleConfig v = ApplyFactors(vehicles[i], draw.factors[i]);
+      gross.push_back(v.GrossMass());
+      if (vp.draws_vehicle() && draw.ok) models.push_back(BuildVehicle(v));
+    }
+    if (vp.draws_vehicle() && draw.ok) {
+      p.variant = plan.crossing(cell.index).MakeVariant(models);
+      p.has_variant = true;
+    }
+  } catch (const ConfigError& e) {
+    p.error = std::string("drawn vehicle: ") + e.what();
+  }
+  if (!draw.ok) p.error = "vehicle_parameters: " + draw.error;
+  p.parameters = StoredValues(vp, draw, gross);
+  return p;
+}
+
+// Runs the prepared samples of one batch: in lockstep when they share the speed (each lane with
+// its own vehicles if they are drawn), one by one when each has its own speed. A sample that
+// could not be prepared fails with its reason and runs nowhere.
+void RunSamples(const CaseRunner& runner, const Crossing& crossing, const VehicleParameters& vp,
+                const Cell& cell, const RoadSample* roads, const PreparedSample* prepared,
+                int count, RunWorkspace* ws, RunSummary* out) {
+  std::vector<int> lanes;
+  for (int l = 0; l < count; ++l) {
+    if (prepared[l].error.empty()) {
+      lanes.push_back(l);
+    } else {
+      out[l] = RunSummary{};
+      out[l].ok = false;
+      out[l].error = prepared[l].error;
+    }
+  }
+  if (lanes.empty()) return;
+  auto variant = [&](int l) { return prepared[l].has_variant ? &prepared[l].variant : nullptr; };
+  if (vp.speed_kmh) {
+    for (int l : lanes) {
+      const VehicleVariant* v = variant(l);
+      runner.RunBatch(crossing, prepared[l].speed_kmh, &roads[l], 1, ws, &out[l], v ? &v : nullptr);
+    }
+    return;
+  }
+  if (static_cast<int>(lanes.size()) == count && !vp.draws_vehicle()) {
+    runner.RunBatch(crossing, cell.speed_kmh, roads, count, ws, out);
+    return;
+  }
+  std::vector<RoadSample> r;
+  std::vector<const VehicleVariant*> v;
+  for (int l : lanes) r.push_back(roads[l]), v.push_back(variant(l));
+  std::vector<RunSummary> runs(lanes.size());
+  runner.RunBatch(crossing, cell.speed_kmh, r.data(), static_cast<int>(lanes.size()), ws,
+                  runs.data(), vp.draws_vehicle() ? v.data() : nullptr);
+  for (std::size_t i = 0; i < lanes.size(); ++i) out[lanes[i]] = std::move(runs[i]);
+}
+
 RunReport Finished(RunReport report, const std::string& message) {
   report.message = message;
   return report;
 }
 
-storage::SampleRecord ToRecord(const Cell& cell, int sample, double ar, const RunSummary& s) {
+storage::SampleRecord ToRecord(const Cell& cell, int sample, double ar, const RunSummary& s,
+                               std::vector<double> parameters) {
   storage::SampleRecord r;
+  r.parameters = std::move(parameters);
   r.cell_index = cell.index;
   r.sample_index = sample;
   r.A_r = ar;
@@ -125,6 +209,9 @@ storage::NewStudy DescribeNewStudy(const StudyConfig& config,
   }
   for (std::size_t i = 0; i < effects.size(); ++i)
     s.effects.push_back(DescribeEffect(effects[i], static_cast<int>(i)));
+  const auto names = StoredParameters(config.vehicle_parameters, TrafficVehicleCount(config));
+  for (std::size_t i = 0; i < names.size(); ++i)
+    s.parameters.push_back({0, static_cast<int>(i), names[i].name, names[i].unit});
   return s;
 }
 
@@ -184,6 +271,7 @@ StudyPlan::StudyPlan(const StudyConfig& config)
     if (!crossings_.count(key)) {
       try {
         crossings_[key] = runner_.MakeCrossingFor(c.vehicle_mass_kg, c.load_path_y, c.speed_kmh);
+        if (config.vehicle_parameters.draws_vehicle()) crossings_[key]->TabulateStatics();
       } catch (const ConfigError& e) {
         throw ConfigError("grid: load path \"" + c.load_path + "\" with vehicle mass " +
                           std::to_string(c.vehicle_mass_kg) + " kg: " + e.what());
@@ -192,6 +280,44 @@ StudyPlan::StudyPlan(const StudyConfig& config)
   }
   crossing_of_.resize(cells_.size());
   for (const Cell& c : cells_) crossing_of_[c.index] = crossings_.at(key_of(c)).get();
+  for (const Cell& c : cells_) {
+    if (c.mass >= static_cast<int>(vehicles_of_mass_.size())) vehicles_of_mass_.resize(c.mass + 1);
+    if (vehicles_of_mass_[c.mass].empty())
+      vehicles_of_mass_[c.mass] = runner_.VehiclesFor(c.vehicle_mass_kg);
+  }
+  CheckVehicleParameters(config, seen);
+}
+
+void StudyPlan::CheckVehicleParameters(const StudyConfig& config, std::set<std::string>& seen) {
+  const VehicleParameters& vp = config.vehicle_parameters;
+  if (vp.speed_kmh) {
+    if (runner_.TrafficDependsOnSpeed())
+      throw ConfigError("vehicle_parameters.speed_kmh",
+                        "this traffic is placed by time gaps or own speeds, so per speed: give "
+                        "grid.speeds_kmh instead");
+    for (const char* end : {"min", "max"}) {
+      const double v = std::string(end) == "min" ? vp.speed_kmh->min : vp.speed_kmh->max;
+      for (auto& w :
+           runner_.CheckSpeed(v, true, std::string("vehicle_parameters.speed_kmh.") + end))
+        if (seen.insert(w).second) warnings_.push_back(std::move(w));
+    }
+  }
+  if (!vp.draws_vehicle()) return;
+  // The corners of the drawn factors (light and stiff: the highest frequencies; heavy and soft)
+  // give valid vehicles whose modes the time step resolves, or the study is refused.
+  for (const auto& vehicles : vehicles_of_mass_) {
+    for (const VehicleConfig& base : vehicles) {
+      for (bool stiff : {true, false}) {
+        const VehicleConfig v = ApplyFactors(base, CornerFactors(vp, stiff));
+        const std::string field = std::string("vehicle_parameters (") + base.name + ", " +
+                                  (stiff ? "light and stiff" : "heavy and soft") + " corner)";
+        std::string why;
+        if (!v.IsValid(&why)) throw ConfigError(field, "gives an invalid vehicle: " + why);
+        for (auto& w : runner_.CheckVehicle(v, field))
+          if (seen.insert(w).second) warnings_.push_back(std::move(w));
+      }
+    }
+  }
 }
 
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
@@ -249,6 +375,7 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const 
     RunWorkspace ws;
     std::vector<RoadSample> roads(batch);
     std::vector<RunSummary> runs(batch);
+    std::vector<PreparedSample> prepared(batch);
     std::vector<int> samples;
     samples.reserve(batch);
 #pragma omp for schedule(dynamic, 1)
@@ -274,12 +401,14 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const 
                                     sample);
           roads[l] = DrawRoadSample(config.base.road, runner.terms(), ar, random,
                                     plan.crossing(cell.index).road_tracks() / 2);
+          prepared[l] = PrepareSample(config, plan, cell, random);
         }
-        runner.RunBatch(plan.crossing(cell.index), cell.speed_kmh, roads.data(), lanes, &ws,
-                        runs.data());
+        RunSamples(runner, plan.crossing(cell.index), config.vehicle_parameters, cell, roads.data(),
+                   prepared.data(), lanes, &ws, runs.data());
         for (int l = 0; l < lanes; ++l) {
           if (options.inject) options.inject(cell, samples[l], &runs[l]);
-          records[l] = ToRecord(cell, samples[l], roads[l].A_r, runs[l]);
+          records[l] =
+              ToRecord(cell, samples[l], roads[l].A_r, runs[l], std::move(prepared[l].parameters));
         }
       } catch (const std::exception& e) {
         for (int l = 0; l < lanes; ++l) {
@@ -288,6 +417,7 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const 
           records[l].sample_index = samples[l];
           records[l].ok = false;
           records[l].error = std::string("exception: ") + e.what();
+          records[l].parameters = prepared[l].parameters;
         }
       }
       for (auto& r : records) writer.Submit(std::move(r));

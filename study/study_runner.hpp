@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <ostream>
+#include <set>
 #include <string>
 #include <tuple>
 
@@ -50,6 +51,11 @@ class StudyPlan {
   const CaseRunner& runner() const { return runner_; }
   const std::vector<Cell>& cells() const { return cells_; }
   const Crossing& crossing(int cell_index) const { return *crossing_of_[cell_index]; }
+  // The descriptions of the vehicles of a cell's crossing, in the traffic's order (what
+  // vehicle_parameters' factors apply to).
+  const std::vector<VehicleConfig>& vehicles(int cell_index) const {
+    return vehicles_of_mass_[cells_[cell_index].mass];
+  }
   // Legal but suspicious settings, one sentence each (printed as warnings).
   const std::vector<std::string>& warnings() const { return warnings_; }
 
@@ -58,6 +64,10 @@ class StudyPlan {
   std::vector<Cell> cells_;
   std::map<std::tuple<int, int, int>, std::shared_ptr<Crossing>> crossings_;  // mass, path, speed
   std::vector<const Crossing*> crossing_of_;
+  std::vector<std::vector<VehicleConfig>> vehicles_of_mass_;  // per grid mass
+  // Refuses drawn vehicles whose extremes are invalid or unresolved by the time step, and a
+  // speed distribution with speed-dependent traffic; adds their warnings.
+  void CheckVehicleParameters(const StudyConfig& config, std::set<std::string>& seen);
   std::vector<std::string> warnings_;
 };
 
