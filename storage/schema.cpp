@@ -3,17 +3,9 @@
 namespace bridgemc::storage {
 
 namespace {
-// Version 2's DDL, which version 3 extends by ParametersSql().
-const std::string& VersionTwoSql();
-}  // namespace
 
-const std::string& SchemaSql() {
-  static const std::string sql = VersionTwoSql() + ParametersSql();
-  return sql;
-}
-
-namespace {
-const std::string& VersionTwoSql() {
+// The tables and indexes of version 3.
+const std::string& TablesSql() {
   static const std::string sql = R"sql(
 CREATE TABLE studies (
   id              INTEGER PRIMARY KEY,
@@ -41,6 +33,7 @@ CREATE TABLE cells (
   load_path       TEXT NOT NULL,
   load_path_y     REAL NOT NULL,
   vehicle_mass_kg REAL NOT NULL,
+  traffic         TEXT NOT NULL DEFAULT '', -- the label of grid.traffic's alternative, or ''
   samples_budget  INTEGER NOT NULL,
   state           TEXT NOT NULL DEFAULT 'open' CHECK (state IN ('open', 'stopped')),
   n_used          INTEGER,                  -- samples 0..n_used-1 when stopped
@@ -117,11 +110,38 @@ CREATE TABLE commits (
 CREATE INDEX samples_by_cell ON samples (cell_id, sample_index);
 CREATE INDEX commits_by_study ON commits (study_id, at_unix);
 
+-- The quantities a study draws per sample (vehicle_parameters): factors on the configured
+-- vehicle (unit '1'), each vehicle's gross mass, the speed. Names of several traffic vehicles'
+-- parameters start with 'v1/', 'v2/', ...
+CREATE TABLE parameters (
+  id              INTEGER PRIMARY KEY,
+  study_id        INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  parameter_index INTEGER NOT NULL,
+  name            TEXT NOT NULL,
+  unit            TEXT NOT NULL,
+  UNIQUE (study_id, parameter_index),
+  UNIQUE (study_id, name)
+);
+
+CREATE TABLE sample_parameters (
+  sample_id    INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
+  parameter_id INTEGER NOT NULL REFERENCES parameters(id) ON DELETE CASCADE,
+  value        REAL NOT NULL,
+  PRIMARY KEY (sample_id, parameter_id)
+) WITHOUT ROWID;
+
+)sql";
+  return sql;
+}
+
+// Every view of version 3: derived, so a migration drops the old ones and makes these.
+const std::string& ViewsSql() {
+  static const std::string sql = R"sql(
 CREATE VIEW daf_stats AS
 SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg,
        CASE WHEN e.kind = 'deflection' THEN e.label END AS point,
        s.n, s.mean, s.std, s.ci95_low, s.ci95_high, s.p50, s.p90, s.p95, s.p99, s.max,
-       e.label AS effect, e.kind, e.unit, e.effect_index
+       e.label AS effect, e.kind, e.unit, e.effect_index, c.traffic, c.cell_index
 FROM cell_effect_stats s
 JOIN cells c ON c.id = s.cell_id
 JOIN effects e ON e.id = s.effect_id;
@@ -167,7 +187,7 @@ WHERE e.kind = 'deflection';
 
 CREATE VIEW cell_summary AS
 SELECT c.study_id, c.cell_index, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg, c.state,
-       c.samples_budget,
+       c.samples_budget, c.traffic,
        COUNT(s.id) AS samples_done,
        SUM(s.status = 'ok') AS samples_ok,
        SUM(s.status = 'failed') AS samples_failed,
@@ -175,34 +195,8 @@ SELECT c.study_id, c.cell_index, c.road_class, c.speed_kmh, c.load_path, c.vehic
        AVG(s.max_contact_N) AS mean_max_contact_N
 FROM cells c LEFT JOIN samples s ON s.cell_id = c.id
 GROUP BY c.id;
-)sql";
-  return sql;
-}
-}  // namespace
 
-const std::string& ParametersSql() {
-  static const std::string sql = R"sql(
--- The quantities a study draws per sample (vehicle_parameters): factors on the configured
--- vehicle (unit '1'), each vehicle's gross mass, the speed. Names of several traffic vehicles'
--- parameters start with 'v1/', 'v2/', ...
-CREATE TABLE IF NOT EXISTS parameters (
-  id              INTEGER PRIMARY KEY,
-  study_id        INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
-  parameter_index INTEGER NOT NULL,
-  name            TEXT NOT NULL,
-  unit            TEXT NOT NULL,
-  UNIQUE (study_id, parameter_index),
-  UNIQUE (study_id, name)
-);
-
-CREATE TABLE IF NOT EXISTS sample_parameters (
-  sample_id    INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
-  parameter_id INTEGER NOT NULL REFERENCES parameters(id) ON DELETE CASCADE,
-  value        REAL NOT NULL,
-  PRIMARY KEY (sample_id, parameter_id)
-) WITHOUT ROWID;
-
-CREATE VIEW IF NOT EXISTS sample_parameter_values AS
+CREATE VIEW sample_parameter_values AS
 SELECT c.study_id, c.cell_index, s.sample_index, s.id AS sample_id, s.status, p.name, p.unit,
        sp.value
 FROM sample_parameters sp
@@ -213,8 +207,49 @@ JOIN parameters p ON p.id = sp.parameter_id;
   return sql;
 }
 
-const std::string& EmptyParametersViewsSql() {
+}  // namespace
+
+const std::string& SchemaSql() {
+  static const std::string sql = TablesSql() + ViewsSql();
+  return sql;
+}
+
+const std::string& MigrateVersion2Sql() {
   static const std::string sql = R"sql(
+ALTER TABLE cells ADD COLUMN traffic TEXT NOT NULL DEFAULT '';
+-- The quantities a study draws per sample (vehicle_parameters): factors on the configured
+-- vehicle (unit '1'), each vehicle's gross mass, the speed. Names of several traffic vehicles'
+-- parameters start with 'v1/', 'v2/', ...
+CREATE TABLE parameters (
+  id              INTEGER PRIMARY KEY,
+  study_id        INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  parameter_index INTEGER NOT NULL,
+  name            TEXT NOT NULL,
+  unit            TEXT NOT NULL,
+  UNIQUE (study_id, parameter_index),
+  UNIQUE (study_id, name)
+);
+
+CREATE TABLE sample_parameters (
+  sample_id    INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
+  parameter_id INTEGER NOT NULL REFERENCES parameters(id) ON DELETE CASCADE,
+  value        REAL NOT NULL,
+  PRIMARY KEY (sample_id, parameter_id)
+) WITHOUT ROWID;
+
+DROP VIEW IF EXISTS daf_stats;
+DROP VIEW IF EXISTS daf_envelope;
+DROP VIEW IF EXISTS points;
+DROP VIEW IF EXISTS sample_points;
+DROP VIEW IF EXISTS cell_point_stats;
+DROP VIEW IF EXISTS cell_summary;
+)sql" + ViewsSql();
+  return sql;
+}
+
+const std::string& OldVersionViewsSql() {
+  static const std::string sql = R"sql(
+CREATE TEMP VIEW cells AS SELECT *, '' AS traffic FROM main.cells;
 CREATE TEMP VIEW parameters AS
 SELECT NULL AS id, NULL AS study_id, NULL AS parameter_index, NULL AS name, NULL AS unit WHERE 0;
 CREATE TEMP VIEW sample_parameters AS

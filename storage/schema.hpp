@@ -5,11 +5,11 @@
 // (deflections, moments, reactions, shears: kind, unit, location), every sample (one coupled run)
 // and every sample's result for every effect, the statistics derived from them, and a log of
 // commits for progress and rates, and the vehicle parameters drawn per sample. Version 3;
-// version 2 (bridgemc 0.2) lacked `parameters` and `sample_parameters` (no parameter was drawn):
-// opened for writing it gains them (ParametersSql, the only change), read-only it shows them
-// empty. Version 1 (bridgemc 0.1) had `points`, `sample_points` and `cell_point_stats` tables of
-// deflections only: later versions keep them as views over the deflection effects, so queries
-// written for version 1 still run.
+// version 2 (bridgemc 0.2) lacked `parameters`, `sample_parameters` (no parameter was drawn) and
+// `cells.traffic` (no grid over traffic): opened for writing it gains them (MigrateVersion2Sql),
+// read-only it shows them empty (OldVersionViewsSql). Version 1 (bridgemc 0.1) had `points`,
+// `sample_points` and `cell_point_stats` tables of deflections only: later versions keep them as
+// views over the deflection effects, so queries written for version 1 still run.
 //
 // Invariants:
 //  - application_id = 'BRMC' and user_version = kSchemaVersion; any other file is refused;
@@ -34,10 +34,12 @@ constexpr int kApplicationId = 0x42524D43;  // "BRMC"
 
 // The DDL of version kSchemaVersion (tables, indexes, views).
 const std::string& SchemaSql();
-// What version 3 added to version 2: the parameters tables and their view (IF NOT EXISTS).
-const std::string& ParametersSql();
-// Temporary empty views of those, for a read-only file of version 1 or 2.
-const std::string& EmptyParametersViewsSql();
+// Brings a version-2 file to version 3: cells.traffic (''), the parameters tables (empty), the
+// views made again.
+const std::string& MigrateVersion2Sql();
+// Temporary views that show what version 3 added for a read-only file of version 1 or 2: cells
+// with traffic '', the parameters tables empty.
+const std::string& OldVersionViewsSql();
 // Temporary views that show a version-1 file as version 2 to this connection (effects,
 // sample_effects, cell_effect_stats, and daf_stats / daf_envelope with their effect columns).
 const std::string& Version1ViewsSql();

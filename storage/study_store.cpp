@@ -77,11 +77,12 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
       const std::int64_t id = db.LastInsertId();
       Statement cell = db.Prepare(
           "INSERT INTO cells (study_id, cell_index, road_class, A_r_nominal, speed_kmh, load_path, "
-          "load_path_y, vehicle_mass_kg, samples_budget) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+          "load_path_y, vehicle_mass_kg, samples_budget, traffic) VALUES (?, ?, ?, ?, ?, ?, ?, ?, "
+          "?, ?)");
       for (const auto& c : study.cells) {
         cell.Bind(1, id).Bind(2, c.cell_index).Bind(3, c.road_class).Bind(4, c.A_r_nominal);
         cell.Bind(5, c.speed_kmh).Bind(6, c.load_path).Bind(7, c.load_path_y);
-        cell.Bind(8, c.vehicle_mass_kg).Bind(9, c.samples_budget).Run();
+        cell.Bind(8, c.vehicle_mass_kg).Bind(9, c.samples_budget).Bind(10, c.traffic).Run();
       }
       Statement effect = db.Prepare(
           "INSERT INTO effects (study_id, effect_index, label, kind, unit, x, y, y0, y1, support, "
@@ -164,10 +165,11 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
                                          std::to_string(kSchemaVersion));
   if (!read_only) ConfigureConnection(*db);
   if (version == 2 && !read_only) {
-    // Version 3 only added the parameters tables: a version-2 study (which draws none) gains
-    // them, empty, and is a version-3 file from then on.
+    // Version 3 added cells.traffic and the parameters tables: a version-2 study (which has
+    // neither a traffic grid nor drawn parameters) gains them, '' and empty, with the views made
+    // again, and is a version-3 file from then on.
     Transaction tx(*db);
-    db->Exec(ParametersSql());
+    db->Exec(MigrateVersion2Sql());
     db->Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
     tx.Commit();
     version = kSchemaVersion;
@@ -209,7 +211,7 @@ const char* const kRequiredColumns[] = {
     "SELECT id, name, config_json, master_seed, program_version, state, samples_budget, "
     "created_at, started_at, finished_at, runner_pid, runner_host, last_error FROM studies",
     "SELECT id, study_id, cell_index, road_class, A_r_nominal, speed_kmh, load_path, load_path_y, "
-    "vehicle_mass_kg, samples_budget, state, n_used FROM cells",
+    "vehicle_mass_kg, samples_budget, state, n_used, traffic FROM cells",
     "SELECT id, study_id, effect_index, label, kind, unit, x, y, y0, y1, support, side FROM "
     "effects",
     "SELECT id, cell_id, sample_index, A_r, status, error, lift_off_steps, max_contact_N, "
@@ -250,9 +252,9 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
       return;
     }
   }
-  if (version_ < 3 && !parameter_views_) {
-    db_->Exec(EmptyParametersViewsSql());
-    parameter_views_ = true;
+  if (version_ < 3 && !old_views_) {
+    db_->Exec(OldVersionViewsSql());
+    old_views_ = true;
   }
   for (const char* sql : kRequiredColumns) {
     try {
@@ -394,8 +396,8 @@ StudyRow StudyStore::Study() {
 std::vector<CellRow> StudyStore::Cells() {
   Statement s = db_->Prepare(
       "SELECT id, cell_index, road_class, A_r_nominal, speed_kmh, load_path, load_path_y, "
-      "vehicle_mass_kg, "
-      "samples_budget, state, n_used FROM cells WHERE study_id = ? ORDER BY cell_index");
+      "vehicle_mass_kg, samples_budget, state, n_used, traffic FROM cells WHERE study_id = ? "
+      "ORDER BY cell_index");
   s.Bind(1, study_id_);
   std::vector<CellRow> cells;
   while (s.Step()) {
@@ -411,6 +413,7 @@ std::vector<CellRow> StudyStore::Cells() {
     c.samples_budget = static_cast<int>(s.Int(8));
     c.state = s.Text(9);
     c.n_used = s.IsNull(10) ? -1 : static_cast<int>(s.Int(10));
+    c.traffic = s.Text(11);
     cells.push_back(c);
   }
   return cells;

@@ -38,6 +38,7 @@ struct CellRow {
   std::string road_class;
   double A_r_nominal = 0, speed_kmh = 0, load_path_y = 0, vehicle_mass_kg = 0;
   std::string load_path, state;
+  std::string traffic;  // grid.traffic's label, or ""
   int samples_budget = 0;
   int n_used = -1;  // -1 while open
 };
@@ -174,7 +175,7 @@ class StudyStore {
   std::vector<std::int64_t> parameter_id_;  // parameter index -> row id
   int version_ = kSchemaVersion;
   bool v1_views_ = false;                      // Version1ViewsSql() made on this connection
-  bool parameter_views_ = false;               // EmptyParametersViewsSql() made on it
+  bool old_views_ = false;                     // OldVersionViewsSql() made on it
   unsigned long long device_ = 0, inode_ = 0;  // the file opened
 };
 

@@ -63,7 +63,8 @@ bool StudyConfig::IsValid(std::string* error) const {
   } axes[] = {{"grid: roads", roads.size()},
               {"grid.speeds_kmh", speeds_kmh.size()},
               {"grid.load_cases", load_cases.size()},
-              {"grid.vehicle_masses_kg", vehicle_masses_kg.size()}};
+              {"grid.vehicle_masses_kg", vehicle_masses_kg.size()},
+              {"grid.traffic", traffics.size()}};
   for (const auto& a : axes) {
     if (a.size > static_cast<std::size_t>(lim::kMaxGridValues))
       return Fail(error, std::string(a.name) + ": " + std::to_string(a.size) +
@@ -97,12 +98,34 @@ bool StudyConfig::IsValid(std::string* error) const {
     if (!base.vehicle.WithMass(vehicle_masses_kg[i]).IsValid(&why))
       return Fail(error, f + ": gives an invalid vehicle: " + why);
   }
+  if (!traffics.empty() && !base.traffic.empty())
+    return Fail(error,
+                "grid.traffic: the base case has a traffic of its own, which the grid's would "
+                "replace; give the traffic in one place");
+  for (std::size_t t = 0; t < traffics.size(); ++t) {
+    const std::string f = "grid.traffic[" + std::to_string(t) + "]";
+    if (traffics[t].label.empty()) return Fail(error, f + ".label: must not be empty");
+    for (std::size_t u = 0; u < t; ++u)
+      if (traffics[u].label == traffics[t].label)
+        return Fail(error, f + ".label: \"" + traffics[t].label + "\" is given twice");
+    const CaseConfig c = CaseFor(static_cast<int>(t));
+    std::string why;
+    if (!c.IsValid(&why)) return Fail(error, f + "." + why);
+    for (std::size_t i = 0; i < speeds_kmh.size(); ++i)
+      if (!RunSizeIsValid(c, speeds_kmh[i], f + " at grid.speeds_kmh[" + std::to_string(i) + "]",
+                          error))
+        return false;
+    if (vehicle_parameters.enabled() && traffics[t].traffic.size() != traffics[0].traffic.size())
+      return Fail(error, f + ".traffic: with vehicle_parameters every traffic of the grid must "
+                             "have as many vehicles (each draws its own, stored by position)");
+  }
   if (samples_per_cell < 1) return Fail(error, "samples_per_cell: must be >= 1");
   if (!AtMost(error, "samples_per_cell", samples_per_cell,
               static_cast<double>(lim::kMaxSamplesPerCell)))
     return false;
   const double cells = static_cast<double>(roads.size()) * speeds_kmh.size() * load_cases.size() *
-                       std::max<std::size_t>(1, vehicle_masses_kg.size());
+                       std::max<std::size_t>(1, vehicle_masses_kg.size()) *
+                       std::max<std::size_t>(1, traffics.size());
   if (cells > lim::kMaxCells)
     return Fail(error,
                 "grid: " + Num(cells) + " cells, must be <= " + std::to_string(lim::kMaxCells));
@@ -129,28 +152,45 @@ bool StudyConfig::IsValid(std::string* error) const {
 
 int StudyConfig::cell_count() const {
   const std::size_t masses = vehicle_masses_kg.empty() ? 1 : vehicle_masses_kg.size();
-  return static_cast<int>(roads.size() * speeds_kmh.size() * load_cases.size() * masses);
+  const std::size_t traffic = std::max<std::size_t>(1, traffics.size());
+  return static_cast<int>(roads.size() * speeds_kmh.size() * load_cases.size() * masses * traffic);
+}
+
+CaseConfig StudyConfig::CaseFor(int traffic) const {
+  if (traffics.empty()) return base;
+  CaseConfig c = base;
+  c.traffic = traffics.at(traffic).traffic;
+  return c;
+}
+
+int StudyConfig::TrafficVehicleCount() const {
+  const std::vector<TrafficEntry>& t = traffics.empty() ? base.traffic : traffics[0].traffic;
+  return t.empty() ? 1 : static_cast<int>(t.size());
 }
 
 std::vector<Cell> EnumerateCells(const StudyConfig& c) {
   std::vector<Cell> cells;
   const int masses = c.vehicle_masses_kg.empty() ? 1 : static_cast<int>(c.vehicle_masses_kg.size());
+  const int traffics = std::max(1, static_cast<int>(c.traffics.size()));
   for (int r = 0; r < static_cast<int>(c.roads.size()); ++r) {
     for (int s = 0; s < static_cast<int>(c.speeds_kmh.size()); ++s) {
       for (int p = 0; p < static_cast<int>(c.load_cases.size()); ++p) {
         for (int m = 0; m < masses; ++m) {
-          Cell cell;
-          cell.index = static_cast<int>(cells.size());
-          cell.road = r, cell.speed = s, cell.path = p, cell.mass = m;
-          cell.road_label = c.roads[r].label;
-          cell.A_r_nominal = c.roads[r].A_r;
-          cell.speed_kmh = c.speeds_kmh[s];
-          const LoadPath& path = c.base.load_paths[c.load_cases[p] - 1];
-          cell.load_path = path.name;
-          cell.load_path_y = path.y;
-          cell.vehicle_mass_kg =
-              c.vehicle_masses_kg.empty() ? c.base.vehicle.ReferenceMass() : c.vehicle_masses_kg[m];
-          cells.push_back(cell);
+          for (int t = 0; t < traffics; ++t) {
+            Cell cell;
+            cell.index = static_cast<int>(cells.size());
+            cell.road = r, cell.speed = s, cell.path = p, cell.mass = m, cell.traffic = t;
+            if (!c.traffics.empty()) cell.traffic_label = c.traffics[t].label;
+            cell.road_label = c.roads[r].label;
+            cell.A_r_nominal = c.roads[r].A_r;
+            cell.speed_kmh = c.speeds_kmh[s];
+            const LoadPath& path = c.base.load_paths[c.load_cases[p] - 1];
+            cell.load_path = path.name;
+            cell.load_path_y = path.y;
+            cell.vehicle_mass_kg = c.vehicle_masses_kg.empty() ? c.base.vehicle.ReferenceMass()
+                                                               : c.vehicle_masses_kg[m];
+            cells.push_back(cell);
+          }
         }
       }
     }
@@ -201,6 +241,14 @@ Json ResolveStudyJson(const Json& study, const std::string& base_dir) {
   }
   // Vehicles named in the study itself (or its overrides): relative to the study's file.
   resolved["base"] = ResolveCaseJson(resolved["base"], base_dir);
+  if (auto g = resolved.find("grid"); g != resolved.end() && g->is_object()) {
+    if (auto t = g->find("traffic"); t != g->end() && t->is_array()) {
+      for (Json& alt : *t) {
+        if (alt.is_object() && alt.contains("traffic"))
+          alt["traffic"] = ResolveCaseJson(Json{{"traffic", alt["traffic"]}}, base_dir)["traffic"];
+      }
+    }
+  }
   return resolved;
 }
 
@@ -265,7 +313,41 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
     c.load_cases = {c.base.run.load_case};
   }
   g.Optional("vehicle_masses_kg", &c.vehicle_masses_kg);
+  if (g.Has("traffic")) {
+    // Each alternative's vehicles read as a case reads its traffic: the base case's JSON with
+    // this traffic, so that every field is checked where it is.
+    const Json& a = g.Array("traffic");
+    if (a.empty()) throw ConfigError(g.Path("traffic"), "must hold at least one traffic");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string f = IndexPath(g.Path("traffic"), i);
+      ObjectReader t(a[i], f);
+      TrafficAlternative alt;
+      alt.label = t.String("label");
+      Json with = r.Raw("base");
+      with["traffic"] = t.Raw("traffic");
+      try {
+        alt.traffic = ReadCaseConfig(with).traffic;
+      } catch (const ConfigError& e) {
+        throw ConfigError(f + "." + std::string(e.what()));
+      }
+      t.Finish();
+      c.traffics.push_back(std::move(alt));
+    }
+  }
   g.Finish();
+  // One road for every traffic of the grid: its default period covers the longest of them.
+  if (!c.traffics.empty() && c.base.road.period == 0) {
+    double period = 0;
+    for (int t = 0; t < static_cast<int>(c.traffics.size()); ++t) {
+      const CaseConfig alt = c.CaseFor(t);
+      try {
+        period = std::max(period, alt.road.EffectivePeriod(alt.deck.length(), RoadCover(alt)));
+      } catch (const ConfigError& e) {
+        throw ConfigError("grid.traffic[" + std::to_string(t) + "]." + std::string(e.what()));
+      }
+    }
+    c.base.road.period = period;
+  }
   c.samples_per_cell = r.Integer("samples_per_cell");
   r.Optional("master_seed", &c.master_seed);
   std::string roughness = "class_mean";

@@ -52,16 +52,24 @@ struct RoadEntry {
   char iso = 0;       // the ISO class, 0 for an explicit A_r
 };
 
+// One traffic of a study's traffic axis (grid.traffic): its label and its vehicles, in the
+// format of a case's `traffic`.
+struct TrafficAlternative {
+  std::string label;
+  std::vector<TrafficEntry> traffic;
+};
+
 struct StudyConfig {
   // A name for reports.
   std::string name = "study";
   // The base case every cell varies; its road section only contributes N, L_c and the tracks.
   CaseConfig base;
-  // The grid; the cells are its product, in this order: road, speed, load path, mass.
+  // The grid; the cells are its product, in this order: road, speed, load path, mass, traffic.
   std::vector<RoadEntry> roads;
   std::vector<double> speeds_kmh;
-  std::vector<int> load_cases;            // 1-based into base.load_paths
-  std::vector<double> vehicle_masses_kg;  // empty: the base vehicle's
+  std::vector<int> load_cases;               // 1-based into base.load_paths
+  std::vector<double> vehicle_masses_kg;     // empty: the base vehicle's
+  std::vector<TrafficAlternative> traffics;  // empty: the base case's traffic (or its vehicle)
   // Random road profiles per cell (the budget when a stopping rule is on).
   int samples_per_cell = 100;
   // The seed of every random number of the study.
@@ -74,6 +82,10 @@ struct StudyConfig {
   WriterConfig writer;
 
   bool IsValid(std::string* error) const;
+  // The base case with traffic alternative t's vehicles (the base itself without a traffic axis).
+  CaseConfig CaseFor(int traffic) const;
+  // Vehicles of one crossing: those of the (first) traffic, or 1.
+  int TrafficVehicleCount() const;
   int cell_count() const;
   long samples_budget() const;
 };
@@ -81,6 +93,8 @@ struct StudyConfig {
 struct Cell {
   int index = 0;
   int road = 0, speed = 0, path = 0, mass = 0;  // indexes into the grid
+  int traffic = 0;                              // into grid.traffic (0 without one)
+  std::string traffic_label;                    // its label, or ""
   std::string road_label;                       // the road's label ("C", "A_r=0.00015", "smooth")
   double A_r_nominal = 0;                       // m^3/cycle
   double speed_kmh = 0;

@@ -53,11 +53,6 @@ struct Task {
   int cell, sample;
 };
 
-// The vehicles of a crossing of the study: its traffic's, or the one vehicle.
-int TrafficVehicleCount(const StudyConfig& config) {
-  return config.base.traffic.empty() ? 1 : static_cast<int>(config.base.traffic.size());
-}
-
 // One sample's drawn vehicles and speed, ready to run: its variant (when vehicles are drawn),
 // its speed, the values the file stores, and why it cannot run (a failed draw or vehicle).
 struct PreparedSample {
@@ -204,12 +199,13 @@ storage::NewStudy DescribeNewStudy(const StudyConfig& config,
     row.load_path = c.load_path;
     row.load_path_y = c.load_path_y;
     row.vehicle_mass_kg = c.vehicle_mass_kg;
+    row.traffic = c.traffic_label;
     row.samples_budget = CellBudget(config, c);
     s.cells.push_back(row);
   }
   for (std::size_t i = 0; i < effects.size(); ++i)
     s.effects.push_back(DescribeEffect(effects[i], static_cast<int>(i)));
-  const auto names = StoredParameters(config.vehicle_parameters, TrafficVehicleCount(config));
+  const auto names = StoredParameters(config.vehicle_parameters, config.TrafficVehicleCount());
   for (std::size_t i = 0; i < names.size(); ++i)
     s.parameters.push_back({0, static_cast<int>(i), names[i].name, names[i].unit});
   return s;
@@ -260,30 +256,39 @@ StudyPlan::StudyPlan(const StudyConfig& config)
       if (seen.insert(w).second) warnings_.push_back(std::move(w));
     }
   }
+  // A traffic axis: a runner per traffic, on the same deck modes.
+  for (int t = 0; t < static_cast<int>(config.traffics.size()); ++t)
+    traffic_runners_.push_back(std::make_unique<CaseRunner>(config.CaseFor(t), runner_.modes()));
   // A traffic placed by time gaps or own speeds is placed for each speed: one crossing per cell's
   // speed then, else one for every speed.
-  const bool per_speed = runner_.TrafficDependsOnSpeed();
-  auto key_of = [per_speed](const Cell& c) {
-    return std::make_tuple(c.mass, c.path, per_speed ? c.speed : -1);
+  auto key_of = [this](const Cell& c) {
+    const bool per_speed = RunnerFor(c.traffic).TrafficDependsOnSpeed();
+    return std::make_tuple(c.mass, c.path, per_speed ? c.speed : -1, c.traffic);
   };
   for (const Cell& c : cells_) {
     const auto key = key_of(c);
     if (!crossings_.count(key)) {
       try {
-        crossings_[key] = runner_.MakeCrossingFor(c.vehicle_mass_kg, c.load_path_y, c.speed_kmh);
+        crossings_[key] =
+            RunnerFor(c.traffic).MakeCrossingFor(c.vehicle_mass_kg, c.load_path_y, c.speed_kmh);
         if (config.vehicle_parameters.draws_vehicle()) crossings_[key]->TabulateStatics();
       } catch (const ConfigError& e) {
-        throw ConfigError("grid: load path \"" + c.load_path + "\" with vehicle mass " +
-                          std::to_string(c.vehicle_mass_kg) + " kg: " + e.what());
+        throw ConfigError(
+            "grid: load path \"" + c.load_path + "\" with vehicle mass " +
+            std::to_string(c.vehicle_mass_kg) + " kg" +
+            (c.traffic_label.empty() ? "" : " and traffic \"" + c.traffic_label + "\"") + ": " +
+            e.what());
       }
     }
   }
   crossing_of_.resize(cells_.size());
   for (const Cell& c : cells_) crossing_of_[c.index] = crossings_.at(key_of(c)).get();
+  vehicles_of_cell_.resize(cells_.size());
+  std::map<std::pair<int, int>, std::vector<VehicleConfig>> by_mass_and_traffic;
   for (const Cell& c : cells_) {
-    if (c.mass >= static_cast<int>(vehicles_of_mass_.size())) vehicles_of_mass_.resize(c.mass + 1);
-    if (vehicles_of_mass_[c.mass].empty())
-      vehicles_of_mass_[c.mass] = runner_.VehiclesFor(c.vehicle_mass_kg);
+    auto& v = by_mass_and_traffic[{c.mass, c.traffic}];
+    if (v.empty()) v = RunnerFor(c.traffic).VehiclesFor(c.vehicle_mass_kg);
+    vehicles_of_cell_[c.index] = v;
   }
   CheckVehicleParameters(config, seen);
 }
@@ -291,7 +296,9 @@ StudyPlan::StudyPlan(const StudyConfig& config)
 void StudyPlan::CheckVehicleParameters(const StudyConfig& config, std::set<std::string>& seen) {
   const VehicleParameters& vp = config.vehicle_parameters;
   if (vp.speed_kmh) {
-    if (runner_.TrafficDependsOnSpeed())
+    bool per_speed = runner_.TrafficDependsOnSpeed();
+    for (const auto& r : traffic_runners_) per_speed = per_speed || r->TrafficDependsOnSpeed();
+    if (per_speed)
       throw ConfigError("vehicle_parameters.speed_kmh",
                         "this traffic is placed by time gaps or own speeds, so per speed: give "
                         "grid.speeds_kmh instead");
@@ -305,7 +312,7 @@ void StudyPlan::CheckVehicleParameters(const StudyConfig& config, std::set<std::
   if (!vp.draws_vehicle()) return;
   // The corners of the drawn factors (light and stiff: the highest frequencies; heavy and soft)
   // give valid vehicles whose modes the time step resolves, or the study is refused.
-  for (const auto& vehicles : vehicles_of_mass_) {
+  for (const auto& vehicles : vehicles_of_cell_) {
     for (const VehicleConfig& base : vehicles) {
       for (bool stiff : {true, false}) {
         const VehicleConfig v = ApplyFactors(base, CornerFactors(vp, stiff));

@@ -54,7 +54,7 @@ class StudyPlan {
   // The descriptions of the vehicles of a cell's crossing, in the traffic's order (what
   // vehicle_parameters' factors apply to).
   const std::vector<VehicleConfig>& vehicles(int cell_index) const {
-    return vehicles_of_mass_[cells_[cell_index].mass];
+    return vehicles_of_cell_[cell_index];
   }
   // Legal but suspicious settings, one sentence each (printed as warnings).
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -62,9 +62,15 @@ class StudyPlan {
  private:
   CaseRunner runner_;
   std::vector<Cell> cells_;
-  std::map<std::tuple<int, int, int>, std::shared_ptr<Crossing>> crossings_;  // mass, path, speed
+  // The runner of traffic t (grid.traffic), or the base's.
+  const CaseRunner& RunnerFor(int traffic) const {
+    return traffic_runners_.empty() ? runner_ : *traffic_runners_[traffic];
+  }
+  std::vector<std::unique_ptr<CaseRunner>> traffic_runners_;
+  // By mass, path, speed (speed-dependent traffic) and traffic.
+  std::map<std::tuple<int, int, int, int>, std::shared_ptr<Crossing>> crossings_;
   std::vector<const Crossing*> crossing_of_;
-  std::vector<std::vector<VehicleConfig>> vehicles_of_mass_;  // per grid mass
+  std::vector<std::vector<VehicleConfig>> vehicles_of_cell_;
   // Refuses drawn vehicles whose extremes are invalid or unresolved by the time step, and a
   // speed distribution with speed-dependent traffic; adds their warnings.
   void CheckVehicleParameters(const StudyConfig& config, std::set<std::string>& seen);

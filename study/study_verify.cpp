@@ -47,11 +47,12 @@ std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const Stu
     if (r.cell_index != c.index || r.road_class != c.road_label || r.A_r_nominal != c.A_r_nominal ||
         r.speed_kmh != c.speed_kmh || r.load_path != c.load_path ||
         r.load_path_y != c.load_path_y || r.vehicle_mass_kg != c.vehicle_mass_kg ||
-        r.samples_budget != CellBudget(config, c))
+        r.traffic != c.traffic_label || r.samples_budget != CellBudget(config, c))
       problems.push_back("cell " + std::to_string(i) + " is not the configuration's (" +
                          c.road_label + ", " + Num(c.speed_kmh) + " km/h, " + c.load_path + ", " +
-                         Num(c.vehicle_mass_kg) + " kg, " + std::to_string(CellBudget(config, c)) +
-                         " samples)");
+                         Num(c.vehicle_mass_kg) + " kg, " +
+                         (c.traffic_label.empty() ? "" : "traffic " + c.traffic_label + ", ") +
+                         std::to_string(CellBudget(config, c)) + " samples)");
   }
   // The file's effects are the configuration's (a version-1 file: its deflections). A section
   // shear's "auto" side is decided when the study is planned; a side given is compared.

@@ -292,3 +292,61 @@ TEST_CASE(
                              Catch::Contains("bridgemc study run CONFIG --db NEW.db"));
   CHECK(bytes() == before);
 }
+
+TEST_CASE(
+    "a schema-2 study file (bridgemc 0.2) reads as it is and resumes to the bits of a new run",
+    "[study][cli]") {
+  // tests/data/study_v2.db: made by bridgemc 0.2.0 from tests/data/study_v2.json (2 cells of 4
+  // samples), then cut back to an interrupted study (cell 1 keeps samples 0 and 1, no statistics).
+  testutil::TempDir dir;
+  const std::string db = dir.File("old.sqlite");
+  std::filesystem::copy_file(testutil::Source("tests/data/study_v2.db"), db);
+  auto bytes = [&] {
+    std::ifstream in(db, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string before = bytes();
+  const auto status = Run(Exe() + " study status --db " + db);
+  CHECK(status.exit_code == 0);
+  CHECK_THAT(status.out, Catch::Contains("samples: 6 of 8"));
+  {
+    auto store = bridgemc::storage::StudyStore::Open(db, true);
+    CHECK(store->schema_version() == 2);
+    CHECK(store->Parameters().empty());
+    CHECK(store->Cells()[1].traffic.empty());
+    CHECK(store->CheckInvariants().empty());
+  }
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
+  CHECK(bytes() == before);  // reading changed nothing
+  // Resumed: the file becomes version 3 (cells.traffic '', empty parameters tables) and holds
+  // what a new run of the same study holds, bit for bit (0.2.0's samples and this version's).
+  const auto resume = Run(Exe() + " study resume --db " + db);
+  REQUIRE(resume.exit_code == 0);
+  const std::string fresh = dir.File("fresh.sqlite");
+  REQUIRE(
+      Run(Exe() + " study run " + testutil::Source("tests/data/study_v2.json") + " --db " + fresh)
+          .exit_code == 0);
+  auto rows = [](const std::string& file) {
+    auto store = bridgemc::storage::StudyStore::Open(file, true);
+    auto s = store->db().Prepare(
+        "SELECT c.cell_index, s.sample_index, e.effect_index, se.daf, se.dyn_max, se.dyn_min, "
+        "se.sta_max, se.sta_min FROM sample_effects se JOIN samples s ON s.id = se.sample_id "
+        "JOIN cells c ON c.id = s.cell_id JOIN effects e ON e.id = se.effect_id ORDER BY 1, 2, 3");
+    std::vector<std::vector<double>> out;
+    while (s.Step()) {
+      std::vector<double> r;
+      for (int c = 0; c < 8; ++c) r.push_back(s.Double(c));
+      out.push_back(r);
+    }
+    return out;
+  };
+  const auto resumed = rows(db);
+  CHECK(resumed.size() == 8 * 58);
+  CHECK(resumed == rows(fresh));
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  CHECK(store->schema_version() == 3);
+  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_parameters").value_or(-1) == 0);
+  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM daf_stats WHERE traffic = ''").value_or(0) ==
+        2 * 58);
+  CHECK(store->CheckInvariants().empty());
+}

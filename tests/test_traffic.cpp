@@ -233,3 +233,84 @@ TEST_CASE("traffic: bad placements are refused with their field", "[unit]") {
   CHECK_FALSE(zero.IsValid(&e));
   CHECK_THAT(e, Catch::StartsWith("gap_m: must be > 0 (a gap of 0 or less puts the vehicle on"));
 }
+
+#include "study_helpers.hpp"
+
+TEST_CASE("a study grid over traffic: each traffic's cells are that traffic's study", "[study]") {
+  // grid.traffic with a headway and a lane combination: the cells of a traffic hold, bit for
+  // bit, what a study of the base case with that traffic holds, when both draw the same roads:
+  // road.period is given (one profile length), and the traffic is the grid's first (a sample's
+  // phases are keyed by its cell's index), so the grid runs once in each order.
+  using nlohmann::json;
+  testutil::TempDir dir;
+  json grid = studytest::Study(6, {"B"}, {80.0});
+  grid["base"]["road"]["period"] = 600.0;
+  grid["grid"]["load_cases"] = {1};
+  const json follow = json::parse(R"([{"lane": 1}, {"lane": 1, "gap_m": 12}])");
+  const json beside = json::parse(R"([{"lane": 1}, {"lane": 3}])");
+  const json first = {{"label", "following, 12 m"}, {"traffic", follow}};
+  const json second = {{"label", "lanes 1 and 3"}, {"traffic", beside}};
+  grid["grid"]["traffic"] = {first, second};
+  REQUIRE(studytest::RunInProcess(dir.File("grid.db"), grid, 2).outcome ==
+          study::RunReport::kComplete);
+  json reversed = grid;
+  reversed["grid"]["traffic"] = {second, first};
+  REQUIRE(studytest::RunInProcess(dir.File("reversed.db"), reversed, 2).outcome ==
+          study::RunReport::kComplete);
+  auto rows = [](const std::string& db, const std::string& traffic) {
+    auto store = storage::StudyStore::Open(db, true);
+    auto s = store->db().Prepare(
+        "SELECT s.sample_index, e.effect_index, se.daf, se.dyn_max, se.sta_max FROM "
+        "sample_effects se JOIN samples s ON s.id = se.sample_id JOIN cells c ON c.id = "
+        "s.cell_id JOIN effects e ON e.id = se.effect_id WHERE c.traffic = ? ORDER BY 1, 2");
+    s.Bind(1, traffic);
+    std::vector<std::vector<double>> out;
+    while (s.Step())
+      out.push_back({s.Double(0), s.Double(1), s.Double(2), s.Double(3), s.Double(4)});
+    return out;
+  };
+  int t = 0;
+  for (const auto& [label, traffic] :
+       {std::pair{"following, 12 m", follow}, {"lanes 1 and 3", beside}}) {
+    json single = grid;
+    single["grid"].erase("traffic");
+    single["base"]["traffic"] = traffic;
+    const std::string db = dir.File("single" + std::to_string(t++) + ".db");
+    REQUIRE(studytest::RunInProcess(db, single, 1).outcome == study::RunReport::kComplete);
+    const auto a = rows(dir.File(t == 1 ? "grid.db" : "reversed.db"), label), b = rows(db, "");
+    CHECK(a.size() == 6 * 58);
+    CHECK(a == b);
+  }
+  // Side by side on lanes 1 and 3 loads the deck twice as much as one truck does where the lanes
+  // are alike; following 12 m behind, more than one truck: the static references differ.
+  CHECK(rows(dir.File("grid.db"), "lanes 1 and 3")[0][4] !=
+        rows(dir.File("grid.db"), "following, 12 m")[0][4]);
+}
+
+TEST_CASE("a study grid over traffic refuses what it cannot mean, naming the field", "[unit]") {
+  using nlohmann::json;
+  json grid = studytest::Study(4);
+  auto refused = [&](const json& j) {
+    try {
+      study::ParseStudyConfig(j);
+      return std::string("accepted");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+  };
+  grid["grid"]["traffic"] = json::parse(
+      R"([{"label": "a", "traffic": [{"lane": 1}]}, {"label": "b", "traffic": [{"lane": 1}, {"lane": 1, "gap_m": -3}]}])");
+  CHECK_THAT(refused(grid), Catch::Contains("grid.traffic[1].traffic[1].gap_m: must be > 0"));
+  grid["grid"]["traffic"] = json::parse(
+      R"([{"label": "a", "traffic": [{"lane": 1}]}, {"label": "a", "traffic": [{"lane": 2}]}])");
+  CHECK_THAT(refused(grid), Catch::Contains("grid.traffic[1].label: \"a\" is given twice"));
+  grid["grid"]["traffic"] =
+      json::parse(R"([{"label": "a", "traffic": [{"lane": 1}, {"lane": 9}]}])");
+  CHECK_THAT(refused(grid), Catch::Contains("grid.traffic[0].traffic[1].lane: there are only 3"));
+  grid["grid"]["traffic"] = json::parse(R"([{"label": "a", "traffic": [{"lane": 1}]}])");
+  grid["base"]["traffic"] = json::parse(R"([{"lane": 2}])");
+  CHECK_THAT(refused(grid),
+             Catch::Contains("grid.traffic: the base case has a traffic of its own"));
+  grid["base"].erase("traffic");
+  CHECK(refused(grid) == "accepted");
+}

@@ -345,30 +345,6 @@ TEST_CASE("a study with a speed distribution runs each sample at its drawn speed
   CHECK(store->Cells()[0].speed_kmh == 80.0);  // the cell shows the distribution's centre
 }
 
-TEST_CASE("a version-2 study file gains the parameters tables when it is written", "[study]") {
-  testutil::TempDir dir;
-  const std::string db = dir.File("v2.db");
-  REQUIRE(studytest::RunInProcess(db, studytest::Study(4), 1).outcome == RunReport::kComplete);
-  {
-    // What bridgemc 0.2 wrote: no parameters tables, user_version 2.
-    storage::Database d(db, storage::Database::Mode::kReadWrite);
-    d.Exec(
-        "DROP VIEW sample_parameter_values; DROP TABLE sample_parameters; DROP TABLE "
-        "parameters; PRAGMA user_version = 2");
-  }
-  {
-    auto ro = storage::StudyStore::Open(db, true);
-    CHECK(ro->schema_version() == 2);
-    CHECK(ro->Parameters().empty());
-    CHECK(ro->CheckInvariants().empty());
-  }
-  auto rw = storage::StudyStore::Open(db, false);
-  CHECK(rw->schema_version() == 3);
-  CHECK(rw->db().QueryInt("PRAGMA user_version").value_or(0) == 3);
-  CHECK(rw->db().QueryInt("SELECT COUNT(*) FROM sample_parameters").value_or(-1) == 0);
-  CHECK(rw->CheckInvariants().empty());
-}
-
 TEST_CASE("verify finds a drawn parameter missing or not a number", "[study]") {
   testutil::TempDir dir;
   const std::string db = dir.File("p.db");
