@@ -4,6 +4,32 @@ namespace bridgemc::storage {
 
 namespace {
 
+// The tables of the quantities drawn per sample: version 3's addition to version 2's tables.
+const std::string& ParametersTablesSql() {
+  static const std::string sql = R"sql(
+-- The quantities a study draws per sample (vehicle_parameters): factors on the configured
+-- vehicle (unit '1'), each vehicle's gross mass, the speed. Names of several traffic vehicles'
+-- parameters start with 'v1/', 'v2/', ...
+CREATE TABLE parameters (
+  id              INTEGER PRIMARY KEY,
+  study_id        INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
+  parameter_index INTEGER NOT NULL,
+  name            TEXT NOT NULL,
+  unit            TEXT NOT NULL,
+  UNIQUE (study_id, parameter_index),
+  UNIQUE (study_id, name)
+);
+
+CREATE TABLE sample_parameters (
+  sample_id    INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
+  parameter_id INTEGER NOT NULL REFERENCES parameters(id) ON DELETE CASCADE,
+  value        REAL NOT NULL,
+  PRIMARY KEY (sample_id, parameter_id)
+) WITHOUT ROWID;
+)sql";
+  return sql;
+}
+
 // The tables and indexes of version 3.
 const std::string& TablesSql() {
   static const std::string sql = R"sql(
@@ -110,27 +136,8 @@ CREATE TABLE commits (
 CREATE INDEX samples_by_cell ON samples (cell_id, sample_index);
 CREATE INDEX commits_by_study ON commits (study_id, at_unix);
 
--- The quantities a study draws per sample (vehicle_parameters): factors on the configured
--- vehicle (unit '1'), each vehicle's gross mass, the speed. Names of several traffic vehicles'
--- parameters start with 'v1/', 'v2/', ...
-CREATE TABLE parameters (
-  id              INTEGER PRIMARY KEY,
-  study_id        INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
-  parameter_index INTEGER NOT NULL,
-  name            TEXT NOT NULL,
-  unit            TEXT NOT NULL,
-  UNIQUE (study_id, parameter_index),
-  UNIQUE (study_id, name)
-);
 
-CREATE TABLE sample_parameters (
-  sample_id    INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
-  parameter_id INTEGER NOT NULL REFERENCES parameters(id) ON DELETE CASCADE,
-  value        REAL NOT NULL,
-  PRIMARY KEY (sample_id, parameter_id)
-) WITHOUT ROWID;
-
-)sql";
+)sql" + ParametersTablesSql();
   return sql;
 }
 
@@ -217,25 +224,6 @@ const std::string& SchemaSql() {
 const std::string& MigrateVersion2Sql() {
   static const std::string sql = R"sql(
 ALTER TABLE cells ADD COLUMN traffic TEXT NOT NULL DEFAULT '';
--- The quantities a study draws per sample (vehicle_parameters): factors on the configured
--- vehicle (unit '1'), each vehicle's gross mass, the speed. Names of several traffic vehicles'
--- parameters start with 'v1/', 'v2/', ...
-CREATE TABLE parameters (
-  id              INTEGER PRIMARY KEY,
-  study_id        INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
-  parameter_index INTEGER NOT NULL,
-  name            TEXT NOT NULL,
-  unit            TEXT NOT NULL,
-  UNIQUE (study_id, parameter_index),
-  UNIQUE (study_id, name)
-);
-
-CREATE TABLE sample_parameters (
-  sample_id    INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
-  parameter_id INTEGER NOT NULL REFERENCES parameters(id) ON DELETE CASCADE,
-  value        REAL NOT NULL,
-  PRIMARY KEY (sample_id, parameter_id)
-) WITHOUT ROWID;
 
 DROP VIEW IF EXISTS daf_stats;
 DROP VIEW IF EXISTS daf_envelope;
@@ -243,7 +231,7 @@ DROP VIEW IF EXISTS points;
 DROP VIEW IF EXISTS sample_points;
 DROP VIEW IF EXISTS cell_point_stats;
 DROP VIEW IF EXISTS cell_summary;
-)sql" + ViewsSql();
+)sql" + ParametersTablesSql() + ViewsSql();
   return sql;
 }
 
