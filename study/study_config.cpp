@@ -208,13 +208,44 @@ long StudyConfig::samples_budget() const {
   return total;
 }
 
+namespace {
+constexpr struct {
+  RoadSeeding seeding;
+  const char* name;
+} kSeedings[] = {{RoadSeeding::kByCell, "by_cell"}, {RoadSeeding::kBySample, "by_sample"}};
+// The cell key of a sample's counter under by_sample: one no cell has (limits::kMaxCells).
+constexpr std::uint32_t kEveryCell = 0xFFFFFFFFu;
+}  // namespace
+
+std::string RoadSeedingName(RoadSeeding seeding) {
+  for (const auto& s : kSeedings)
+    if (s.seeding == seeding) return s.name;
+  return "?";
+}
+
+bool RoadSeedingFromName(const std::string& name, RoadSeeding* seeding) {
+  for (const auto& s : kSeedings) {
+    if (name == s.name) {
+      *seeding = s.seeding;
+      return true;
+    }
+  }
+  return false;
+}
+
+SampleRandom RandomFor(const StudyConfig& config, const Cell& cell, std::uint32_t sample) {
+  const std::uint32_t key = config.seeding == RoadSeeding::kBySample
+                                ? kEveryCell
+                                : static_cast<std::uint32_t>(cell.index);
+  return SampleRandom(config.master_seed, key, sample);
+}
+
 double SampleAr(const StudyConfig& config, const Cell& cell, std::uint32_t sample) {
   const RoadEntry& road = config.roads[cell.road];
   if (config.roughness != RoughnessSampling::kLogUniform || road.iso == 0) return road.A_r;
   double lo, hi;
   IsoClassArRange(*IsoClassByName(std::string(1, road.iso)), &lo, &hi);
-  const double u = SampleRandom(config.master_seed, static_cast<std::uint32_t>(cell.index), sample)
-                       .Uniform(SampleRandom::kRoughness, 0);
+  const double u = RandomFor(config, cell, sample).Uniform(SampleRandom::kRoughness, 0);
   return std::exp(std::log(lo) + u * (std::log(hi) - std::log(lo)));
 }
 
@@ -241,6 +272,9 @@ Json ResolveStudyJson(const Json& study, const std::string& base_dir) {
   }
   // Vehicles named in the study itself (or its overrides): relative to the study's file.
   resolved["base"] = ResolveCaseJson(resolved["base"], base_dir);
+  // A new study says how it seeds: common random numbers unless it chose otherwise (a stored
+  // configuration without the key is an old study's, by cell).
+  if (!resolved.contains("road_seeding")) resolved["road_seeding"] = "by_sample";
   if (auto g = resolved.find("grid"); g != resolved.end() && g->is_object()) {
     if (auto t = g->find("traffic"); t != g->end() && t->is_array()) {
       for (Json& alt : *t) {
@@ -358,6 +392,11 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
     c.roughness = RoughnessSampling::kLogUniform;
   } else {
     throw ConfigError("roughness", "must be \"class_mean\" or \"log_uniform\"");
+  }
+  if (r.Has("road_seeding")) {
+    const std::string name = r.String("road_seeding");
+    if (!RoadSeedingFromName(name, &c.seeding))
+      throw ConfigError(r.Path("road_seeding"), "must be \"by_sample\" or \"by_cell\"");
   }
   if (r.Has("stopping")) {
     ObjectReader s = r.Object("stopping");

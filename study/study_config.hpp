@@ -19,6 +19,16 @@ enum class RoughnessSampling {
   kLogUniform,  // A_r drawn log-uniformly within the class (a factor 2 either side in G_d)
 };
 
+// How a sample's random numbers (road phases, a log-uniform A_r, drawn vehicles) are keyed.
+enum class RoadSeeding {
+  kByCell,    // by (cell, sample): every cell draws its own roads (bridgemc <= 0.2)
+  kBySample,  // by sample alone: road k is the same profile (scaled to the cell's A_r) and
+              // truck k the same truck in every cell: common random numbers
+};
+// One table of the schemes: JSON name and back.
+std::string RoadSeedingName(RoadSeeding seeding);
+bool RoadSeedingFromName(const std::string& name, RoadSeeding* seeding);
+
 struct StoppingRule {
   // Stop a cell once the 95 % confidence half-width of its mean DAF is below this at every
   // point; 0 switches the rule off (every cell runs its full budget).
@@ -75,6 +85,9 @@ struct StudyConfig {
   // The seed of every random number of the study.
   std::uint64_t master_seed = 1;
   RoughnessSampling roughness = RoughnessSampling::kClassMean;
+  // A file without the key is by cell (studies of bridgemc <= 0.2); a new study's resolved
+  // configuration always holds it, "by_sample" unless it says otherwise (ResolveStudyJson).
+  RoadSeeding seeding = RoadSeeding::kByCell;
   // Vehicle parameters (and the speed) drawn per sample; none: the configured vehicles at the
   // grid's speeds (vehicle_parameters.hpp).
   VehicleParameters vehicle_parameters;
@@ -109,6 +122,9 @@ std::vector<Cell> EnumerateCells(const StudyConfig& config);
 // Samples a cell needs: samples_per_cell, or 1 for a smooth road (A_r = 0), which is
 // deterministic: every sample would be the same run.
 int CellBudget(const StudyConfig& config, const Cell& cell);
+
+// The random numbers of sample `sample` of `cell`, keyed as config.seeding says.
+SampleRandom RandomFor(const StudyConfig& config, const Cell& cell, std::uint32_t sample);
 
 // The roughness of sample `sample` of `cell`: nominal, or drawn within the ISO class.
 double SampleAr(const StudyConfig& config, const Cell& cell, std::uint32_t sample);

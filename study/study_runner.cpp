@@ -404,8 +404,7 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const 
         for (int l = 0; l < lanes; ++l) {
           const auto sample = static_cast<std::uint32_t>(samples[l]);
           const double ar = SampleAr(config, cell, sample);
-          const SampleRandom random(config.master_seed, static_cast<std::uint32_t>(cell.index),
-                                    sample);
+          const SampleRandom random = RandomFor(config, cell, sample);
           roads[l] = DrawRoadSample(config.base.road, runner.terms(), ar, random,
                                     plan.crossing(cell.index).road_tracks() / 2);
           prepared[l] = PrepareSample(config, plan, cell, random);

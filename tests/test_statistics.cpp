@@ -6,6 +6,7 @@
 
 #include "cell_stopper.hpp"
 #include "daf_statistics.hpp"
+#include "study_helpers.hpp"
 
 using namespace bridgemc::study;
 
@@ -84,4 +85,39 @@ TEST_CASE("the stopping rule decides on the prefix, whatever the arrival order",
     CHECK_FALSE(shuffled.Needs(stop_at));
     CHECK(shuffled.Needs(stop_at - 1));
   }
+}
+
+TEST_CASE("road seeding by sample: road k is one profile in every cell, by cell: its own",
+          "[study]") {
+  // Common random numbers: under by_sample, sample k of every cell draws the same phases (and a
+  // log-uniform A_r from the same uniform), so the cells differ only by what they vary. Under
+  // by_cell (files of bridgemc <= 0.2) each cell draws its own. A new study's resolved
+  // configuration says by_sample; one without the key is read as by_cell.
+  using namespace bridgemc::study;
+  nlohmann::json j = studytest::Study(4, {"B", "C"}, {60.0, 100.0});
+  j["road_seeding"] = "by_sample";
+  const StudyConfig crn = ParseStudyConfig(j);
+  j.erase("road_seeding");
+  const StudyConfig old = ParseStudyConfig(j);
+  CHECK(old.seeding == RoadSeeding::kByCell);
+  const auto cells = EnumerateCells(crn);
+  REQUIRE(cells.size() == 4);
+  const bridgemc::CaseRunner runner(crn.base);
+  auto phases = [&](const StudyConfig& c, const Cell& cell, int k) {
+    return bridgemc::DrawRoadSample(c.base.road, runner.terms(), 1.0, RandomFor(c, cell, k)).left;
+  };
+  for (int k = 0; k < 4; ++k) {
+    for (const Cell& cell : cells) CHECK(phases(crn, cell, k) == phases(crn, cells[0], k));
+    CHECK(phases(old, cells[1], k) != phases(old, cells[0], k));
+    CHECK(phases(old, cells[0], k) != phases(crn, cells[0], k));
+  }
+  CHECK(phases(crn, cells[0], 0) != phases(crn, cells[0], 1));
+  // The resolved configuration of a new study holds the scheme, so a resume reads it back.
+  nlohmann::json unresolved = j;
+  unresolved["base"] = testutil::Source("examples/paper.json");
+  const auto resolved = ResolveStudyJson(unresolved, ".");
+  CHECK(resolved["road_seeding"] == "by_sample");
+  CHECK(ParseStudyConfig(resolved).seeding == RoadSeeding::kBySample);
+  j["road_seeding"] = "by_road";
+  CHECK_THROWS_WITH(ParseStudyConfig(j), Catch::Contains("road_seeding: must be \"by_sample\""));
 }

@@ -322,10 +322,17 @@ TEST_CASE(
   // what a new run of the same study holds, bit for bit (0.2.0's samples and this version's).
   const auto resume = Run(Exe() + " study resume --db " + db);
   REQUIRE(resume.exit_code == 0);
+  // The old file keeps its scheme (roads by cell: its configuration has no road_seeding); a new
+  // study of the same configuration must ask for it, since new studies seed by sample.
   const std::string fresh = dir.File("fresh.sqlite");
-  REQUIRE(
-      Run(Exe() + " study run " + testutil::Source("tests/data/study_v2.json") + " --db " + fresh)
-          .exit_code == 0);
+  {
+    std::ifstream in(testutil::Source("tests/data/study_v2.json"));
+    json j = json::parse(in);
+    j["base"] = testutil::Source("examples/paper.json");
+    j["road_seeding"] = "by_cell";
+    testutil::WriteJson(dir.File("fresh.json"), j);
+  }
+  REQUIRE(Run(Exe() + " study run " + dir.File("fresh.json") + " --db " + fresh).exit_code == 0);
   auto rows = [](const std::string& file) {
     auto store = bridgemc::storage::StudyStore::Open(file, true);
     auto s = store->db().Prepare(
