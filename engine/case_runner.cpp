@@ -256,16 +256,18 @@ std::vector<const RoadBatch*> CaseRunner::BuildRoads(const Crossing& crossing,
 }
 
 RunSummary CaseRunner::Run(const Crossing& crossing, double speed_kmh, const RoadSample& road,
-                           RunWorkspace* ws, StepObserver* observer) const {
+                           RunWorkspace* ws, StepObserver* observer,
+                           const VehicleVariant* variant) const {
+  const VehicleVariant* const* variants = variant ? &variant : nullptr;
   if (!observer) {
     RunSummary s;
-    RunBatch(crossing, speed_kmh, &road, 1, ws, &s);
+    RunBatch(crossing, speed_kmh, &road, 1, ws, &s, variants);
     return s;
   }
   // An observed run is a batch of one, on width-1 profiles.
   const auto tracks = BuildRoads(crossing, &road, 1, 1, ws);
   RunSummary s;
-  crossing.RunBatch(speed_kmh / 3.6, tracks.data(), 1, &ws->crossing, &s, observer);
+  crossing.RunBatch(speed_kmh / 3.6, tracks.data(), 1, &ws->crossing, &s, observer, variants);
   s.A_r = road.A_r;
   return s;
 }

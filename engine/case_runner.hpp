@@ -63,7 +63,8 @@ class CaseRunner {
   std::vector<VehicleConfig> VehiclesFor(double mass) const;
   // One run of `crossing` at speed_kmh on `road`: a batch of one.
   RunSummary Run(const Crossing& crossing, double speed_kmh, const RoadSample& road,
-                 RunWorkspace* ws, StepObserver* observer = nullptr) const;
+                 RunWorkspace* ws, StepObserver* observer = nullptr,
+                 const VehicleVariant* variant = nullptr) const;
   // `count` (1..kMaxBatch) runs of `crossing` at speed_kmh in lockstep, run i on roads[i] (and,
   // if given, with the vehicles variants[i]: Crossing::MakeVariant), summaries into
   // out[0..count). Each run's numbers are those it has alone, bit for bit.

@@ -715,8 +715,12 @@ def reproduce(args):
     w("say where it comes from: the truck's six wheel loads as constant forces (no vehicle dynamics at all) peak")
     w("within %.0f km/h of the truck, so the speed is set by the deck's modes and the axle spacing, which both" % max(shifts))
     w("models share, and the truck's dynamics move it by a few km/h. Over random class-A roads the mean DAF is")
-    w("higher at every speed and still rising at 160 km/h (its largest values between 110 and 160 km/h are at")
-    w("%.0f-%.0f km/h): the road-induced wheel forces grow with speed and bury the deck's own peak." % (min(late), max(late)))
+    if late:
+        w("higher at every speed (its prominent peaks between 110 and 160 km/h are at %.0f-%.0f km/h): the" % (min(late), max(late)))
+        w("road-induced wheel forces grow with speed and bury the deck's own peak.")
+    else:
+        w("higher at every speed, with no prominent peak between 110 and 160 km/h on any curve: the road-induced")
+        w("wheel forces grow with speed and bury the deck's own peak.")
     w("")
     w("## Section 4.3: truck mass")
     w("")

@@ -475,6 +475,45 @@ std::vector<ParameterRow> StudyStore::Parameters() {
   return rows;
 }
 
+std::optional<SampleRecord> StudyStore::LoadSample(int cell_index, int sample_index) {
+  const auto cell = cell_id_.find(cell_index);
+  if (cell == cell_id_.end()) return std::nullopt;
+  Statement s = db_->Prepare(
+      "SELECT id, A_r, status, error, lift_off_steps, max_contact_N, w_max_abs_deck, steps, "
+      "wall_s FROM samples WHERE cell_id = ? AND sample_index = ?");
+  s.Bind(1, cell->second).Bind(2, sample_index);
+  if (!s.Step()) return std::nullopt;
+  SampleRecord r;
+  const std::int64_t id = s.Int(0);
+  r.cell_index = cell_index;
+  r.sample_index = sample_index;
+  r.A_r = s.Double(1);
+  r.ok = s.Text(2) == "ok";
+  r.error = s.IsNull(3) ? "" : s.Text(3);
+  r.lift_off_steps = s.Int(4);
+  r.max_contact_N = s.Double(5);
+  r.w_max_abs_deck = s.Double(6);
+  r.steps = s.Int(7);
+  r.wall_s = s.Double(8);
+  Statement e = db_->Prepare(
+      "SELECT se.daf, se.dyn_max, se.dyn_min, se.sta_max, se.sta_min FROM sample_effects se JOIN "
+      "effects e ON e.id = se.effect_id WHERE se.sample_id = ? ORDER BY e.effect_index");
+  e.Bind(1, id);
+  while (e.Step()) {
+    r.daf.push_back(e.Double(0));
+    r.dyn_max.push_back(e.Double(1));
+    r.dyn_min.push_back(e.Double(2));
+    r.sta_max.push_back(e.Double(3));
+    r.sta_min.push_back(e.Double(4));
+  }
+  Statement p = db_->Prepare(
+      "SELECT sp.value FROM sample_parameters sp JOIN parameters p ON p.id = sp.parameter_id "
+      "WHERE sp.sample_id = ? ORDER BY p.parameter_index");
+  p.Bind(1, id);
+  while (p.Step()) r.parameters.push_back(p.Double(0));
+  return r;
+}
+
 void StudyStore::MarkRunning(long pid, const std::string& host) {
   db_->Prepare(
          "UPDATE studies SET state = 'running', started_at = ?, runner_pid = ?, runner_host = ?, "

@@ -134,6 +134,9 @@ class StudyStore {
     std::vector<double> daf;  // per effect index; empty for a failed sample
   };
   std::map<int, std::vector<StoredSample>> LoadSamples();
+  // One stored sample as its record (effects in effect order, drawn parameters in parameter
+  // order; wall_s as stored), or nothing if the file does not hold it.
+  std::optional<SampleRecord> LoadSample(int cell_index, int sample_index);
   long SamplesDone();
 
   // One transaction: the samples (skipping any already stored), the stop decisions (deleting

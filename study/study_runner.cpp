@@ -327,6 +327,29 @@ void StudyPlan::CheckVehicleParameters(const StudyConfig& config, std::set<std::
   }
 }
 
+ReplayedSample ReplaySample(const StudyConfig& config, const StudyPlan& plan, const Cell& cell,
+                            int sample, StepObserver* observer) {
+  const CaseRunner& runner = plan.runner();
+  const auto index = static_cast<std::uint32_t>(sample);
+  const SampleRandom random = RandomFor(config, cell, index);
+  const RoadSample road =
+      DrawRoadSample(config.base.road, runner.terms(), SampleAr(config, cell, index), random,
+                     plan.crossing(cell.index).road_tracks() / 2);
+  PreparedSample prepared = PrepareSample(config, plan, cell, random);
+  ReplayedSample r;
+  r.speed_kmh = prepared.speed_kmh;
+  if (prepared.error.empty()) {
+    RunWorkspace ws;
+    r.run = runner.Run(plan.crossing(cell.index), prepared.speed_kmh, road, &ws, observer,
+                       prepared.has_variant ? &prepared.variant : nullptr);
+  } else {
+    r.run.ok = false;
+    r.run.error = prepared.error;
+  }
+  r.record = ToRecord(cell, sample, road.A_r, r.run, prepared.parameters);
+  return r;
+}
+
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
                    const RunOptions& options) {
   const StudyPlan plan(config);

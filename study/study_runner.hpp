@@ -79,6 +79,17 @@ class StudyPlan {
 
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const StudyPlan& plan,
                    const RunOptions& options);
+
+// One sample of a study run alone, as the study runs it: its road and roughness, its drawn
+// vehicles and speed (a lane of a batch has the bits of a batch of one, crossing.hpp), for
+// `study replay`. `observer` receives its time history; the record is what the study stores.
+struct ReplayedSample {
+  RunSummary run;
+  storage::SampleRecord record;
+  double speed_kmh = 0;
+};
+ReplayedSample ReplaySample(const StudyConfig& config, const StudyPlan& plan, const Cell& cell,
+                            int sample, StepObserver* observer = nullptr);
 // The same, building the plan first.
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
                    const RunOptions& options);

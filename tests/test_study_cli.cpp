@@ -357,3 +357,61 @@ TEST_CASE(
         2 * 58);
   CHECK(store->CheckInvariants().empty());
 }
+
+TEST_CASE("study replay reruns any stored sample to the file's bits, with its history",
+          "[study][cli]") {
+  // Drawn vehicles and a traffic of two trucks, in batches of 16 on two threads: each sample
+  // replayed alone (a batch of one) prints the stored numbers bit for bit; its --json has the
+  // keys of simulate --json; its history has one row per step.
+  testutil::TempDir dir;
+  json j;
+  j["name"] = "replay";
+  j["base"] = testutil::Source("examples/paper.json");
+  j["base_overrides"] = {{"traffic", json::parse(R"([{"lane": 3}, {"lane": 1, "offset_m": 8}])")}};
+  j["grid"] = {{"road_classes", {"B", "C"}}, {"speeds_kmh", {90}}, {"load_cases", {3}}};
+  j["samples_per_cell"] = 5;
+  j["master_seed"] = 31;
+  j["vehicle_parameters"] = json::parse(R"({
+    "body_mass": {"distribution": "uniform", "min": 0.5, "max": 1.3},
+    "tyre_stiffness": {"distribution": "lognormal", "mean": 1.0, "std": 0.2}})");
+  testutil::WriteJson(dir.File("study.json"), j);
+  const std::string db = dir.File("s.db");
+  REQUIRE(Run(Exe() + " study run " + dir.File("study.json") + " --db " + db + " --threads 2")
+              .exit_code == 0);
+  for (int cell = 0; cell < 2; ++cell) {
+    for (int sample = 0; sample < 5; ++sample) {
+      const auto r = Run(Exe() + " study replay --db " + db + " --cell " + std::to_string(cell) +
+                         " --sample " + std::to_string(sample) + " --json");
+      REQUIRE(r.exit_code == 0);
+      const json out = json::parse(r.out);
+      CHECK(out["replay"]["matches"] == true);
+      CHECK(out["replay"]["parameters"].size() == 6);  // 2 x (two factors and the gross mass)
+    }
+  }
+  // The printed numbers are the file's: the DAF of effect 7 of cell 1, sample 3.
+  const auto r = Run(Exe() + " study replay --db " + db + " --cell 1 --sample 3 --json --history " +
+                     dir.File("h.csv"));
+  REQUIRE(r.exit_code == 0);
+  const json out = json::parse(r.out);
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  const auto stored = store->LoadSample(1, 3);
+  REQUIRE(stored);
+  REQUIRE(out["effects"].size() == stored->daf.size());
+  for (std::size_t e = 0; e < stored->daf.size(); ++e) {
+    CHECK(out["effects"][e]["daf"].get<double>() == stored->daf[e]);
+    CHECK(out["effects"][e]["dyn_max"].get<double>() == stored->dyn_max[e]);
+    CHECK(out["effects"][e]["sta_min"].get<double>() == stored->sta_min[e]);
+  }
+  std::ifstream h(dir.File("h.csv"));
+  long lines = 0;
+  for (std::string line; std::getline(h, line);) ++lines;
+  CHECK(lines == stored->steps + 2);  // the header, t = 0 and every step
+  // The same keys as simulate --json.
+  const json sim = json::parse(
+      Run(Exe() + " simulate " + testutil::Source("examples/paper.json") + " --json").out);
+  for (const auto& [key, value] : sim.items()) CHECK(out.contains(key));
+  // A cell or sample outside the study: exit 2 with the field.
+  const auto bad = Run(Exe() + " study replay --db " + db + " --cell 0 --sample 5");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.out, Catch::Contains("--sample: cell 0 has samples 0..4"));
+}

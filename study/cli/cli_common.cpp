@@ -65,4 +65,29 @@ int ThreadsOption(const po::variables_map& vm, const std::string& command) {
   return threads;
 }
 
+nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const CaseRunner& runner,
+                       const Crossing& crossing, double path_y, double vehicle_mass_kg) {
+  nlohmann::json j = run.ToJson();
+  j["load_path_y"] = path_y;
+  j["vehicle_mass_kg"] = vehicle_mass_kg;
+  j["modes"] = runner.modes()->count();
+  j["road_terms"] = runner.terms();
+  j["coupling"] = CouplingName(config.solver.coupling);
+  j["acceleration_mps2"] = crossing.vehicle().acceleration;
+  j["contact"] = ContactModelName(config.contact.model);
+  j["settings"] = {{"dt_s", config.solver.dt},
+                   {"modes", runner.modes()->count()},
+                   {"damping_ratio", config.deck.damping_ratio},
+                   {"road_terms", runner.terms()},
+                   {"road_period_m", runner.period()},
+                   {"road_seed", config.road.seed},
+                   {"road_tracks", config.road.independent_tracks ? "independent" : "shared"},
+                   {"coupling", CouplingName(config.solver.coupling)},
+                   {"contact", ContactModelName(config.contact.model)},
+                   {"patch_length_m", config.contact.patch_length},
+                   {"approach_m", crossing.Approach(run.speed_kmh / 3.6)},
+                   {"static_correction", config.solver.static_correction}};
+  return j;
+}
+
 }  // namespace bridgemc::cli

@@ -33,6 +33,12 @@ bool Parse(const std::vector<std::string>& args, const po::options_description& 
 void AddModeOptions(po::options_description* o);
 void ApplyModeOptions(const po::variables_map& vm, CaseConfig* c);
 
+// A run as `simulate --json` prints it: the summary (RunSummary::ToJson), where it ran (load path,
+// vehicle mass), and the settings it ran with (modes, dt, damping, road terms and seed,
+// coupling, contact model and patch, approach). `study replay --json` prints the same shape.
+nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const CaseRunner& runner,
+                       const Crossing& crossing, double path_y, double vehicle_mass_kg);
+
 // Writes a JSON value to stdout, indented.
 void PrintJson(const nlohmann::json& j);
 

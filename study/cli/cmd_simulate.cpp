@@ -58,16 +58,10 @@ int RunSimulate(const std::vector<std::string>& args) {
   if (with_history) history.Write(history_file.get());
 
   if (vm.count("json")) {
-    Json j = result.ToJson();
-    j["load_path_y"] = choice.path_y;
-    j["vehicle_mass_kg"] =
+    const double mass =
         config.vehicle.WithMass(choice.mass > 0 ? choice.mass : config.vehicle.ReferenceMass())
             .ReferenceMass();
-    j["modes"] = runner.modes()->count();
-    j["road_terms"] = runner.terms();
-    j["coupling"] = CouplingName(config.solver.coupling);
-    j["acceleration_mps2"] = crossing->vehicle().acceleration;
-    j["contact"] = ContactModelName(config.contact.model);
+    Json j = RunJson(result, config, runner, *crossing, choice.path_y, mass);
     PrintJson(j);
   } else {
     std::printf("%s on a %d-span deck, load path y = %.4f m, %d modes, dt = %g s, %s coupling\n",

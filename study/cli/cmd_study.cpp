@@ -3,6 +3,7 @@
 // bridgemc study status --db FILE [--json]
 // bridgemc study report --db FILE [--csv]
 // bridgemc study verify --db FILE [--json]
+// bridgemc study replay --db FILE --cell C --sample I [--history F.csv] [--json]
 //
 // Parses arguments and maps outcomes to exit codes; the study's life is in study_service.hpp and
 // every query in the store.
@@ -10,10 +11,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <optional>
 
 #include "allowances.hpp"
 #include "cli_common.hpp"
+#include "history_recorder.hpp"
 #include "lifecycle.hpp"
 #include "run_lock.hpp"
 #include "study_service.hpp"
@@ -32,7 +36,8 @@ const char* kStudyUsage =
     "  bridgemc study resume --db FILE [--threads N] [--batch B]\n"
     "  bridgemc study status --db FILE [--json]\n"
     "  bridgemc study report --db FILE [--csv]\n"
-    "  bridgemc study verify --db FILE [--json]";
+    "  bridgemc study verify --db FILE [--json]\n"
+    "  bridgemc study replay --db FILE --cell C --sample I [--history F.csv] [--json]";
 
 // A storage failure: exit 3 with the file's message.
 int StorageFailure(const std::string& what) {
@@ -285,6 +290,132 @@ int Verify(const std::vector<std::string>& args) {
   }
 }
 
+// The numbers of a replayed sample that differ from the stored ones, one line each (empty: the
+// same bits).
+std::vector<std::string> Differences(const storage::SampleRecord& stored,
+                                     const storage::SampleRecord& replayed,
+                                     const std::vector<storage::EffectRow>& effects) {
+  std::vector<std::string> d;
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  if (stored.ok != replayed.ok)
+    d.push_back(std::string("status: stored ") + (stored.ok ? "ok" : "failed") + ", replayed " +
+                (replayed.ok ? "ok" : "failed: " + replayed.error));
+  if (!same(stored.A_r, replayed.A_r)) d.push_back("A_r");
+  if (stored.steps != replayed.steps) d.push_back("steps");
+  if (stored.lift_off_steps != replayed.lift_off_steps) d.push_back("lift_off_steps");
+  if (stored.ok && replayed.ok) {
+    if (!same(stored.max_contact_N, replayed.max_contact_N)) d.push_back("max_contact_N");
+    if (!same(stored.w_max_abs_deck, replayed.w_max_abs_deck)) d.push_back("w_max_abs_deck");
+    for (std::size_t e = 0; e < effects.size() && e < stored.daf.size(); ++e) {
+      if (!same(stored.daf[e], replayed.daf[e]) || !same(stored.dyn_max[e], replayed.dyn_max[e]) ||
+          !same(stored.dyn_min[e], replayed.dyn_min[e]) ||
+          !same(stored.sta_max[e], replayed.sta_max[e]) ||
+          !same(stored.sta_min[e], replayed.sta_min[e]))
+        d.push_back("effect " + effects[e].label);
+    }
+  }
+  if (stored.parameters.size() != replayed.parameters.size()) {
+    d.push_back("the number of drawn parameters");
+  } else {
+    for (std::size_t i = 0; i < stored.parameters.size(); ++i)
+      if (!same(stored.parameters[i], replayed.parameters[i]))
+        d.push_back("drawn parameter " + std::to_string(i));
+  }
+  return d;
+}
+
+int Replay(const std::vector<std::string>& args) {
+  po::options_description o("study replay options");
+  o.add_options()("db", po::value<std::string>()->required(), "SQLite study file")(
+      "cell", po::value<int>()->required(), "cell index (cells.cell_index)")(
+      "sample", po::value<int>()->required(), "sample index (samples.sample_index)")(
+      "history", po::value<std::string>(), "write the time history to FILE.csv")(
+      "json", "print one JSON object (the shape of simulate --json)");
+  po::variables_map vm;
+  if (!Parse(args, o, {},
+             "bridgemc study replay --db FILE --cell C --sample I [--history F.csv] [--json]", &vm))
+    return kOk;
+  const std::string db = vm["db"].as<std::string>();
+  const int cell_index = vm["cell"].as<int>(), sample = vm["sample"].as<int>();
+  std::string path;
+  std::unique_ptr<StudyStore> store;
+  study::StudyConfig config;
+  try {
+    store = OpenForReading(db, &path);
+    config = study::ParseStudyConfig(ParseJsonText(store->Study().config_json, "config_json"));
+  } catch (const SqliteError& e) {
+    return StorageFailure(e.what());
+  } catch (const ConfigError& e) {
+    return StorageFailure(db + ": its stored configuration: " + e.what());
+  }
+  const study::StudyPlan plan(config);
+  const auto& cells = plan.cells();
+  if (cell_index < 0 || cell_index >= static_cast<int>(cells.size()))
+    throw UsageError("--cell: the study has cells 0.." + std::to_string(cells.size() - 1));
+  const study::Cell& cell = cells[cell_index];
+  const int budget = study::CellBudget(config, cell);
+  if (sample < 0 || sample >= budget)
+    throw UsageError("--sample: cell " + std::to_string(cell_index) + " has samples 0.." +
+                     std::to_string(budget - 1));
+  std::unique_ptr<HistoryFile> history_file;
+  const bool with_history = vm.count("history") > 0;
+  if (with_history) history_file = std::make_unique<HistoryFile>(vm["history"].as<std::string>());
+  const Crossing& crossing = plan.crossing(cell_index);
+  HistoryRecorder history(crossing.effects(), crossing.vehicle());
+  const study::ReplayedSample r =
+      study::ReplaySample(config, plan, cell, sample, with_history ? &history : nullptr);
+  if (with_history) history.Write(history_file.get());
+  std::optional<storage::SampleRecord> stored;
+  std::vector<storage::ParameterRow> names;
+  std::vector<storage::EffectRow> effects;
+  try {
+    stored = store->LoadSample(cell_index, sample);
+    names = store->Parameters();
+    effects = store->Effects();
+  } catch (const SqliteError& e) {
+    return StorageFailure(e.what());
+  }
+  const std::vector<std::string> differ =
+      stored ? Differences(*stored, r.record, effects) : std::vector<std::string>{};
+  const std::string verdict = !stored          ? "not in the file (not run yet, or dropped)"
+                              : differ.empty() ? "the stored numbers, bit for bit"
+                                               : "DIFFERENT from the stored numbers";
+  if (vm.count("json")) {
+    Json j = RunJson(r.run, plan.runner().config(), plan.runner(), crossing, cell.load_path_y,
+                     cell.vehicle_mass_kg);
+    j["A_r"] = r.record.A_r;
+    Json params = Json::object();
+    for (std::size_t i = 0; i < names.size() && i < r.record.parameters.size(); ++i)
+      params[names[i].name] = r.record.parameters[i];
+    j["replay"] = {{"db", db},
+                   {"cell", cell_index},
+                   {"sample", sample},
+                   {"road_class", cell.road_label},
+                   {"load_path", cell.load_path},
+                   {"traffic", cell.traffic_label},
+                   {"road_seeding", study::RoadSeedingName(config.seeding)},
+                   {"master_seed", config.master_seed},
+                   {"parameters", params},
+                   {"stored", stored.has_value()},
+                   {"matches", stored && differ.empty()},
+                   {"differences", differ}};
+    PrintJson(j);
+  } else {
+    std::printf("cell %d (%s, %g km/h, %s, %g kg%s), sample %d: A_r = %g m^3/cycle\n", cell_index,
+                cell.road_label.c_str(), r.speed_kmh, cell.load_path.c_str(), cell.vehicle_mass_kg,
+                cell.traffic_label.empty() ? "" : (", " + cell.traffic_label).c_str(), sample,
+                r.record.A_r);
+    for (std::size_t i = 0; i < names.size() && i < r.record.parameters.size(); ++i)
+      std::printf("  %s = %.17g %s\n", names[i].name.c_str(), r.record.parameters[i],
+                  names[i].unit.c_str());
+    std::cout << r.run.FullReport();
+    std::printf("replayed: %s\n", verdict.c_str());
+    for (const auto& d : differ) std::printf("  differs: %s\n", d.c_str());
+  }
+  if (stored && !differ.empty()) return kFailed;
+  return r.run.ok ? kOk : kFailed;
+}
+
 }  // namespace
 
 int RunStudyCommand(const std::vector<std::string>& args) {
@@ -298,6 +429,7 @@ int RunStudyCommand(const std::vector<std::string>& args) {
   if (args[0] == "status") return Status(rest);
   if (args[0] == "report") return Report(rest);
   if (args[0] == "verify") return Verify(rest);
+  if (args[0] == "replay") return Replay(rest);
   throw UsageError("unknown study command '" + args[0] + "'\n" + kStudyUsage);
 }
 
