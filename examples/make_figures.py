@@ -16,6 +16,7 @@ import json
 import math
 import os
 import sqlite3
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -26,7 +27,24 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-BRIDGEMC = os.path.join(HERE, "..", "build", "bridgemc")
+# The program: --bridgemc, else `bridgemc` on the PATH, else this repository's build/bridgemc.
+BRIDGEMC = None
+
+
+def find_bridgemc(given=None):
+    """The bridgemc executable: `given`, the PATH's, or ../build/bridgemc beside this script."""
+    candidates = [given] if given else [shutil.which("bridgemc"), os.path.join(HERE, "..", "build", "bridgemc")]
+    for c in candidates:
+        if c and os.path.isfile(c) and os.access(c, os.X_OK):
+            return c
+    sys.exit("make_figures.py: no bridgemc found (%s); give --bridgemc PATH" %
+             (given if given else "not on the PATH, not in ../build"))
+
+
+KIND_NAMES = {"deflection": "deflection", "moment_x": "Mx: moment per unit width",
+              "moment_y": "My: moment per unit width", "strip_moment": "girder-strip moment",
+              "section_moment": "section moment", "reaction": "reaction", "strip_reaction": "strip reaction",
+              "section_shear": "shear"}
 
 # The paper's values (Rezaiguia et al., section 4; MODEL.md reads 9.77 Hz as 8.77 Hz).
 PAPER_FREQUENCIES = [4.13, 5.45, 6.30, 7.59, 7.75, 8.77, 9.08, 11.26, 11.97, 15.07]
@@ -214,7 +232,7 @@ def plot_envelope(study, png, title=None):
     ax.step(xs, std, where="mid", color="tab:olive", ls=":", lw=1.6, label="AASHTO Standard, I = 15.24 / (L + 38.1)")
     ax.set_xticks(xs)
     ax.set_xticklabels(points, rotation=45)
-    ax.set_xlabel("evaluation point (span S, girder G)")
+    ax.set_xlabel("deflection (the study's labels)")
     ax.set_ylabel("DAF (-)")
     ax.set_title(title or "p95 DAF envelope over all speeds, per road class: %s" % study.config.get("name", ""))
     ax.grid(alpha=0.3)
@@ -254,7 +272,11 @@ def plot_effect_envelope(study, png, title=None):
         ax.axhline(value, color=color, ls="--", lw=1.2, label=name)
     ax.set_xticks(xs)
     ax.set_xticklabels([label for label, _ in effects], rotation=60, fontsize=8)
-    ax.set_xlabel("load effect (M: section or girder-strip moment, R: reaction, V: shear; P = support)")
+    present = []
+    for _, kind in effects:
+        if KIND_NAMES.get(kind, kind) not in present:
+            present.append(KIND_NAMES.get(kind, kind))
+    ax.set_xlabel("load effect (the study's labels: %s)" % ", ".join(present))
     ax.set_ylabel("DAF (-)")
     ax.set_title(title or "p95 DAF envelope of moments, reactions and shears: %s" % study.config.get("name", ""))
     ax.grid(alpha=0.3)
@@ -876,7 +898,9 @@ def reproduce(args):
 
 
 def main():
+    global BRIDGEMC
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bridgemc", help="the bridgemc program (default: on the PATH, else ../build/bridgemc)")
     sub = ap.add_subparsers(dest="command", required=True)
     e = sub.add_parser("envelope", help="the p95 DAF envelope of one study against design allowances")
     e.add_argument("--db", required=True)
@@ -889,6 +913,7 @@ def main():
     r.add_argument("--figures", required=True)
     r.add_argument("--page", required=True)
     a = ap.parse_args()
+    BRIDGEMC = find_bridgemc(a.bridgemc)
     if a.command == "envelope":
         plot_envelope(Study(a.db), a.png)
         print("envelope plot: %s" % a.png)
