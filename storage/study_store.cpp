@@ -876,22 +876,74 @@ ProgressRow StudyStore::Progress() {
   return p;
 }
 
-std::vector<EnvelopeRow> StudyStore::Envelope() {
+std::vector<CellStatsRow> StudyStore::CellStatistics() {
   Statement s = db_->Prepare(
-      "SELECT e.road_class, e.effect, e.kind, e.max_mean, e.speed_at_max_mean, e.max_p95, "
-      "e.speed_at_max_p95, e.max_daf, e.speed_at_max_daf FROM daf_envelope e JOIN (SELECT "
-      "road_class, MIN(cell_index) AS first FROM cells GROUP BY road_class) r ON r.road_class = "
-      "e.road_class ORDER BY r.first, e.effect_index");
-  std::vector<EnvelopeRow> rows;
+      "SELECT c.cell_index, e.effect_index, c.road_class, c.load_path, c.traffic, e.label, "
+      "c.speed_kmh, c.vehicle_mass_kg, e.kind, s.n, s.mean, s.std, s.ci95_low, s.ci95_high, "
+      "s.p50, s.p90, s.p95, s.p99, s.max FROM cell_effect_stats s JOIN cells c ON c.id = "
+      "s.cell_id JOIN effects e ON e.id = s.effect_id WHERE c.study_id = ? ORDER BY c.cell_index, "
+      "e.effect_index");
+  s.Bind(1, study_id_);
+  std::vector<CellStatsRow> rows;
+  auto value = [&](int col) { return s.IsNull(col) ? std::nan("") : s.Double(col); };
   while (s.Step()) {
-    EnvelopeRow r;
-    r.road_class = s.Text(0);
-    r.effect = s.Text(1);
-    r.kind = KindOf(s.Text(2), r.effect);
-    r.max_mean = s.Double(3), r.speed_at_max_mean = s.Double(4);
-    r.max_p95 = s.Double(5), r.speed_at_max_p95 = s.Double(6);
-    r.max_daf = s.Double(7), r.speed_at_max_daf = s.Double(8);
-    rows.push_back(r);
+    CellStatsRow r;
+    r.cell_index = static_cast<int>(s.Int(0));
+    r.effect_index = static_cast<int>(s.Int(1));
+    r.road_class = s.Text(2);
+    r.load_path = s.Text(3);
+    r.traffic = s.Text(4);
+    r.effect = s.Text(5);
+    r.speed_kmh = s.Double(6);
+    r.vehicle_mass_kg = s.Double(7);
+    r.kind = KindOf(s.Text(8), r.effect);
+    StatsRow& t = r.stats;
+    t.cell_index = r.cell_index, t.effect_index = r.effect_index;
+    t.n = static_cast<long>(s.Int(9));
+    t.mean = value(10), t.std = value(11), t.ci95_low = value(12), t.ci95_high = value(13);
+    t.p50 = value(14), t.p90 = value(15), t.p95 = value(16), t.p99 = value(17), t.max = value(18);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::vector<EnvelopeRow> StudyStore::Envelope(const std::vector<CellStatsRow>& cells) {
+  // Road classes in the order of their first cell, effects in effect order; cells without
+  // samples (n = 0) take no part, as in daf_envelope.
+  std::vector<std::string> roads;
+  int effects = 0;
+  for (const CellStatsRow& c : cells) {
+    if (std::find(roads.begin(), roads.end(), c.road_class) == roads.end())
+      roads.push_back(c.road_class);
+    effects = std::max(effects, c.effect_index + 1);
+  }
+  auto better = [](double v, const CellStatsRow& c, double best, const CellStatsRow* at) {
+    if (!at) return true;
+    if (v != best) return v > best;
+    if (c.speed_kmh != at->speed_kmh) return c.speed_kmh < at->speed_kmh;
+    return c.cell_index < at->cell_index;
+  };
+  std::vector<EnvelopeRow> rows;
+  for (const std::string& road : roads) {
+    for (int e = 0; e < effects; ++e) {
+      EnvelopeRow r;
+      r.road_class = road;
+      for (const CellStatsRow& c : cells) {
+        if (c.road_class != road || c.effect_index != e || c.stats.n <= 0) continue;
+        r.effect = c.effect, r.kind = c.kind;
+        if (better(c.stats.mean, c, r.max_mean, r.at_max_mean))
+          r.max_mean = c.stats.mean, r.at_max_mean = &c;
+        if (better(c.stats.p95, c, r.max_p95, r.at_max_p95))
+          r.max_p95 = c.stats.p95, r.at_max_p95 = &c;
+        if (better(c.stats.max, c, r.max_daf, r.at_max_daf))
+          r.max_daf = c.stats.max, r.at_max_daf = &c;
+      }
+      if (!r.at_max_mean) continue;
+      r.speed_at_max_mean = r.at_max_mean->speed_kmh;
+      r.speed_at_max_p95 = r.at_max_p95->speed_kmh;
+      r.speed_at_max_daf = r.at_max_daf->speed_kmh;
+      rows.push_back(r);
+    }
   }
   return rows;
 }

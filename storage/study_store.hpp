@@ -84,12 +84,26 @@ struct ProgressRow {
   double rate = 0;  // samples/s over the commits of the last 30 s, 0 when unknown
 };
 
-// One row of the DAF envelope (daf_envelope) of a road class and effect, in report order.
+// The statistics of one effect in one cell, with where the cell is (cell_effect_stats joined to
+// cells and effects).
+struct CellStatsRow {
+  int cell_index = 0, effect_index = 0;
+  std::string road_class, load_path, traffic, effect;
+  double speed_kmh = 0, vehicle_mass_kg = 0;
+  EffectKind kind = EffectKind::kDeflection;
+  StatsRow stats;
+};
+
+// One row of the DAF envelope of a road class and effect, in report order: the largest mean, p95
+// and DAF over the class's cells (speeds, paths, masses, traffic), each with the cell where it
+// occurs (ties: the lower speed, then the lower cell index; daf_envelope's values).
 struct EnvelopeRow {
   std::string road_class, effect;
   EffectKind kind = EffectKind::kDeflection;
   double max_mean = 0, speed_at_max_mean = 0, max_p95 = 0, speed_at_max_p95 = 0, max_daf = 0,
          speed_at_max_daf = 0;
+  // The cells of the three maxima.
+  const CellStatsRow *at_max_mean = nullptr, *at_max_p95 = nullptr, *at_max_daf = nullptr;
 };
 
 // What the report says of one road class: its A_r, samples, failures and lift-off.
@@ -150,7 +164,10 @@ class StudyStore {
 
   // What `status` and `report` read.
   ProgressRow Progress();
-  std::vector<EnvelopeRow> Envelope();
+  // Every cell's statistics (cells in index order, effects in effect order; n = 0 rows included).
+  std::vector<CellStatsRow> CellStatistics();
+  // The envelope of `cells` (CellStatistics()); its rows point into `cells`.
+  static std::vector<EnvelopeRow> Envelope(const std::vector<CellStatsRow>& cells);
   RoadSummaryRow RoadSummary(const std::string& road_class);
 
   // The full check of `study verify`: SQLite's integrity check, foreign keys, and every

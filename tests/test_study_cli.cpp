@@ -232,7 +232,7 @@ TEST_CASE("study report prints the envelope per road class, and --csv for machin
   const auto csv = Run(Exe() + " study report --db " + db + " --csv");
   REQUIRE(csv.exit_code == 0);
   CHECK_THAT(csv.out, Catch::StartsWith("road_class,effect,kind,unit,max_mean,") &&
-                          Catch::Contains("\nC,M:P2,section_moment,N m,"));
+                          Catch::Contains("\n\"C\",\"M:P2\",\"section_moment\",\"N m\","));
   CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 1 + 2 * 58);
   const auto status = Run(Exe() + " study status --db " + db);
   CHECK_THAT(status.out,
@@ -263,7 +263,7 @@ TEST_CASE(
                              Catch::Contains("road C") && Catch::Contains("S2G3"));
   const auto csv = Run(Exe() + " study report --db " + db + " --csv");
   CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 1 + 2 * 15);
-  CHECK_THAT(csv.out, Catch::Contains("\nC,S2G3,deflection,m,"));
+  CHECK_THAT(csv.out, Catch::Contains("\n\"C\",\"S2G3\",\"deflection\",\"m\","));
   const auto verify = Run(Exe() + " study verify --db " + db);
   CHECK(verify.exit_code == 0);
   CHECK_THAT(
@@ -414,4 +414,58 @@ TEST_CASE("study replay reruns any stored sample to the file's bits, with its hi
   const auto bad = Run(Exe() + " study replay --db " + db + " --cell 0 --sample 5");
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.out, Catch::Contains("--sample: cell 0 has samples 0..4"));
+}
+
+TEST_CASE("study report --json and --cells: every cell, and where each envelope maximum occurs",
+          "[study][cli]") {
+  // Two load paths and two traffics: the envelope's maxima are those of the daf_envelope view
+  // (values and speeds), each with the cell it occurs in, which holds that value; --json lists
+  // every cell and effect; --csv quotes its text (a traffic label with a comma).
+  testutil::TempDir dir;
+  json j;
+  j["name"] = "report";
+  j["base"] = testutil::Source("examples/paper.json");
+  j["grid"] = {{"road_classes", {"B"}}, {"speeds_kmh", {70, 100}}, {"load_cases", {1, 3}}};
+  j["grid"]["traffic"] = json::parse(R"([{"label": "one", "traffic": [{}]},
+      {"label": "two, 20 m apart", "traffic": [{}, {"gap_m": 20}]}])");
+  j["samples_per_cell"] = 6;
+  j["master_seed"] = 3;
+  testutil::WriteJson(dir.File("study.json"), j);
+  const std::string db = dir.File("s.db");
+  REQUIRE(Run(Exe() + " study run " + dir.File("study.json") + " --db " + db + " --threads 2")
+              .exit_code == 0);
+  const auto r = Run(Exe() + " study report --db " + db + " --json");
+  REQUIRE(r.exit_code == 0);
+  const json out = json::parse(r.out);
+  CHECK(out["cells"].size() == 8 * 58);
+  REQUIRE(out["roads"].size() == 1);
+  const json& envelope = out["roads"][0]["envelope"];
+  REQUIRE(envelope.size() == 58);
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  auto view = store->db().Prepare(
+      "SELECT max_mean, speed_at_max_mean, max_p95, speed_at_max_p95, max_daf, speed_at_max_daf "
+      "FROM daf_envelope ORDER BY effect_index");
+  int e = 0;
+  while (view.Step()) {
+    const json& row = envelope[e++];
+    CHECK(row["max_mean"]["value"].get<double>() == view.Double(0));
+    CHECK(row["max_mean"]["speed_kmh"].get<double>() == view.Double(1));
+    CHECK(row["max_p95"]["value"].get<double>() == view.Double(2));
+    CHECK(row["max_p95"]["speed_kmh"].get<double>() == view.Double(3));
+    CHECK(row["max_daf"]["value"].get<double>() == view.Double(4));
+    CHECK(row["max_daf"]["speed_kmh"].get<double>() == view.Double(5));
+    // The named cell holds the maximum.
+    const int cell = row["max_p95"]["cell_index"];
+    const json& stats = out["cells"][cell * 58 + (e - 1)];
+    CHECK(stats["p95"].get<double>() == row["max_p95"]["value"].get<double>());
+    CHECK(stats["load_path"] == row["max_p95"]["load_path"]);
+    CHECK(stats["traffic"] == row["max_p95"]["traffic"]);
+  }
+  CHECK(e == 58);
+  const auto csv = Run(Exe() + " study report --db " + db + " --csv --cells");
+  CHECK(std::count(csv.out.begin(), csv.out.end(), '\n') == 1 + 8 * 58);
+  CHECK_THAT(csv.out, Catch::Contains(",\"two, 20 m apart\",\"S1G1\",\"deflection\","));
+  const auto text = Run(Exe() + " study report --db " + db);
+  CHECK_THAT(text.out, Catch::Contains("max p95 at") && Catch::Contains("24800 kg"));
+  CHECK(Run(Exe() + " study report --db " + db + " --json --csv").exit_code == 2);
 }

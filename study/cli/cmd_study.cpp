@@ -1,7 +1,7 @@
 // bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace]
 // bridgemc study resume --db FILE [--threads N] [--batch B]
 // bridgemc study status --db FILE [--json]
-// bridgemc study report --db FILE [--csv]
+// bridgemc study report --db FILE [--csv | --json] [--cells]
 // bridgemc study verify --db FILE [--json]
 // bridgemc study replay --db FILE --cell C --sample I [--history F.csv] [--json]
 //
@@ -35,7 +35,7 @@ const char* kStudyUsage =
     "  bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace]\n"
     "  bridgemc study resume --db FILE [--threads N] [--batch B]\n"
     "  bridgemc study status --db FILE [--json]\n"
-    "  bridgemc study report --db FILE [--csv]\n"
+    "  bridgemc study report --db FILE [--csv | --json] [--cells]\n"
     "  bridgemc study verify --db FILE [--json]\n"
     "  bridgemc study replay --db FILE --cell C --sample I [--history F.csv] [--json]";
 
@@ -187,26 +187,99 @@ int Status(const std::vector<std::string>& args) {
   }
 }
 
+// A CSV field (RFC 4180): text always in quotes, a quote doubled.
+std::string Csv(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// Where a cell is, for the report: its path, its mass and its traffic.
+std::string Where(const storage::CellStatsRow& c) {
+  char mass[32];
+  std::snprintf(mass, sizeof mass, "%g kg", c.vehicle_mass_kg);
+  return c.load_path + ", " + mass + (c.traffic.empty() ? "" : ", " + c.traffic);
+}
+
+Json AtJson(double value, const storage::CellStatsRow& c) {
+  return {{"value", value},
+          {"cell_index", c.cell_index},
+          {"speed_kmh", c.speed_kmh},
+          {"load_path", c.load_path},
+          {"vehicle_mass_kg", c.vehicle_mass_kg},
+          {"traffic", c.traffic}};
+}
+
+Json StatsJson(const storage::CellStatsRow& c) {
+  const storage::StatsRow& t = c.stats;
+  auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  return {{"cell_index", c.cell_index},
+          {"road_class", c.road_class},
+          {"speed_kmh", c.speed_kmh},
+          {"load_path", c.load_path},
+          {"vehicle_mass_kg", c.vehicle_mass_kg},
+          {"traffic", c.traffic},
+          {"effect", c.effect},
+          {"kind", Info(c.kind).name},
+          {"unit", Info(c.kind).unit},
+          {"n", t.n},
+          {"mean", num(t.mean)},
+          {"std", num(t.std)},
+          {"ci95_low", num(t.ci95_low)},
+          {"ci95_high", num(t.ci95_high)},
+          {"p50", num(t.p50)},
+          {"p90", num(t.p90)},
+          {"p95", num(t.p95)},
+          {"p99", num(t.p99)},
+          {"max", num(t.max)}};
+}
+
 int Report(const std::vector<std::string>& args) {
   po::options_description o("study report options");
-  o.add_options()("db", po::value<std::string>()->required(), "SQLite study file")("csv",
-                                                                                   "print CSV");
+  o.add_options()("db", po::value<std::string>()->required(), "SQLite study file")(
+      "csv", "print CSV")("json", "print one JSON object")(
+      "cells", "every cell's statistics instead of the envelope (text or --csv)");
   po::variables_map vm;
-  if (!Parse(args, o, {}, "bridgemc study report --db FILE [--csv]", &vm)) return kOk;
+  const char* usage = "bridgemc study report --db FILE [--csv | --json] [--cells]";
+  if (!Parse(args, o, {}, usage, &vm)) return kOk;
+  if (vm.count("csv") && vm.count("json")) throw UsageError("--csv and --json: give one");
+  if (vm.count("json") && vm.count("cells"))
+    throw UsageError("--cells: --json holds every cell already (its \"cells\")");
   const std::string db = vm["db"].as<std::string>();
   try {
     std::string path;
     auto store = OpenForReading(db, &path);
     const storage::StudyRow row = store->Study();
-    const std::vector<storage::EnvelopeRow> envelope = store->Envelope();
+    const std::vector<storage::CellStatsRow> cells = store->CellStatistics();
+    const std::vector<storage::EnvelopeRow> envelope = StudyStore::Envelope(cells);
+    if (vm.count("csv") && vm.count("cells")) {
+      std::printf(
+          "cell_index,road_class,speed_kmh,load_path,vehicle_mass_kg,traffic,effect,kind,unit,n,"
+          "mean,std,ci95_low,ci95_high,p50,p90,p95,p99,max\n");
+      for (const auto& c : cells) {
+        const storage::StatsRow& t = c.stats;
+        std::printf(
+            "%d,%s,%g,%s,%g,%s,%s,%s,%s,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+            "%.17g\n",
+            c.cell_index, Csv(c.road_class).c_str(), c.speed_kmh, Csv(c.load_path).c_str(),
+            c.vehicle_mass_kg, Csv(c.traffic).c_str(), Csv(c.effect).c_str(),
+            Csv(Info(c.kind).name).c_str(), Csv(Info(c.kind).unit).c_str(), t.n, t.mean, t.std,
+            t.ci95_low, t.ci95_high, t.p50, t.p90, t.p95, t.p99, t.max);
+      }
+      return kOk;
+    }
     if (vm.count("csv")) {
       std::printf(
           "road_class,effect,kind,unit,max_mean,speed_at_max_mean_kmh,max_p95,"
-          "speed_at_max_p95_kmh,max_daf,speed_at_max_daf_kmh\n");
+          "speed_at_max_p95_kmh,max_daf,speed_at_max_daf_kmh,load_path_at_max_p95,"
+          "vehicle_mass_kg_at_max_p95,traffic_at_max_p95\n");
       for (const auto& e : envelope) {
-        std::printf("%s,%s,%s,%s,%.6f,%g,%.6f,%g,%.6f,%g\n", e.road_class.c_str(), e.effect.c_str(),
-                    Info(e.kind).name, Info(e.kind).unit, e.max_mean, e.speed_at_max_mean,
-                    e.max_p95, e.speed_at_max_p95, e.max_daf, e.speed_at_max_daf);
+        std::printf("%s,%s,%s,%s,%.6f,%g,%.6f,%g,%.6f,%g,%s,%g,%s\n", Csv(e.road_class).c_str(),
+                    Csv(e.effect).c_str(), Csv(Info(e.kind).name).c_str(),
+                    Csv(Info(e.kind).unit).c_str(), e.max_mean, e.speed_at_max_mean, e.max_p95,
+                    e.speed_at_max_p95, e.max_daf, e.speed_at_max_daf,
+                    Csv(e.at_max_p95->load_path).c_str(), e.at_max_p95->vehicle_mass_kg,
+                    Csv(e.at_max_p95->traffic).c_str());
       }
       return kOk;
     }
@@ -217,6 +290,45 @@ int Report(const std::vector<std::string>& args) {
     } catch (const std::exception&) {
     }
     const bool held = study::RunLock::IsHeld(path);
+    if (vm.count("json")) {
+      Json j;
+      j["study"] = {{"name", row.name},
+                    {"state", study::DisplayedState(row.state, held)},
+                    {"samples", store->SamplesDone()},
+                    {"schema_version", store->schema_version()},
+                    {"program_version", row.program_version}};
+      j["allowances"] = Json::array();
+      for (const auto& a : allowances)
+        j["allowances"].push_back({{"name", a.name}, {"daf", a.daf}});
+      j["roads"] = Json::array();
+      for (const auto& e : envelope) {
+        if (j["roads"].empty() || j["roads"].back()["road_class"] != e.road_class) {
+          const storage::RoadSummaryRow info = store->RoadSummary(e.road_class);
+          Json lift = Json::array();
+          for (const auto& [speed, share] : info.lift_off_by_speed)
+            lift.push_back({{"speed_kmh", speed}, {"share", share}});
+          j["roads"].push_back({{"road_class", e.road_class},
+                                {"A_r_nominal", info.A_r_nominal},
+                                {"samples_ok", info.samples_ok},
+                                {"samples_failed", info.samples_failed},
+                                {"lift_off_share", info.lift_off_share},
+                                {"lift_off_by_speed", lift},
+                                {"envelope", Json::array()}});
+        }
+        j["roads"].back()["envelope"].push_back(
+            {{"effect", e.effect},
+             {"kind", Info(e.kind).name},
+             {"unit", Info(e.kind).unit},
+             {"max_mean", AtJson(e.max_mean, *e.at_max_mean)},
+             {"max_p95", AtJson(e.max_p95, *e.at_max_p95)},
+             {"max_daf", AtJson(e.max_daf, *e.at_max_daf)},
+             {"above_first_allowance", !allowances.empty() && e.max_p95 > allowances[0].daf}});
+      }
+      j["cells"] = Json::array();
+      for (const auto& c : cells) j["cells"].push_back(StatsJson(c));
+      PrintJson(j);
+      return kOk;
+    }
     std::printf("study \"%s\": %s, %ld samples in the file\n", row.name.c_str(),
                 study::DisplayedState(row.state, held).c_str(), store->SamplesDone());
     if (store->schema_version() == 1)
@@ -224,6 +336,19 @@ int Report(const std::vector<std::string>& args) {
                   row.program_version.c_str());
     if (row.state != storage::StudyState::kComplete)
       std::printf("(statistics as of the last commit of statistics; the study is not complete)\n");
+    if (vm.count("cells")) {
+      std::printf("  %-5s %-6s %7s %-10s %10s %-10s %5s %8s %8s %8s %8s  %s\n", "cell", "road",
+                  "km/h", "path", "mass kg", "effect", "n", "mean", "p95", "max", "ci95 +-",
+                  "traffic");
+      for (const auto& c : cells) {
+        const storage::StatsRow& t = c.stats;
+        std::printf("  %-5d %-6s %7g %-10s %10g %-10s %5ld %8.4f %8.4f %8.4f %8.4f  %s\n",
+                    c.cell_index, c.road_class.c_str(), c.speed_kmh, c.load_path.c_str(),
+                    c.vehicle_mass_kg, c.effect.c_str(), t.n, t.mean, t.p95, t.max,
+                    0.5 * (t.ci95_high - t.ci95_low), c.traffic.c_str());
+      }
+      return kOk;
+    }
     if (!allowances.empty()) {
       std::printf("design allowances (they apply to moments, shears and reactions):\n");
       for (std::size_t i = 0; i < allowances.size(); ++i)
@@ -246,17 +371,18 @@ int Report(const std::vector<std::string>& args) {
           std::printf("  %g km/h %.0f %%", speed, 100 * share);
         std::printf("\n");
         kind = e.kind;
-        std::printf("  %-10s %10s %8s %10s %8s %10s %8s   (%s)\n", "effect", "max mean", "at km/h",
-                    "max p95", "at km/h", "max DAF", "at km/h", Info(kind).name);
+        std::printf("  %-10s %10s %8s %10s %8s %10s %8s   %s (%s)\n", "effect", "max mean",
+                    "at km/h", "max p95", "at km/h", "max DAF", "at km/h", "max p95 at",
+                    Info(kind).name);
       } else if (e.kind != kind) {
         kind = e.kind;
-        std::printf("  %-10s %10s %8s %10s %8s %10s %8s   (%s)\n", "", "", "", "", "", "", "",
-                    Info(kind).name);
+        std::printf("  %-10s %10s %8s %10s %8s %10s %8s   %s (%s)\n", "", "", "", "", "", "", "",
+                    "", Info(kind).name);
       }
       const bool above = !allowances.empty() && e.max_p95 > allowances.front().daf;
-      std::printf("  %-10s %10.4f %8g %9.4f%s %8g %10.4f %8g\n", e.effect.c_str(), e.max_mean,
+      std::printf("  %-10s %10.4f %8g %9.4f%s %8g %10.4f %8g   %s\n", e.effect.c_str(), e.max_mean,
                   e.speed_at_max_mean, e.max_p95, above ? ">" : " ", e.speed_at_max_p95, e.max_daf,
-                  e.speed_at_max_daf);
+                  e.speed_at_max_daf, Where(*e.at_max_p95).c_str());
     }
     if (current.empty()) std::printf("\nno statistics yet\n");
     return kOk;

@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       auto store = StudyStore::Open(path, true);
       (void)store->Study();
       (void)store->Progress();
-      (void)store->Envelope();
+      (void)bridgemc::storage::StudyStore::Envelope(store->CellStatistics());
       for (const auto& c : store->Cells()) (void)store->RoadSummary(c.road_class);
       (void)store->LoadSamples();
       (void)bridgemc::study::ComputeStatistics(*store);
