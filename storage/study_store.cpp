@@ -718,23 +718,8 @@ void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {
 }
 
 std::vector<StatsRow> StudyStore::LoadStatistics() {
-  Statement s = db_->Prepare(
-      "SELECT c.cell_index, e.effect_index, st.n, st.mean, st.std, st.ci95_low, st.ci95_high, "
-      "st.p50, st.p90, st.p95, st.p99, st.max FROM cell_effect_stats st JOIN cells c ON c.id = "
-      "st.cell_id JOIN effects e ON e.id = st.effect_id WHERE c.study_id = ? ORDER BY "
-      "c.cell_index, e.effect_index");
-  s.Bind(1, study_id_);
   std::vector<StatsRow> rows;
-  auto value = [&](int col) { return s.IsNull(col) ? std::nan("") : s.Double(col); };
-  while (s.Step()) {
-    StatsRow r;
-    r.cell_index = static_cast<int>(s.Int(0));
-    r.effect_index = static_cast<int>(s.Int(1));
-    r.n = static_cast<long>(s.Int(2));
-    r.mean = value(3), r.std = value(4), r.ci95_low = value(5), r.ci95_high = value(6);
-    r.p50 = value(7), r.p90 = value(8), r.p95 = value(9), r.p99 = value(10), r.max = value(11);
-    rows.push_back(r);
-  }
+  for (const CellStatsRow& c : CellStatistics()) rows.push_back(c.stats);
   return rows;
 }
 
