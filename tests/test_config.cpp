@@ -1,7 +1,10 @@
 // Configuration input: the example reads, and every kind of bad input names its field.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+
 #include "case_config.hpp"
+#include "study_config.hpp"
 #include "test_util.hpp"
 
 using namespace bridgemc;
@@ -126,4 +129,27 @@ TEST_CASE("a malformed or missing file is named", "[unit]") {
                     Catch::Contains("broken.json: invalid JSON"));
   CHECK_THROWS_WITH(LoadCaseConfig(dir.File("absent.json")),
                     Catch::Contains("absent.json: cannot open file"));
+}
+
+TEST_CASE("every example case and study of examples/ loads and validates", "[unit]") {
+  // The README's examples must not rot: each case (a file with a "deck") parses and validates,
+  // each study (a file with a "grid") resolves its base and parses; vehicles/ holds vehicles.
+  int cases = 0, studies = 0;
+  for (const std::string dir : {"examples", "examples/own_bridge"}) {
+    for (const auto& f : std::filesystem::directory_iterator(testutil::Source(dir))) {
+      if (f.path().extension() != ".json") continue;
+      INFO(f.path().string());
+      const nlohmann::json j = bridgemc::ReadJsonFile(f.path().string());
+      if (j.contains("grid")) {
+        nlohmann::json resolved;
+        CHECK_NOTHROW(bridgemc::study::LoadStudyConfig(f.path().string(), &resolved));
+        ++studies;
+      } else if (j.contains("deck")) {
+        CHECK_NOTHROW(bridgemc::LoadCaseConfig(f.path().string()));
+        ++cases;
+      }
+    }
+  }
+  CHECK(cases >= 3);
+  CHECK(studies >= 15);
 }
