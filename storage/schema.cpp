@@ -124,6 +124,9 @@ CREATE TABLE cell_effect_stats (
   ci95_high REAL,
   p50 REAL, p90 REAL, p95 REAL, p99 REAL,   -- quantiles, linear interpolation (type 7)
   max       REAL,
+  p95_ci_low  REAL,                         -- order statistics holding the true p95 with >= 95 %
+  p95_ci_high REAL,                         -- (NULL: too few samples; README, "Statistics")
+  p95_upper95 REAL,                         -- the characteristic value: p95 at 95 % confidence
   PRIMARY KEY (cell_id, effect_id)
 ) WITHOUT ROWID;
 
@@ -148,7 +151,8 @@ CREATE VIEW daf_stats AS
 SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg,
        CASE WHEN e.kind = 'deflection' THEN e.label END AS point,
        s.n, s.mean, s.std, s.ci95_low, s.ci95_high, s.p50, s.p90, s.p95, s.p99, s.max,
-       e.label AS effect, e.kind, e.unit, e.effect_index, c.traffic, c.cell_index
+       e.label AS effect, e.kind, e.unit, e.effect_index, c.traffic, c.cell_index,
+       s.p95_ci_low, s.p95_ci_high, s.p95_upper95
 FROM cell_effect_stats s
 JOIN cells c ON c.id = s.cell_id
 JOIN effects e ON e.id = s.effect_id;
@@ -224,6 +228,9 @@ const std::string& SchemaSql() {
 const std::string& MigrateVersion2Sql() {
   static const std::string sql = R"sql(
 ALTER TABLE cells ADD COLUMN traffic TEXT NOT NULL DEFAULT '';
+ALTER TABLE cell_effect_stats ADD COLUMN p95_ci_low REAL;
+ALTER TABLE cell_effect_stats ADD COLUMN p95_ci_high REAL;
+ALTER TABLE cell_effect_stats ADD COLUMN p95_upper95 REAL;
 
 DROP VIEW IF EXISTS daf_stats;
 DROP VIEW IF EXISTS daf_envelope;
@@ -235,8 +242,8 @@ DROP VIEW IF EXISTS cell_summary;
   return sql;
 }
 
-const std::string& OldVersionViewsSql() {
-  static const std::string sql = R"sql(
+const std::string& OldVersionViewsSql(int version) {
+  static const std::string common = R"sql(
 CREATE TEMP VIEW cells AS SELECT *, '' AS traffic FROM main.cells;
 CREATE TEMP VIEW parameters AS
 SELECT NULL AS id, NULL AS study_id, NULL AS parameter_index, NULL AS name, NULL AS unit WHERE 0;
@@ -246,7 +253,12 @@ CREATE TEMP VIEW sample_parameter_values AS
 SELECT NULL AS study_id, NULL AS cell_index, NULL AS sample_index, NULL AS sample_id,
        NULL AS status, NULL AS name, NULL AS unit, NULL AS value WHERE 0;
 )sql";
-  return sql;
+  // Version 1's cell_effect_stats is Version1ViewsSql's, with the columns already.
+  static const std::string v2 = common + R"sql(
+CREATE TEMP VIEW cell_effect_stats AS
+SELECT *, NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95 FROM main.cell_effect_stats;
+)sql";
+  return version == 2 ? v2 : common;
 }
 
 const std::string& Version1ViewsSql() {
@@ -263,7 +275,8 @@ SELECT sample_id, point_id AS effect_id, daf, NULL AS dyn_max, NULL AS dyn_min, 
 FROM main.sample_points;
 
 CREATE TEMP VIEW cell_effect_stats AS
-SELECT cell_id, point_id AS effect_id, n, mean, std, ci95_low, ci95_high, p50, p90, p95, p99, max
+SELECT cell_id, point_id AS effect_id, n, mean, std, ci95_low, ci95_high, p50, p90, p95, p99, max,
+       NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95
 FROM main.cell_point_stats;
 
 CREATE TEMP VIEW daf_stats AS

@@ -34,12 +34,12 @@ constexpr int kApplicationId = 0x42524D43;  // "BRMC"
 
 // The DDL of version kSchemaVersion (tables, indexes, views).
 const std::string& SchemaSql();
-// Brings a version-2 file to version 3: cells.traffic (''), the parameters tables (empty), the
-// views made again.
+// Brings a version-2 file to version 3: cells.traffic (''), the p95's bounds (NULL until the
+// statistics are recomputed), the parameters tables (empty), the views made again.
 const std::string& MigrateVersion2Sql();
 // Temporary views that show what version 3 added for a read-only file of version 1 or 2: cells
-// with traffic '', the parameters tables empty.
-const std::string& OldVersionViewsSql();
+// with traffic '', the parameters tables empty, the p95's bounds NULL.
+const std::string& OldVersionViewsSql(int version);
 // Temporary views that show a version-1 file as version 2 to this connection (effects,
 // sample_effects, cell_effect_stats, and daf_stats / daf_envelope with their effect columns).
 const std::string& Version1ViewsSql();

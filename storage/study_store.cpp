@@ -253,7 +253,7 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
     }
   }
   if (version_ < 3 && !old_views_) {
-    db_->Exec(OldVersionViewsSql());
+    db_->Exec(OldVersionViewsSql(version_));
     old_views_ = true;
   }
   for (const char* sql : kRequiredColumns) {
@@ -690,8 +690,8 @@ void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {
       .Run();
   Statement ins = db_->Prepare(
       "INSERT INTO cell_effect_stats (cell_id, effect_id, n, mean, std, ci95_low, ci95_high, p50, "
-      "p90, p95, p99, max) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "p90, p95, p99, max, p95_ci_low, p95_ci_high, p95_upper95) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   auto bind = [&](int i, double v) {
     if (std::isfinite(v)) {
       ins.Bind(i, v);
@@ -712,6 +712,9 @@ void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {
     bind(10, r.p95);
     bind(11, r.p99);
     bind(12, r.max);
+    bind(13, r.p95_ci_low);
+    bind(14, r.p95_ci_high);
+    bind(15, r.p95_upper95);
     ins.Run();
   }
   tx.Commit();
@@ -865,7 +868,8 @@ std::vector<CellStatsRow> StudyStore::CellStatistics() {
   Statement s = db_->Prepare(
       "SELECT c.cell_index, e.effect_index, c.road_class, c.load_path, c.traffic, e.label, "
       "c.speed_kmh, c.vehicle_mass_kg, e.kind, s.n, s.mean, s.std, s.ci95_low, s.ci95_high, "
-      "s.p50, s.p90, s.p95, s.p99, s.max FROM cell_effect_stats s JOIN cells c ON c.id = "
+      "s.p50, s.p90, s.p95, s.p99, s.max, s.p95_ci_low, s.p95_ci_high, s.p95_upper95 FROM "
+      "cell_effect_stats s JOIN cells c ON c.id = "
       "s.cell_id JOIN effects e ON e.id = s.effect_id WHERE c.study_id = ? ORDER BY c.cell_index, "
       "e.effect_index");
   s.Bind(1, study_id_);
@@ -887,6 +891,7 @@ std::vector<CellStatsRow> StudyStore::CellStatistics() {
     t.n = static_cast<long>(s.Int(9));
     t.mean = value(10), t.std = value(11), t.ci95_low = value(12), t.ci95_high = value(13);
     t.p50 = value(14), t.p90 = value(15), t.p95 = value(16), t.p99 = value(17), t.max = value(18);
+    t.p95_ci_low = value(19), t.p95_ci_high = value(20), t.p95_upper95 = value(21);
     rows.push_back(std::move(r));
   }
   return rows;

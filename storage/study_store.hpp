@@ -76,6 +76,8 @@ struct StatsRow {
   long n = 0;
   double mean = 0, std = 0, ci95_low = 0, ci95_high = 0, p50 = 0, p90 = 0, p95 = 0, p99 = 0,
          max = 0;
+  // The p95's distribution-free bounds (daf_statistics.hpp); NaN: too few samples.
+  double p95_ci_low = 0, p95_ci_high = 0, p95_upper95 = 0;
 };
 
 // Progress of a study as `status` shows it.

@@ -1,6 +1,7 @@
 #include "daf_statistics.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <limits>
@@ -20,9 +21,41 @@ double Quantile(const std::vector<double>& sorted, double p) {
   return sorted[j] + (h - static_cast<double>(j)) * (sorted[j + 1] - sorted[j]);
 }
 
+void OrderStatisticBounds(long n, double p, double confidence, long* low, long* high, long* upper) {
+  *low = *high = *upper = -1;
+  if (n < 1) return;
+  const boost::math::binomial_distribution<double> b(static_cast<double>(n), p);
+  // B = the number of samples below the true quantile Q. x_(i) (0-based) <= Q exactly when
+  // B >= i + 1, so P(x_(i) > Q) = P(B <= i) and P(x_(j) < Q) = P(B >= j + 1) = 1 - P(B <= j).
+  auto cdf = [&](long k) { return k < 0 ? 0.0 : boost::math::cdf(b, static_cast<double>(k)); };
+  // The smallest k with cdf(k) >= level, by bisection over 0..n (cdf is increasing).
+  auto first_at_least = [&](double level) {
+    long lo = 0, hi = n;
+    if (cdf(hi) < level) return n + 1;
+    while (lo < hi) {
+      const long mid = lo + (hi - lo) / 2;
+      if (cdf(mid) >= level)
+        hi = mid;
+      else
+        lo = mid + 1;
+    }
+    return lo;
+  };
+  const double tail = (1 - confidence) / 2;
+  // low: the largest i with P(B <= i) <= tail, i.e. P(x_(i) > Q) <= tail.
+  const long i = first_at_least(tail) - (cdf(first_at_least(tail)) > tail ? 1 : 0);
+  if (i >= 0 && i < n) *low = i;
+  // high: the smallest j with 1 - P(B <= j) <= tail.
+  const long j = first_at_least(1 - tail);
+  if (j < n) *high = j;
+  // upper: the smallest k with P(B <= k) >= confidence: x_(k) >= Q with that probability.
+  const long k = first_at_least(confidence);
+  if (k < n) *upper = k;
+}
+
 DafSummary Summarise(const std::vector<double>& values) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  DafSummary s{0, nan, nan, nan, nan, nan, nan, nan, nan, nan};
+  DafSummary s{0, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan};
   s.n = static_cast<long>(values.size());
   if (s.n == 0) return s;
   double sum = 0;
@@ -43,6 +76,11 @@ DafSummary Summarise(const std::vector<double>& values) {
   s.p95 = Quantile(sorted, 0.95);
   s.p99 = Quantile(sorted, 0.99);
   s.max = sorted.back();
+  long low, high, upper;
+  OrderStatisticBounds(s.n, 0.95, 0.95, &low, &high, &upper);
+  if (low >= 0) s.p95_ci_low = sorted[low];
+  if (high >= 0) s.p95_ci_high = sorted[high];
+  if (upper >= 0) s.p95_upper95 = sorted[upper];
   return s;
 }
 

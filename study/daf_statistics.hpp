@@ -4,7 +4,15 @@
 // in sample order; the 95 % confidence interval of the mean, mean -+ t(0.975, n - 1) s / sqrt(n)
 // with Student's t; quantiles by linear interpolation between order statistics (Hyndman and
 // Fan's type 7, numpy's default): Q(p) = x_(j) + (h - j)(x_(j+1) - x_(j)), h = (n - 1) p, j = floor
-// h, on the values sorted ascending (x_(0) the smallest).
+// h, on the values sorted ascending (x_(0) the smallest). The uncertainty of the p95, free of
+// any assumption on the distribution: the count of samples below the true p95 is binomial (n,
+// 0.95), so order statistics bound it with known confidence (OrderStatisticBounds):
+//  - p95_ci_low, p95_ci_high: x_(r) and x_(s), the two-sided interval holding the true p95 with
+//    probability >= 95 % (each tail <= 2.5 %);
+//  - p95_upper95, the characteristic value: x_(k), the one-sided bound the true p95 stays below
+//    with probability >= 95 % (a DAF not exceeded with 95 % probability, at 95 % confidence).
+// A bound the sample is too small for (r < 0, s or k beyond the largest; n < 59 for the
+// characteristic value) is NaN (NULL in the file).
 #pragma once
 
 #include <vector>
@@ -15,7 +23,13 @@ struct DafSummary {
   long n = 0;
   // NaN where undefined: everything for n = 0, std and the interval for n = 1.
   double mean, std, ci95_low, ci95_high, p50, p90, p95, p99, max;
+  double p95_ci_low, p95_ci_high, p95_upper95;
 };
+
+// 0-based order-statistic indices for the p-quantile of n samples: *low, *high (two-sided,
+// each tail <= (1 - confidence) / 2) and *upper (one-sided, <= 1 - confidence); -1 where n is too
+// small. From the binomial (n, p) distribution (Boost.Math).
+void OrderStatisticBounds(long n, double p, double confidence, long* low, long* high, long* upper);
 
 // `values` in sample order: the order fixes the rounding of the sums, so equal inputs give
 // bit-identical summaries.

@@ -227,7 +227,8 @@ std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
     for (std::size_t p = 0; p < np; ++p) {
       const DafSummary d = Summarise(values[p]);
       rows.push_back({cell.cell_index, static_cast<int>(p), d.n, d.mean, d.std, d.ci95_low,
-                      d.ci95_high, d.p50, d.p90, d.p95, d.p99, d.max});
+                      d.ci95_high, d.p50, d.p90, d.p95, d.p99, d.max, d.p95_ci_low, d.p95_ci_high,
+                      d.p95_upper95});
     }
   }
   return rows;

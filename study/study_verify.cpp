@@ -116,6 +116,11 @@ VerifyReport VerifyStudy(storage::StudyStore& store) {
     if (SameBits(x, y)) return true;
     return !exact && std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y));
   };
+  // The p95's bounds came with schema 3: a file summarised by an older version stores none
+  // (NULL) until its statistics are recomputed.
+  auto same_bound = [&](double x, double y) {
+    return (!exact && std::isnan(y)) || same_value(x, y);
+  };
   long differ = 0;
   for (std::size_t i = 0; i < computed.size(); ++i) {
     const auto& a = computed[i];
@@ -125,7 +130,9 @@ VerifyReport VerifyStudy(storage::StudyStore& store) {
                       same_value(a.ci95_low, b.ci95_low) && same_value(a.ci95_high, b.ci95_high) &&
                       same_value(a.p50, b.p50) && same_value(a.p90, b.p90) &&
                       same_value(a.p95, b.p95) && same_value(a.p99, b.p99) &&
-                      same_value(a.max, b.max);
+                      same_value(a.max, b.max) && same_bound(a.p95_ci_low, b.p95_ci_low) &&
+                      same_bound(a.p95_ci_high, b.p95_ci_high) &&
+                      same_bound(a.p95_upper95, b.p95_upper95);
     if (!same && differ++ < 10)
       report.problems.push_back("statistics of " + Where(b) +
                                 " differ from those its samples give");

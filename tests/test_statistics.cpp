@@ -4,6 +4,8 @@
 #include <numeric>
 #include <random>
 
+#include <boost/math/distributions/binomial.hpp>
+
 #include "cell_stopper.hpp"
 #include "daf_statistics.hpp"
 #include "study_helpers.hpp"
@@ -120,4 +122,51 @@ TEST_CASE("road seeding by sample: road k is one profile in every cell, by cell:
   CHECK(ParseStudyConfig(resolved).seeding == RoadSeeding::kBySample);
   j["road_seeding"] = "by_road";
   CHECK_THROWS_WITH(ParseStudyConfig(j), Catch::Contains("road_seeding: must be \"by_sample\""));
+}
+
+TEST_CASE("the p95's order-statistic bounds cover the true p95 as often as the binomial says",
+          "[unit]") {
+  // 4000 synthetic cells of n exponential samples (true p95 = ln 20): the two-sided interval
+  // holds the true p95 in a share of them within 3.5 binomial standard deviations of its exact
+  // coverage P(r < B <= s), B ~ binomial(n, 0.95), which is >= 95 %; the characteristic value
+  // (one-sided) lies above it within the same band of its exact P(B <= k) >= 95 %.
+  using namespace bridgemc::study;
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double truth = std::log(20.0);
+  for (long n : {100L, 200L, 1000L}) {
+    long low, high, upper;
+    OrderStatisticBounds(n, 0.95, 0.95, &low, &high, &upper);
+    REQUIRE(low >= 0);
+    REQUIRE(high > low);
+    REQUIRE(upper >= 0);
+    const boost::math::binomial_distribution<double> b(static_cast<double>(n), 0.95);
+    const double two_sided = boost::math::cdf(b, static_cast<double>(high)) -
+                             boost::math::cdf(b, static_cast<double>(low));
+    const double one_sided = boost::math::cdf(b, static_cast<double>(upper));
+    CHECK(two_sided >= 0.95);
+    CHECK(one_sided >= 0.95);
+    const int trials = 4000;
+    int covered = 0, below = 0;
+    std::vector<double> x(n);
+    for (int t = 0; t < trials; ++t) {
+      for (auto& v : x) v = -std::log(1.0 - u(rng));
+      const DafSummary s = Summarise(x);
+      if (s.p95_ci_low <= truth && truth <= s.p95_ci_high) ++covered;
+      if (truth <= s.p95_upper95) ++below;
+    }
+    auto band = [&](double p) { return 3.5 * std::sqrt(p * (1 - p) / trials); };
+    INFO("n = " << n << ": two-sided " << covered << " of " << trials << " (exact " << two_sided
+                << "), one-sided " << below << " (exact " << one_sided << ")");
+    CHECK(std::abs(covered / double(trials) - two_sided) <= band(two_sided));
+    CHECK(std::abs(below / double(trials) - one_sided) <= band(one_sided));
+  }
+  // Too few samples for a bound: NaN, not a number that claims a confidence it has not.
+  const DafSummary small = Summarise(std::vector<double>(58, 1.0));
+  CHECK(std::isnan(small.p95_upper95));
+  CHECK(std::isnan(Summarise(std::vector<double>(20, 1.0)).p95_ci_high));
+  CHECK(!std::isnan(Summarise(std::vector<double>(59, 1.0)).p95_upper95));
+  // The two-sided interval needs 1 - 0.95^n >= 97.5 %: n >= 72.
+  CHECK(std::isnan(Summarise(std::vector<double>(71, 1.0)).p95_ci_high));
+  CHECK(!std::isnan(Summarise(std::vector<double>(72, 1.0)).p95_ci_high));
 }
