@@ -78,6 +78,22 @@ RoadConfig ReadRoad(ObjectReader r) {
   if (tracks != "shared" && tracks != "independent")
     throw ConfigError(r.Path("tracks"), "must be \"shared\" or \"independent\"");
   road.independent_tracks = tracks == "independent";
+  if (r.Has("defects")) {
+    const Json& a = r.Array("defects");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ObjectReader d(a[i], IndexPath(r.Path("defects"), i));
+      RoadDefect defect;
+      defect.x = d.Number("x");
+      defect.height = d.Number("height");
+      defect.length = d.Number("length");
+      std::string shape = "cosine";
+      d.Optional("shape", &shape);
+      if (!DefectShapeFromName(shape, &defect.shape))
+        throw ConfigError(d.Path("shape"), "must be \"ramp\" or \"cosine\"");
+      d.Finish();
+      road.defects.push_back(defect);
+    }
+  }
   r.Finish();
   return road;
 }

@@ -136,6 +136,24 @@ std::vector<std::string> CaseRunner::CheckSpeed(double speed_kmh, bool rough,
                          " m (approach, deck and its own length): it meets the same "
                          "profile twice; lengthen road.period");
   }
+  // A defect must be sampled in time as well: its length passes in so many steps (the same
+  // rule as the road's shortest wavelength, at the run's speed).
+  for (std::size_t i = 0; i < config_.road.defects.size(); ++i) {
+    const double per_length =
+        config_.road.defects[i].length / (speed_kmh / 3.6 * config_.solver.dt);
+    const std::string f = "road.defects[" + std::to_string(i) + "].length";
+    if (per_length < 2)
+      throw ConfigError(f, Num(speed_kmh) + " km/h with solver.dt = " + Num(config_.solver.dt) +
+                               " s crosses it in " + Num(per_length) +
+                               " time steps (needs >= 2; lower dt or lengthen it)");
+    if (per_length < 4)
+      warnings.push_back(f + ": crossed in only " + Num(per_length) + " time steps at " +
+                         Num(speed_kmh) + " km/h");
+  }
+  if (!config_.road.defects.empty() && config_.contact.patch_length > 0)
+    warnings.push_back(
+        "road.defects: the tyre patch averages the random road, not the defects (each wheel "
+        "meets a defect as a point contact)");
   return warnings;
 }
 
@@ -222,6 +240,7 @@ std::vector<const RoadBatch*> CaseRunner::BuildRoads(const Crossing& crossing,
     for (int side = 0; side < (independent ? 2 : 1); ++side) {
       RoadBatch& b = w.tracks[2 * t + side];
       if (b.lanes() != width) b = RoadBatch(terms_, period_, patch, width);
+      b.SetDefects(config_.road.defects);  // every track crosses them
     }
   }
   for (int l = 0; l < width; ++l) {

@@ -73,6 +73,10 @@ constexpr double kMaxNmax = 100.0;        // cycles/m: wavelengths of 1 cm, far 
 // Twice the upper bound of ISO 8608's class H (G_d(0.1) = 524288e-6 m^3): rougher is off-road.
 constexpr double kMaxAr = 0.2;     // m^3/cycle
 constexpr double kMaxPatch = 1.0;  // m: a truck tyre's contact patch is 0.1-0.3 m long
+// Local road defects: a few per road, up to a 0.2 m step or bump (a kerb beyond), from 1 cm
+// (a step needs a length: a wheel cannot follow a jump) to 100 m long.
+constexpr int kMaxDefects = 20;
+constexpr double kMaxDefectHeight = 0.2, kMinDefectLength = 0.01, kMaxDefectLength = 100.0;
 
 // --- solver and run ----------------------------------------------------------------------------
 constexpr double kMinDt = 1.0e-6, kMaxDt = 0.05;  // s

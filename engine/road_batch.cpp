@@ -116,6 +116,10 @@ void RoadBatch::EvaluateLane(double x, int lane, double* r, double* drdx) const 
   const std::size_t a = static_cast<std::size_t>(n.j) * lanes_ + lane, b = a + lanes_;
   *r = n.h[0] * r_[a] + n.h[1] * dr_[a] + n.h[2] * r_[b] + n.h[3] * dr_[b];
   *drdx = n.g[0] * r_[a] + n.g[1] * dr_[a] + n.g[2] * r_[b] + n.g[3] * dr_[b];
+  if (defects_.empty()) return;
+  double d, dd;
+  DefectsAt(x, &d, &dd);
+  *r += d, *drdx += dd;
 }
 
 }  // namespace bridgemc

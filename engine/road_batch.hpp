@@ -25,6 +25,8 @@
 #include <memory>
 #include <vector>
 
+#include "road_config.hpp"
+
 namespace bridgemc {
 
 class RoadBatch {
@@ -54,6 +56,21 @@ class RoadBatch {
     for (int l = 0; l < W; ++l) {
       r[l] = n.h[0] * r0[l] + n.h[1] * d0[l] + n.h[2] * r1[l] + n.h[3] * d1[l];
       drdx[l] = n.g[0] * r0[l] + n.g[1] * d0[l] + n.g[2] * r1[l] + n.g[3] * d1[l];
+    }
+    if (defects_.empty()) return;
+    double d, dd;
+    DefectsAt(x, &d, &dd);
+    for (int l = 0; l < W; ++l) r[l] += d, drdx[l] += dd;
+  }
+  // The local defects on top of every lane's profile (RoadConfig::defects; none by default).
+  void SetDefects(std::vector<RoadDefect> defects) { defects_ = std::move(defects); }
+  // Their height and slope at x, summed.
+  void DefectsAt(double x, double* r, double* drdx) const {
+    *r = *drdx = 0.0;
+    for (const RoadDefect& d : defects_) {
+      double h, s;
+      d.At(x, &h, &s);
+      *r += h, *drdx += s;
     }
   }
   // One lane's r and r' at x (the same arithmetic as Evaluate<W>).
@@ -99,6 +116,7 @@ class RoadBatch {
   std::vector<double> unit_amplitude_;
   // (grid_ + 1) x lanes_, lane fastest; node grid_ repeats node 0 (the period's wrap).
   std::vector<double> r_, dr_;
+  std::vector<RoadDefect> defects_;
   std::unique_ptr<Fft> fft_;
 };
 

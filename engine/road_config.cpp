@@ -1,5 +1,7 @@
 #include "road_config.hpp"
 
+#include "enum_names.hpp"
+
 #include <algorithm>
 
 #include <cmath>
@@ -43,8 +45,58 @@ std::string ClassifyAr(double ar) {
   return "beyond H";
 }
 
+namespace {
+constexpr EnumName<DefectShape> kDefectShapes[] = {{DefectShape::kRamp, "ramp"},
+                                                   {DefectShape::kCosine, "cosine"}};
+}  // namespace
+
+std::string DefectShapeName(DefectShape shape) { return NameIn(kDefectShapes, shape); }
+
+bool DefectShapeFromName(const std::string& name, DefectShape* shape) {
+  return ValueIn(kDefectShapes, name, shape);
+}
+
+void RoadDefect::At(double at, double* r, double* drdx) const {
+  const double u = (at - x) / length;
+  *r = *drdx = 0.0;
+  if (shape == DefectShape::kRamp) {
+    if (u >= 1) {
+      *r = height;
+    } else if (u > 0) {
+      *r = height * u;
+      *drdx = height / length;
+    }
+    return;
+  }
+  if (u > 0 && u < 1) {
+    const double w = 2 * std::numbers::pi * u;
+    *r = 0.5 * height * (1 - std::cos(w));
+    *drdx = std::numbers::pi * height / length * std::sin(w);
+  }
+}
+
 bool RoadConfig::IsValid(std::string* error) const {
   namespace lim = limits;
+  if (defects.size() > static_cast<std::size_t>(lim::kMaxDefects))
+    return Fail(error, "road.defects: " + std::to_string(defects.size()) +
+                           " defects, must be <= " + std::to_string(lim::kMaxDefects));
+  for (std::size_t i = 0; i < defects.size(); ++i) {
+    const RoadDefect& d = defects[i];
+    const std::string f = "road.defects[" + std::to_string(i) + "]";
+    if (!std::isfinite(d.x)) return Fail(error, f + ".x: must be a finite number");
+    if (!AtMost(error, f + ".x", std::abs(d.x), lim::kMaxApproach + 1000.0, "m",
+                "|x|, on the deck or its approach"))
+      return false;
+    if (!std::isfinite(d.height) || d.height == 0)
+      return Fail(error, f + ".height: must be a non-zero number (m)");
+    if (!AtMost(error, f + ".height", std::abs(d.height), lim::kMaxDefectHeight, "m",
+                "|height|: a kerb, not a road defect"))
+      return false;
+    if (!(std::isfinite(d.length) && d.length >= lim::kMinDefectLength))
+      return Fail(error, f + ".length: must be >= " + Num(lim::kMinDefectLength) +
+                             " m (a step needs a length: a wheel cannot follow a jump)");
+    if (!AtMost(error, f + ".length", d.length, lim::kMaxDefectLength, "m")) return false;
+  }
   if (!iso_class.empty() && !IsoClassByName(iso_class))
     return Fail(error, "road.class: must be one of A, B, C, D, E, F, G, H");
   if (!std::isfinite(A_r) || A_r < 0) return Fail(error, "road.A_r: must be >= 0");

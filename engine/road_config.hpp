@@ -11,6 +11,26 @@
 
 namespace bridgemc {
 
+// A local defect on top of the random road, across the whole deck width (every wheel track, every
+// lane): an expansion joint's step or a bump. x is where it starts (m, deck coordinates: the
+// first support at 0; negative: on the approach), `length` how long it is.
+enum class DefectShape {
+  kRamp,    // a step of `height` spread linearly over `length`: a joint's misalignment
+  kCosine,  // a bump (1 - cos) / 2 up and back down over `length`; negative height: a pothole
+};
+// One table of the shapes: JSON name and back.
+std::string DefectShapeName(DefectShape shape);
+bool DefectShapeFromName(const std::string& name, DefectShape* shape);
+
+struct RoadDefect {
+  double x = 0.0;
+  double height = 0.02;  // m
+  double length = 0.3;   // m
+  DefectShape shape = DefectShape::kCosine;
+  // Its height (m) and slope at x.
+  void At(double at, double* r, double* drdx) const;
+};
+
 struct RoadConfig {
   // Spectral roughness coefficient A_r (m^3/cycle); 0 is a smooth road.
   double A_r = 0.0;
@@ -29,6 +49,8 @@ struct RoadConfig {
   std::vector<double> phases;
   // False: both wheel tracks see one profile (the paper). True: independent profiles.
   bool independent_tracks = false;
+  // Local defects on top of the random profile (none by default).
+  std::vector<RoadDefect> defects;
 
   bool IsValid(std::string* error) const;
   // IsValid, and the number of terms the deck's default period implies within its bound.

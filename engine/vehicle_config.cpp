@@ -1,5 +1,7 @@
 #include "vehicle_config.hpp"
 
+#include "enum_names.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,30 +22,16 @@ std::string At(const char* list, std::size_t i) {
 
 namespace {
 // The kinds' one table: JSON name, and the order they are listed in messages.
-struct VehicleTypeEntry {
-  VehicleType type;
-  const char* name;
-};
-constexpr VehicleTypeEntry kVehicleTypes[] = {{VehicleType::kRigidChassis, "rigid_chassis"},
-                                              {VehicleType::kArticulated, "articulated"},
-                                              {VehicleType::kSprungMass, "sprung_mass"},
-                                              {VehicleType::kMovingForce, "moving_force"}};
+constexpr EnumName<VehicleType> kVehicleTypes[] = {{VehicleType::kRigidChassis, "rigid_chassis"},
+                                                   {VehicleType::kArticulated, "articulated"},
+                                                   {VehicleType::kSprungMass, "sprung_mass"},
+                                                   {VehicleType::kMovingForce, "moving_force"}};
 }  // namespace
 
-std::string VehicleTypeName(VehicleType type) {
-  for (const auto& e : kVehicleTypes)
-    if (e.type == type) return e.name;
-  return "?";
-}
+std::string VehicleTypeName(VehicleType type) { return NameIn(kVehicleTypes, type); }
 
 bool VehicleTypeFromName(const std::string& name, VehicleType* type) {
-  for (const auto& e : kVehicleTypes) {
-    if (name == e.name) {
-      *type = e.type;
-      return true;
-    }
-  }
-  return false;
+  return ValueIn(kVehicleTypes, name, type);
 }
 
 bool BodyConfig::IsValid(std::string* error) const {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "enum_names.hpp"
 #include "limits.hpp"
 #include "validation.hpp"
 
@@ -209,28 +210,16 @@ long StudyConfig::samples_budget() const {
 }
 
 namespace {
-constexpr struct {
-  RoadSeeding seeding;
-  const char* name;
-} kSeedings[] = {{RoadSeeding::kByCell, "by_cell"}, {RoadSeeding::kBySample, "by_sample"}};
+constexpr EnumName<RoadSeeding> kSeedings[] = {{RoadSeeding::kByCell, "by_cell"},
+                                               {RoadSeeding::kBySample, "by_sample"}};
 // The cell key of a sample's counter under by_sample: one no cell has (limits::kMaxCells).
 constexpr std::uint32_t kEveryCell = 0xFFFFFFFFu;
 }  // namespace
 
-std::string RoadSeedingName(RoadSeeding seeding) {
-  for (const auto& s : kSeedings)
-    if (s.seeding == seeding) return s.name;
-  return "?";
-}
+std::string RoadSeedingName(RoadSeeding seeding) { return NameIn(kSeedings, seeding); }
 
 bool RoadSeedingFromName(const std::string& name, RoadSeeding* seeding) {
-  for (const auto& s : kSeedings) {
-    if (name == s.name) {
-      *seeding = s.seeding;
-      return true;
-    }
-  }
-  return false;
+  return ValueIn(kSeedings, name, seeding);
 }
 
 SampleRandom RandomFor(const StudyConfig& config, const Cell& cell, std::uint32_t sample) {

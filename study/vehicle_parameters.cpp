@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "config_error.hpp"
+#include "enum_names.hpp"
 #include "limits.hpp"
 #include "validation.hpp"
 
@@ -12,13 +13,11 @@ namespace bridgemc::study {
 
 namespace {
 
-constexpr struct {
-  DistributionKind kind;
-  const char* name;
-} kDistributions[] = {{DistributionKind::kNormal, "normal"},
-                      {DistributionKind::kLognormal, "lognormal"},
-                      {DistributionKind::kUniform, "uniform"},
-                      {DistributionKind::kTruncatedNormal, "truncated_normal"}};
+constexpr EnumName<DistributionKind> kDistributions[] = {
+    {DistributionKind::kNormal, "normal"},
+    {DistributionKind::kLognormal, "lognormal"},
+    {DistributionKind::kUniform, "uniform"},
+    {DistributionKind::kTruncatedNormal, "truncated_normal"}};
 
 constexpr const char* kFactorNames[kVehicleFactors] = {
     "body_mass",          "inertia",        "suspension_stiffness",
@@ -41,20 +40,10 @@ void LognormalParameters(const Distribution& d, double* mu, double* sigma) {
 
 }  // namespace
 
-std::string DistributionName(DistributionKind kind) {
-  for (const auto& d : kDistributions)
-    if (d.kind == kind) return d.name;
-  return "?";
-}
+std::string DistributionName(DistributionKind kind) { return NameIn(kDistributions, kind); }
 
 bool DistributionFromName(const std::string& name, DistributionKind* kind) {
-  for (const auto& d : kDistributions) {
-    if (name == d.name) {
-      *kind = d.kind;
-      return true;
-    }
-  }
-  return false;
+  return ValueIn(kDistributions, name, kind);
 }
 
 const char* VehicleFactorName(VehicleFactor f) { return kFactorNames[static_cast<int>(f)]; }
@@ -231,11 +220,8 @@ std::vector<double> StoredValues(const VehicleParameters& p, const SampleDraw& d
 Distribution ReadDistribution(ObjectReader r) {
   Distribution d;
   const std::string name = r.String("distribution");
-  if (!DistributionFromName(name, &d.kind)) {
-    std::string names;
-    for (const auto& k : kDistributions) names.append(names.empty() ? "" : ", ").append(k.name);
-    throw ConfigError(r.Path("distribution"), "must be one of " + names);
-  }
+  if (!DistributionFromName(name, &d.kind))
+    throw ConfigError(r.Path("distribution"), "must be one of " + NamesIn(kDistributions));
   if (d.kind != DistributionKind::kUniform) {
     d.mean = r.Number("mean");
     d.std = r.Number("std");
