@@ -346,12 +346,16 @@ void Crossing::StaticEffects(const VehicleVariant& variant, double front_x, doub
   }
 }
 
+long Crossing::StaticPositions(double* begin, double* end) const {
+  const double v = traffic_.design_speed();
+  traffic_.LeaderRange(v, Approach(v), length_, begin, end);
+  return static_cast<long>(std::ceil((*end - *begin) / solver_.static_step));
+}
+
 void Crossing::TabulateStatics() {
   auto table = std::make_shared<StaticTable>();
   double begin = 0, end = 0;
-  const double v = traffic_.design_speed();
-  traffic_.LeaderRange(v, Approach(v), length_, &begin, &end);
-  const long count = static_cast<long>(std::ceil((end - begin) / solver_.static_step));
+  const long count = StaticPositions(&begin, &end);
   const std::size_t n2 = static_cast<std::size_t>(nc_) * nc_,
                     ne = static_cast<std::size_t>(no_) * nc_;
   table->positions = count + 1;
@@ -419,9 +423,7 @@ void Crossing::ComputeStaticReference(VehicleVariant* variant, bool tabulated) c
   ref.w_max_abs.assign(no_, 0.0);
   ref.at_front_x.assign(no_, 0.0);
   double begin = 0, end = 0;
-  const double v = traffic_.design_speed();
-  traffic_.LeaderRange(v, Approach(v), length_, &begin, &end);
-  const long count = static_cast<long>(std::ceil((end - begin) / ref.step));
+  const long count = StaticPositions(&begin, &end);
   if (tabulated && count + 1 != static_table_->positions)
     throw std::logic_error("the static table was made for other positions");
   std::vector<double> w(no_), wc(nc_), scratch;

@@ -196,6 +196,10 @@ class Crossing {
   // (`tabulated`: from TabulateStatics' table).
   VehicleVariant BuildVariant(const VehicleModel& vehicle, bool tabulated = false) const;
   void ComputeStaticReference(VehicleVariant* variant, bool tabulated) const;
+  // The leader positions of the static reference: from *begin to *end in solver.static_step,
+  // the last clamped to *end; returns their count less one (the reference and its table share
+  // them).
+  long StaticPositions(double* begin, double* end) const;
   // The quasi-static problem at one leader position, in three parts: where the wheels stand and
   // their mode values; the full static flexibility between wheels j and k there; every effect
   // for wheel forces P (linear in P).

@@ -261,13 +261,14 @@ StudyPlan::StudyPlan(const StudyConfig& config)
   for (int t = 0; t < static_cast<int>(config.traffics.size()); ++t)
     traffic_runners_.push_back(std::make_unique<CaseRunner>(config.CaseFor(t), runner_.modes()));
   // A traffic placed by time gaps or own speeds is placed for each speed: one crossing per cell's
-  // speed then, else one for every speed.
-  auto key_of = [this](const Cell& c) {
-    const bool per_speed = RunnerFor(c.traffic).TrafficDependsOnSpeed();
-    return std::make_tuple(c.mass, c.path, per_speed ? c.speed : -1, c.traffic);
-  };
+  // speed then, else one for every speed. Whether it is, once per traffic.
+  std::vector<char> per_speed;
+  for (int t = 0; t < std::max<int>(1, static_cast<int>(traffic_runners_.size())); ++t)
+    per_speed.push_back(RunnerFor(t).TrafficDependsOnSpeed());
+  crossing_of_.resize(cells_.size());
   for (const Cell& c : cells_) {
-    const auto key = key_of(c);
+    const auto key =
+        std::make_tuple(c.mass, c.path, per_speed[c.traffic] ? c.speed : -1, c.traffic);
     if (!crossings_.count(key)) {
       try {
         crossings_[key] =
@@ -281,15 +282,10 @@ StudyPlan::StudyPlan(const StudyConfig& config)
             e.what());
       }
     }
-  }
-  crossing_of_.resize(cells_.size());
-  for (const Cell& c : cells_) crossing_of_[c.index] = crossings_.at(key_of(c)).get();
-  vehicles_of_cell_.resize(cells_.size());
-  std::map<std::pair<int, int>, std::vector<VehicleConfig>> by_mass_and_traffic;
-  for (const Cell& c : cells_) {
-    auto& v = by_mass_and_traffic[{c.mass, c.traffic}];
+    crossing_of_[c.index] = crossings_.at(key).get();
+    auto& v = vehicles_[{c.mass, c.traffic}];
     if (v.empty()) v = RunnerFor(c.traffic).VehiclesFor(c.vehicle_mass_kg);
-    vehicles_of_cell_[c.index] = v;
+    vehicles_of_cell_.push_back(&v);
   }
   CheckVehicleParameters(config, seen);
 }
@@ -297,8 +293,9 @@ StudyPlan::StudyPlan(const StudyConfig& config)
 void StudyPlan::CheckVehicleParameters(const StudyConfig& config, std::set<std::string>& seen) {
   const VehicleParameters& vp = config.vehicle_parameters;
   if (vp.speed_kmh) {
-    bool per_speed = runner_.TrafficDependsOnSpeed();
-    for (const auto& r : traffic_runners_) per_speed = per_speed || r->TrafficDependsOnSpeed();
+    bool per_speed = false;
+    for (int t = 0; t < std::max<int>(1, static_cast<int>(traffic_runners_.size())); ++t)
+      per_speed = per_speed || RunnerFor(t).TrafficDependsOnSpeed();
     if (per_speed)
       throw ConfigError("vehicle_parameters.speed_kmh",
                         "this traffic is placed by time gaps or own speeds, so per speed: give "
@@ -313,7 +310,7 @@ void StudyPlan::CheckVehicleParameters(const StudyConfig& config, std::set<std::
   if (!vp.draws_vehicle()) return;
   // The corners of the drawn factors (light and stiff: the highest frequencies; heavy and soft)
   // give valid vehicles whose modes the time step resolves, or the study is refused.
-  for (const auto& vehicles : vehicles_of_cell_) {
+  for (const auto& [key, vehicles] : vehicles_) {
     for (const VehicleConfig& base : vehicles) {
       for (bool stiff : {true, false}) {
         const VehicleConfig v = ApplyFactors(base, CornerFactors(vp, stiff));

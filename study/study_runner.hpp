@@ -54,7 +54,7 @@ class StudyPlan {
   // The descriptions of the vehicles of a cell's crossing, in the traffic's order (what
   // vehicle_parameters' factors apply to).
   const std::vector<VehicleConfig>& vehicles(int cell_index) const {
-    return vehicles_of_cell_[cell_index];
+    return *vehicles_of_cell_[cell_index];
   }
   // Legal but suspicious settings, one sentence each (printed as warnings).
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -70,7 +70,9 @@ class StudyPlan {
   // By mass, path, speed (speed-dependent traffic) and traffic.
   std::map<std::tuple<int, int, int, int>, std::shared_ptr<Crossing>> crossings_;
   std::vector<const Crossing*> crossing_of_;
-  std::vector<std::vector<VehicleConfig>> vehicles_of_cell_;
+  // The vehicles of each distinct (grid mass, traffic), and each cell's (cells in index order).
+  std::map<std::pair<int, int>, std::vector<VehicleConfig>> vehicles_;
+  std::vector<const std::vector<VehicleConfig>*> vehicles_of_cell_;
   // Refuses drawn vehicles whose extremes are invalid or unresolved by the time step, and a
   // speed distribution with speed-dependent traffic; adds their warnings.
   void CheckVehicleParameters(const StudyConfig& config, std::set<std::string>& seen);

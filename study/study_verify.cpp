@@ -10,11 +10,11 @@
 
 namespace bridgemc::study {
 
-namespace {
-
 bool SameBits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
 }
+
+namespace {
 
 std::string Where(const storage::StatsRow& r) {
   return "cell " + std::to_string(r.cell_index) + " effect " + std::to_string(r.effect_index);

@@ -15,6 +15,8 @@ namespace bridgemc::study {
 // The stored configuration (studies.config_json) read back; a damaged one is a SqliteError
 // (SQLITE_CORRUPT) naming what is wrong, so the command line maps it to exit code 3.
 StudyConfig StoredStudyConfig(storage::StudyStore& store);
+// The same number to the last bit (any NaN equals any NaN): how verify and replay compare.
+bool SameBits(double a, double b);
 
 // Problems (one line each) of a file whose cells and points are not those of `config`.
 std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const StudyConfig& config);

@@ -43,6 +43,19 @@ bool LongForm() {
   return v && std::string(v) == "1";
 }
 
+// A fixture file copied into `dir` (tests may write the copy, never the fixture), its path.
+std::string CopyFixture(const testutil::TempDir& dir, const std::string& fixture) {
+  const std::string db = dir.File("old.sqlite");
+  std::filesystem::copy_file(testutil::Source(fixture), db);
+  return db;
+}
+
+// A file's bytes: what "reading changed nothing" compares.
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 }  // namespace
 
 TEST_CASE("SIGKILL at random moments, resumed each time: statistics identical to the last bit",
@@ -246,12 +259,8 @@ TEST_CASE(
   // tests/data/study_v1.db: made by bridgemc 0.1.0 from tests/data/study_v1.json (2 cells of 3
   // samples, deflections at 15 points).
   testutil::TempDir dir;
-  const std::string db = dir.File("old.sqlite");
-  std::filesystem::copy_file(testutil::Source("tests/data/study_v1.db"), db);
-  auto bytes = [&] {
-    std::ifstream in(db, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
+  const std::string db = CopyFixture(dir, "tests/data/study_v1.db");
+  auto bytes = [&] { return FileBytes(db); };
   const std::string before = bytes();
 
   const auto status = Run(Exe() + " study status --db " + db);
@@ -299,12 +308,8 @@ TEST_CASE(
   // tests/data/study_v2.db: made by bridgemc 0.2.0 from tests/data/study_v2.json (2 cells of 4
   // samples), then cut back to an interrupted study (cell 1 keeps samples 0 and 1, no statistics).
   testutil::TempDir dir;
-  const std::string db = dir.File("old.sqlite");
-  std::filesystem::copy_file(testutil::Source("tests/data/study_v2.db"), db);
-  auto bytes = [&] {
-    std::ifstream in(db, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
+  const std::string db = CopyFixture(dir, "tests/data/study_v2.db");
+  auto bytes = [&] { return FileBytes(db); };
   const std::string before = bytes();
   const auto status = Run(Exe() + " study status --db " + db);
   CHECK(status.exit_code == 0);

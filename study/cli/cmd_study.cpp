@@ -11,7 +11,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <iostream>
 #include <optional>
 
@@ -426,7 +425,7 @@ std::vector<std::string> Differences(const storage::SampleRecord& stored,
                                      const storage::SampleRecord& replayed,
                                      const std::vector<storage::EffectRow>& effects) {
   std::vector<std::string> d;
-  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  const auto same = study::SameBits;
   if (stored.ok != replayed.ok)
     d.push_back(std::string("status: stored ") + (stored.ok ? "ok" : "failed") + ", replayed " +
                 (replayed.ok ? "ok" : "failed: " + replayed.error));
