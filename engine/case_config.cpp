@@ -75,9 +75,17 @@ RoadConfig ReadRoad(ObjectReader r) {
   r.Optional("phases", &road.phases);
   std::string tracks = "shared";
   r.Optional("tracks", &tracks);
-  if (tracks != "shared" && tracks != "independent")
-    throw ConfigError(r.Path("tracks"), "must be \"shared\" or \"independent\"");
-  road.independent_tracks = tracks == "independent";
+  if (!RoadTracksFromName(tracks, &road.tracks))
+    throw ConfigError(r.Path("tracks"), "must be \"shared\", \"independent\" or \"coherent\"");
+  if (r.Has("coherence")) {
+    const Json& a = r.Array("coherence");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string f = IndexPath(r.Path("coherence"), i);
+      if (!a[i].is_array() || a[i].size() != 2)
+        throw ConfigError(f, "must be a pair [n (cycles/m), gamma^2]");
+      road.coherence.push_back({AsNumber(a[i][0], f + "[0]"), AsNumber(a[i][1], f + "[1]")});
+    }
+  }
   if (r.Has("defects")) {
     const Json& a = r.Array("defects");
     for (std::size_t i = 0; i < a.size(); ++i) {

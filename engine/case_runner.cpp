@@ -49,6 +49,7 @@ CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const DeckModes
   const double cover = RoadCover(config_);
   terms_ = config_.road.EffectiveTerms(config_.deck.length(), cover);
   period_ = config_.road.EffectivePeriod(config_.deck.length(), cover);
+  coherence_ = TrackCoherence::For(config_.road, terms_, period_);
   const double dt = config_.solver.dt;
   CheckPeriod(modes_->frequencies_hz()(modes_->count() - 1), dt, "the highest kept deck mode",
               &warnings_);

@@ -40,6 +40,12 @@ class CaseRunner {
   const std::shared_ptr<const DeckModes>& modes() const { return modes_; }
   int terms() const { return terms_; }
   double period() const { return period_; }
+  // The road of one run: DrawRoadSample of the case's road with this runner's terms and period
+  // (and its coherent tracks' half-widths), A_r given, for `lanes` traffic lanes.
+  RoadSample DrawRoad(double A_r, const SampleRandom& random, int lanes = 1) const {
+    return DrawRoadSample(config_.road, terms_, A_r, random, lanes, &coherence_);
+  }
+  const TrackCoherence& coherence() const { return coherence_; }
 
   // Settings that are legal but suspicious (a time step coarse for the highest kept mode, a road
   // shorter than the distance driven): one sentence each, that the command line prints as a
@@ -82,6 +88,7 @@ class CaseRunner {
   std::shared_ptr<const DeckModes> modes_;
   int terms_;
   double period_;
+  TrackCoherence coherence_;
   std::vector<std::string> warnings_;
 };
 

@@ -76,6 +76,7 @@ constexpr double kMaxPatch = 1.0;  // m: a truck tyre's contact patch is 0.1-0.3
 // Local road defects: a few per road, up to a 0.2 m step or bump (a kerb beyond), from 1 cm
 // (a step needs a length: a wheel cannot follow a jump) to 100 m long.
 constexpr int kMaxDefects = 20;
+constexpr int kMaxCoherencePoints = 200;  // a measured coherence, tabulated finely
 constexpr double kMaxDefectHeight = 0.2, kMinDefectLength = 0.01, kMaxDefectLength = 100.0;
 
 // --- solver and run ----------------------------------------------------------------------------

@@ -50,6 +50,29 @@ constexpr EnumName<DefectShape> kDefectShapes[] = {{DefectShape::kRamp, "ramp"},
                                                    {DefectShape::kCosine, "cosine"}};
 }  // namespace
 
+namespace {
+constexpr EnumName<RoadTracks> kRoadTracks[] = {{RoadTracks::kShared, "shared"},
+                                                {RoadTracks::kIndependent, "independent"},
+                                                {RoadTracks::kCoherent, "coherent"}};
+}  // namespace
+
+std::string RoadTracksName(RoadTracks tracks) { return NameIn(kRoadTracks, tracks); }
+
+bool RoadTracksFromName(const std::string& name, RoadTracks* tracks) {
+  return ValueIn(kRoadTracks, name, tracks);
+}
+
+double RoadConfig::CoherenceAt(double n) const {
+  if (coherence.empty()) return 0.0;
+  if (n <= coherence.front().n) return coherence.front().coherence;
+  if (n >= coherence.back().n) return coherence.back().coherence;
+  std::size_t k = 1;
+  while (coherence[k].n < n) ++k;
+  const CoherencePoint &a = coherence[k - 1], &b = coherence[k];
+  const double t = std::log(n / a.n) / std::log(b.n / a.n);
+  return a.coherence + t * (b.coherence - a.coherence);
+}
+
 std::string DefectShapeName(DefectShape shape) { return NameIn(kDefectShapes, shape); }
 
 bool DefectShapeFromName(const std::string& name, DefectShape* shape) {
@@ -97,6 +120,31 @@ bool RoadConfig::IsValid(std::string* error) const {
                              " m (a step needs a length: a wheel cannot follow a jump)");
     if (!AtMost(error, f + ".length", d.length, lim::kMaxDefectLength, "m")) return false;
   }
+  if (tracks == RoadTracks::kCoherent) {
+    if (coherence.empty())
+      return Fail(error,
+                  "road.coherence: coherent tracks need a coherence function "
+                  "([[n, gamma^2], ...])");
+    if (!phases.empty())
+      return Fail(error,
+                  "road.phases: explicit phases give shared or independent tracks, not "
+                  "coherent ones (drop road.phases or use tracks \"independent\")");
+  } else if (!coherence.empty()) {
+    return Fail(error, "road.coherence: given with tracks \"" + RoadTracksName(tracks) +
+                           "\", where it would be ignored (use tracks \"coherent\")");
+  }
+  if (coherence.size() > static_cast<std::size_t>(lim::kMaxCoherencePoints))
+    return Fail(error, "road.coherence: " + std::to_string(coherence.size()) +
+                           " points, must be <= " + std::to_string(lim::kMaxCoherencePoints));
+  for (std::size_t i = 0; i < coherence.size(); ++i) {
+    const std::string f = "road.coherence[" + std::to_string(i) + "]";
+    const CoherencePoint& c = coherence[i];
+    if (!(std::isfinite(c.n) && c.n > 0))
+      return Fail(error, f + ": the wavenumber must be > 0 (cycles/m)");
+    if (i > 0 && !(c.n > coherence[i - 1].n)) return Fail(error, f + ": wavenumbers must increase");
+    if (!(c.coherence >= 0 && c.coherence <= 1))
+      return Fail(error, f + ": gamma^2 must be in [0, 1]");
+  }
   if (!iso_class.empty() && !IsoClassByName(iso_class))
     return Fail(error, "road.class: must be one of A, B, C, D, E, F, G, H");
   if (!std::isfinite(A_r) || A_r < 0) return Fail(error, "road.A_r: must be >= 0");
@@ -109,7 +157,8 @@ bool RoadConfig::IsValid(std::string* error) const {
   if (!AtMost(error, "road.n_max", n_max, lim::kMaxNmax, "cycles/m")) return false;
   if (!std::isfinite(period) || period < 0) return Fail(error, "road.period: must be >= 0");
   if (!AtMost(error, "road.period", period, lim::kMaxRoadPeriod, "m")) return false;
-  const std::size_t max_phases = (independent_tracks ? 2u : 1u) * lim::kMaxRoadTerms;
+  const std::size_t max_phases =
+      (tracks == RoadTracks::kIndependent ? 2u : 1u) * lim::kMaxRoadTerms;
   if (phases.size() > max_phases)
     return Fail(error, "road.phases: " + std::to_string(phases.size()) +
                            " phases, must be <= " + std::to_string(max_phases));
@@ -118,8 +167,9 @@ bool RoadConfig::IsValid(std::string* error) const {
       return Fail(error, "road.phases[" + std::to_string(i) + "]: must be finite");
   }
   if (!phases.empty()) {
-    const std::size_t per_track = independent_tracks ? phases.size() / 2 : phases.size();
-    if (independent_tracks && phases.size() % 2 != 0)
+    const bool two = tracks == RoadTracks::kIndependent;
+    const std::size_t per_track = two ? phases.size() / 2 : phases.size();
+    if (two && phases.size() % 2 != 0)
       return Fail(error, "road.phases: independent tracks need 2N phases (left track first)");
     if (terms != 0 && per_track != static_cast<std::size_t>(terms))
       return Fail(error, "road.phases: must hold road.terms phases per track");
@@ -150,8 +200,7 @@ double RoadConfig::EffectivePeriod(double deck_length, double cover) const {
 }
 
 int RoadConfig::EffectiveTerms(double deck_length, double cover) const {
-  if (!phases.empty())
-    return static_cast<int>(independent_tracks ? phases.size() / 2 : phases.size());
+  if (!phases.empty()) return static_cast<int>(two_tracks() ? phases.size() / 2 : phases.size());
   if (terms > 0) return terms;
   // Smallest N with N / L_c >= n_max (a hair of tolerance keeps 2.83 * 156 from rounding up).
   return static_cast<int>(std::ceil(n_max * EffectivePeriod(deck_length, cover) - 1e-9));

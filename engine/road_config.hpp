@@ -22,6 +22,21 @@ enum class DefectShape {
 std::string DefectShapeName(DefectShape shape);
 bool DefectShapeFromName(const std::string& name, DefectShape* shape);
 
+// The wheel tracks of a lane: one profile under both (the paper), two independent ones, or two
+// whose coherence follows a given function of the wavenumber (a real road: long waves are common
+// to both tracks, short ones are not, which excites roll and the deck's torsion).
+enum class RoadTracks { kShared, kIndependent, kCoherent };
+// One table of the track models: JSON name and back.
+std::string RoadTracksName(RoadTracks tracks);
+bool RoadTracksFromName(const std::string& name, RoadTracks* tracks);
+
+// A point of the coherence function between the left and the right track: the magnitude-squared
+// coherence gamma^2(n) = |G_lr(n)|^2 / (G_ll(n) G_rr(n)) in [0, 1] at wavenumber n (cycles/m).
+struct CoherencePoint {
+  double n = 0.0;
+  double coherence = 0.0;
+};
+
 struct RoadDefect {
   double x = 0.0;
   double height = 0.02;  // m
@@ -47,10 +62,18 @@ struct RoadConfig {
   // Explicit phases theta_i (rad) that replace the random draw: N values, or 2N (left track
   // first) with independent tracks.
   std::vector<double> phases;
-  // False: both wheel tracks see one profile (the paper). True: independent profiles.
-  bool independent_tracks = false;
+  // Both wheel tracks see one profile (the paper), independent profiles, or coherent ones.
+  RoadTracks tracks = RoadTracks::kShared;
+  // With coherent tracks: gamma^2 at increasing n, interpolated linearly in log n, held constant
+  // beyond the first and the last point.
+  std::vector<CoherencePoint> coherence;
   // Local defects on top of the random profile (none by default).
   std::vector<RoadDefect> defects;
+
+  // Two profiles per lane (independent or coherent tracks).
+  bool two_tracks() const { return tracks != RoadTracks::kShared; }
+  // gamma^2 at wavenumber n (cycles/m) of coherent tracks.
+  double CoherenceAt(double n) const;
 
   bool IsValid(std::string* error) const;
   // IsValid, and the number of terms the deck's default period implies within its bound.

@@ -330,9 +330,8 @@ ReplayedSample ReplaySample(const StudyConfig& config, const StudyPlan& plan, co
   const CaseRunner& runner = plan.runner();
   const auto index = static_cast<std::uint32_t>(sample);
   const SampleRandom random = RandomFor(config, cell, index);
-  const RoadSample road =
-      DrawRoadSample(config.base.road, runner.terms(), SampleAr(config, cell, index), random,
-                     plan.crossing(cell.index).road_tracks() / 2);
+  const RoadSample road = runner.DrawRoad(SampleAr(config, cell, index), random,
+                                          plan.crossing(cell.index).road_tracks() / 2);
   PreparedSample prepared = PrepareSample(config, plan, cell, random);
   ReplayedSample r;
   r.speed_kmh = prepared.speed_kmh;
@@ -426,8 +425,7 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const 
           const auto sample = static_cast<std::uint32_t>(samples[l]);
           const double ar = SampleAr(config, cell, sample);
           const SampleRandom random = RandomFor(config, cell, sample);
-          roads[l] = DrawRoadSample(config.base.road, runner.terms(), ar, random,
-                                    plan.crossing(cell.index).road_tracks() / 2);
+          roads[l] = runner.DrawRoad(ar, random, plan.crossing(cell.index).road_tracks() / 2);
           prepared[l] = PrepareSample(config, plan, cell, random);
         }
         RunSamples(runner, plan.crossing(cell.index), config.vehicle_parameters, cell, roads.data(),

@@ -51,9 +51,8 @@ struct Runner {
     return runner.Run(*crossing, speed_kmh, road, &ws);
   }
   RunSummary Run(double speed_kmh, std::uint64_t seed = 1) {
-    const RoadConfig& rc = runner.config().road;
     return Run(speed_kmh,
-               DrawRoadSample(rc, runner.terms(), rc.EffectiveAr(), SampleRandom(seed, 0, 0)));
+               runner.DrawRoad(runner.config().road.EffectiveAr(), SampleRandom(seed, 0, 0)));
   }
   CaseRunner runner;
   std::shared_ptr<Crossing> crossing;

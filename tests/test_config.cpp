@@ -104,7 +104,7 @@ TEST_CASE("bad vehicle, road, solver, points and paths name the field", "[unit]"
   CHECK(with([](json& j) { j["road"]["A_r"] = 1e-4; }) ==
         "road: give either class or A_r, not both");
   CHECK(with([](json& j) { j["road"]["tracks"] = "both"; }) ==
-        "road.tracks: must be \"shared\" or \"independent\"");
+        "road.tracks: must be \"shared\", \"independent\" or \"coherent\"");
   CHECK(with([](json& j) { j["solver"]["coupling"] = "fast"; }) ==
         "solver.coupling: must be \"direct\" or \"iterative\"");
   CHECK(with([](json& j) { j["solver"]["dt"] = 0; }) == "solver.dt: must be > 0");

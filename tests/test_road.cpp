@@ -212,10 +212,10 @@ TEST_CASE("road phases depend on (seed, cell, sample) only", "[unit]") {
   CHECK(chi2 < 43.8);
   // Independent tracks draw a second stream; shared tracks none.
   RoadConfig rc;
-  rc.independent_tracks = true;
+  rc.tracks = RoadTracks::kIndependent;
   const RoadSample s = DrawRoadSample(rc, 100, 1e-5, u);
   CHECK(s.right.size() == 100);
   CHECK(s.left != s.right);
-  rc.independent_tracks = false;
+  rc.tracks = RoadTracks::kShared;
   CHECK(DrawRoadSample(rc, 100, 1e-5, u).right.empty());
 }

@@ -81,7 +81,7 @@ nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const Ca
                    {"road_terms", runner.terms()},
                    {"road_period_m", runner.period()},
                    {"road_seed", config.road.seed},
-                   {"road_tracks", config.road.independent_tracks ? "independent" : "shared"},
+                   {"road_tracks", RoadTracksName(config.road.tracks)},
                    {"coupling", CouplingName(config.solver.coupling)},
                    {"contact", ContactModelName(config.contact.model)},
                    {"patch_length_m", config.contact.patch_length},

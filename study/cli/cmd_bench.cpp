@@ -88,10 +88,9 @@ int RunBench(const std::vector<std::string>& args) {
   // Calibrate on one batch, then size the measurement for the requested duration.
   auto roads_of = [&](long first, std::vector<RoadSample>* roads) {
     for (int l = 0; l < batch; ++l)
-      (*roads)[l] =
-          DrawRoadSample(config.road, runner.terms(), A_r,
-                         SampleRandom(config.road.seed, 0, static_cast<std::uint32_t>(first + l)),
-                         crossing->road_tracks() / 2);
+      (*roads)[l] = runner.DrawRoad(
+          A_r, SampleRandom(config.road.seed, 0, static_cast<std::uint32_t>(first + l)),
+          crossing->road_tracks() / 2);
   };
   std::vector<RoadSample> probe(batch);
   std::vector<RunSummary> probe_out(batch);
@@ -112,8 +111,7 @@ int RunBench(const std::vector<std::string>& args) {
     const int n = 200;
     const auto t = std::chrono::steady_clock::now();
     for (int i = 0; i < n; ++i) {
-      const RoadSample r =
-          DrawRoadSample(config.road, runner.terms(), A_r, SampleRandom(config.road.seed, 1, i));
+      const RoadSample r = runner.DrawRoad(A_r, SampleRandom(config.road.seed, 1, i));
       grid.Build(0, r.A_r, r.left.data());
     }
     road_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() / n;

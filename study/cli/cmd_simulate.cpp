@@ -49,8 +49,7 @@ int RunSimulate(const std::vector<std::string>& args) {
   PrintWarnings("simulate", warnings);
   const auto crossing = runner.MakeCrossingFor(choice.mass, choice.path_y, config.run.speed_kmh);
   const SampleRandom random(config.road.seed, 0, 0);
-  const RoadSample road =
-      DrawRoadSample(config.road, runner.terms(), A_r, random, crossing->road_tracks() / 2);
+  const RoadSample road = runner.DrawRoad(A_r, random, crossing->road_tracks() / 2);
   RunWorkspace ws;
   HistoryRecorder history(crossing->effects(), crossing->vehicle());
   RunSummary result =
