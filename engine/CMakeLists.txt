@@ -9,6 +9,7 @@ add_library(bridgemc_engine STATIC
   effects.cpp
   json_reader.cpp
   road_config.cpp
+  measured_profile.cpp
   residual_coupling.cpp
   road_phases.cpp
   road_sample.cpp

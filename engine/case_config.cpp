@@ -62,8 +62,27 @@ SuspensionConfig ReadSuspension(ObjectReader r) {
   return s;
 }
 
+MeasuredProfile ReadProfile(ObjectReader r) {
+  MeasuredProfile p;
+  p.x = r.Numbers("x");
+  p.left = r.Numbers("left");
+  if (r.Has("right")) p.right = r.Numbers("right");
+  r.Optional("source", &p.source);
+  r.Optional("detrend", &p.detrend);
+  r.Finish();
+  return p;
+}
+
 RoadConfig ReadRoad(ObjectReader r) {
   RoadConfig road;
+  if (r.Has("profile")) {
+    // The random series' settings would be ignored beside a measured profile.
+    for (const char* key :
+         {"class", "A_r", "terms", "period", "seed", "phases", "tracks", "coherence"}) {
+      if (r.Has(key))
+        throw ConfigError(r.Path(key), "does not apply to a measured profile (road.profile)");
+    }
+  }
   if (r.Has("class") && r.Has("A_r"))
     throw ConfigError(r.path(), "give either class or A_r, not both");
   r.Optional("class", &road.iso_class);
@@ -85,6 +104,14 @@ RoadConfig ReadRoad(ObjectReader r) {
         throw ConfigError(f, "must be a pair [n (cycles/m), gamma^2]");
       road.coherence.push_back({AsNumber(a[i][0], f + "[0]"), AsNumber(a[i][1], f + "[1]")});
     }
+  }
+  if (r.Has("profile")) {
+    const Json& p = r.Raw("profile");
+    if (!p.is_object())
+      throw ConfigError(r.Path("profile"),
+                        "must be the name of a CSV file (x,left[,right]) or {x, left, right}");
+    road.profile = ReadProfile(ObjectReader(p, r.Path("profile")));
+    road.tracks = road.profile.two_tracks() ? RoadTracks::kIndependent : RoadTracks::kShared;
   }
   if (r.Has("defects")) {
     const Json& a = r.Array("defects");
@@ -333,6 +360,22 @@ bool RunSizeIsValid(const CaseConfig& c, double speed_kmh, const std::string& fi
                            " km/h with solver.dt = " + Num(c.solver.dt) + " s makes " + Num(steps) +
                            " time steps, must be <= " + Num(lim::kMaxSteps) +
                            " (raise the speed or solver.dt)");
+  if (c.road.measured()) {
+    // The wheels drive from the rearmost's start to the foremost's place at the last step; the
+    // measured data must reach kProfileMargin beyond both (the series' ends are smoothed there).
+    const double lo = -approach - t.SpanBehindLeader();
+    double hi = -approach;
+    for (std::size_t k = 0; k < t.vehicles().size(); ++k)
+      hi = std::max(hi, -approach - t.vehicles()[k].offset +
+                            t.MotionOf(static_cast<int>(k), v).Distance(steps * c.solver.dt));
+    const MeasuredProfile& p = c.road.profile;
+    if (p.x.front() > lo - lim::kProfileMargin || p.x.back() < hi + lim::kProfileMargin)
+      return Fail(error, "road.profile: at " + Num(speed_kmh) + " km/h (" + field +
+                             ") the wheels drive from x = " + Num(lo) + " to " + Num(hi) +
+                             " m; the measured stations cover " + Num(p.x.front()) + " to " +
+                             Num(p.x.back()) + " m, and must reach " + Num(lim::kProfileMargin) +
+                             " m beyond both");
+  }
   return true;
 }
 
@@ -370,14 +413,19 @@ bool CaseConfig::IsValid(std::string* error) const {
   if (!road.IsValidFor(deck.length(), error, cover)) return false;
   if (!RunSizeIsValid(*this, run.speed_kmh, "run.speed_kmh", error)) return false;
   double span = vehicle.Length();
-  if (!traffic.empty() && !road.phases.empty()) {
-    for (const TrafficEntry& e : traffic)
-      if (e.lane > 0 && e.lane <= static_cast<int>(load_paths.size()) &&
-          load_paths[e.lane - 1].y != RunPathY(*this))
-        return Fail(error,
-                    "road.phases: explicit phases give one lane's road; traffic in several "
-                    "lanes draws each lane's from road.seed (drop road.phases)");
-  }
+  // Explicit phases and a measured profile are one lane's road.
+  bool several_lanes = false;
+  for (const TrafficEntry& e : traffic)
+    several_lanes = several_lanes || (e.lane > 0 && e.lane <= static_cast<int>(load_paths.size()) &&
+                                      load_paths[e.lane - 1].y != RunPathY(*this));
+  if (several_lanes && road.measured())
+    return Fail(error,
+                "road.profile: a measured profile is one lane's road; traffic in several lanes "
+                "needs each lane's (not supported: use the random road)");
+  if (several_lanes && !road.phases.empty())
+    return Fail(error,
+                "road.phases: explicit phases give one lane's road; traffic in several lanes "
+                "draws each lane's from road.seed (drop road.phases)");
   if (!traffic.empty()) {
     try {
       span = TrafficFor(vehicle, RunPathY(*this), run.speed_kmh).SpanBehindLeader();
@@ -596,6 +644,28 @@ Json ResolveVehicleJson(const Json& value, const std::string& base_dir, const st
 Json ResolveCaseJson(const Json& json, const std::string& base_dir) {
   if (!json.is_object()) return json;
   Json resolved = json;
+  // A measured profile's CSV is read into the configuration, so that a study's stored
+  // configuration holds its road (and resumes and replays without the file).
+  if (auto road = resolved.find("road"); road != resolved.end() && road->is_object()) {
+    auto p = road->find("profile");
+    const bool named =
+        p != road->end() && (p->is_string() || (p->is_object() && p->contains("file")));
+    if (named) {
+      // "file.csv", or {"file": "file.csv", other keys of a profile}.
+      const Json& name = p->is_string() ? *p : (*p)["file"];
+      if (!name.is_string()) throw ConfigError("road.profile.file", "must be a file name");
+      std::filesystem::path file(name.get<std::string>());
+      if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+      const MeasuredProfile m = ReadProfileCsv(file.string(), "road.profile");
+      Json inline_profile = p->is_object() ? *p : Json::object();
+      inline_profile.erase("file");
+      inline_profile["x"] = m.x;
+      inline_profile["left"] = m.left;
+      inline_profile["source"] = name.get<std::string>();
+      if (m.two_tracks()) inline_profile["right"] = m.right;
+      *p = inline_profile;
+    }
+  }
   if (auto it = resolved.find("vehicle"); it != resolved.end())
     *it = ResolveVehicleJson(*it, base_dir, "vehicle");
   if (auto it = resolved.find("traffic"); it != resolved.end() && it->is_array()) {

@@ -50,6 +50,12 @@ CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const DeckModes
   terms_ = config_.road.EffectiveTerms(config_.deck.length(), cover);
   period_ = config_.road.EffectivePeriod(config_.deck.length(), cover);
   coherence_ = TrackCoherence::For(config_.road, terms_, period_);
+  if (config_.road.measured()) {
+    const MeasuredProfile& p = config_.road.profile;
+    measured_ = MeasureSpectrum(p, config_.road.n_max);
+    for (int side = 0; side < (p.two_tracks() ? 2 : 1); ++side)
+      roughness_[side] = EstimateRoughness(p.x, side == 0 ? p.left : p.right, config_.road.n_max);
+  }
   const double dt = config_.solver.dt;
   CheckPeriod(modes_->frequencies_hz()(modes_->count() - 1), dt, "the highest kept deck mode",
               &warnings_);
@@ -113,7 +119,7 @@ std::vector<std::string> CaseRunner::CheckSpeed(double speed_kmh, bool rough,
   if (!RunSizeIsValid(config_, speed_kmh, field, &error)) throw ConfigError(error);
   if (speed_kmh > limits::kWarnSpeedKmh)
     warnings.push_back(field + ": " + Num(speed_kmh) + " km/h is beyond any truck's speed");
-  if (rough && terms_ > 0) {
+  if ((rough || config_.road.measured()) && terms_ > 0) {
     // The road's shortest wavelength must be sampled in time as the wheels roll over it, at the
     // highest speed of the run (an accelerating vehicle's when it leaves).
     const double distance = config_.deck.length() + config_.vehicle.Length() +
@@ -131,7 +137,7 @@ std::vector<std::string> CaseRunner::CheckSpeed(double speed_kmh, bool rough,
     if (per_wave < 4)
       warnings.push_back(field + ": the road's shortest wavelength (" + Num(wavelength) +
                          " m) passes in only " + Num(per_wave) + " time steps");
-    if (distance > period_)
+    if (distance > period_ && !config_.road.measured())
       warnings.push_back("road.period: the road repeats every " + Num(period_) +
                          " m, and the vehicle drives " + Num(distance) +
                          " m (approach, deck and its own length): it meets the same "
@@ -229,7 +235,8 @@ std::vector<const RoadBatch*> CaseRunner::BuildRoads(const Crossing& crossing,
                                                      RunWorkspace* ws) const {
   RunWorkspace& w = *ws;
   const double patch = config_.contact.patch_length;
-  const bool independent = !roads[0].right.empty();
+  const bool measured = config_.road.measured();
+  const bool independent = measured ? config_.road.profile.two_tracks() : !roads[0].right.empty();
   const int lanes = crossing.road_tracks() / 2;
   if (w.terms != terms_ || w.period != period_ || w.patch != patch || w.width != width) {
     w.tracks.clear();
@@ -250,6 +257,11 @@ std::vector<const RoadBatch*> CaseRunner::BuildRoads(const Crossing& crossing,
         RoadBatch& b = w.tracks[2 * t + side];
         if (l >= count) {
           b.Flatten(l);  // padding lanes: a flat road, results dropped
+          continue;
+        }
+        if (measured) {
+          b.BuildSpectrum(l, measured_.tracks[side].data(),
+                          measured_.mean[side]);  // one lane (CaseConfig::IsValid)
           continue;
         }
         const RoadSample& r = roads[l];

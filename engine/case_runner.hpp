@@ -42,10 +42,15 @@ class CaseRunner {
   double period() const { return period_; }
   // The road of one run: DrawRoadSample of the case's road with this runner's terms and period
   // (and its coherent tracks' half-widths), A_r given, for `lanes` traffic lanes.
+  // A measured road is the same in every run: no phases, A_r its estimate (the first track's).
   RoadSample DrawRoad(double A_r, const SampleRandom& random, int lanes = 1) const {
+    if (config_.road.measured()) return RoadSample{roughness_[0].A_r, {}, {}, {}, {}};
     return DrawRoadSample(config_.road, terms_, A_r, random, lanes, &coherence_);
   }
   const TrackCoherence& coherence() const { return coherence_; }
+  // A measured road's series and each track's roughness (EstimateRoughness), empty otherwise.
+  const MeasuredSpectrum& measured() const { return measured_; }
+  const ProfileRoughness& roughness(int track) const { return roughness_[track]; }
 
   // Settings that are legal but suspicious (a time step coarse for the highest kept mode, a road
   // shorter than the distance driven): one sentence each, that the command line prints as a
@@ -89,6 +94,8 @@ class CaseRunner {
   int terms_;
   double period_;
   TrackCoherence coherence_;
+  MeasuredSpectrum measured_;
+  ProfileRoughness roughness_[2];
   std::vector<std::string> warnings_;
 };
 

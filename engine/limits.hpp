@@ -78,6 +78,14 @@ constexpr double kMaxPatch = 1.0;  // m: a truck tyre's contact patch is 0.1-0.3
 constexpr int kMaxDefects = 20;
 constexpr int kMaxCoherencePoints = 200;  // a measured coherence, tabulated finely
 constexpr double kMaxDefectHeight = 0.2, kMinDefectLength = 0.01, kMaxDefectLength = 100.0;
+// A measured profile: stations at most 0.5 m apart (ISO 8608 asks for 0.25 m or less; a wider gap
+// loses the 1-3 m waves that make axles hop), at most 4e6 of them (400 km at 0.1 m), and a fine
+// grid of at most 2^22 points (64 MB a track).
+// The data must reach 5 m beyond where any wheel goes: the series' ends are smoothed there.
+constexpr double kMaxProfileSpacing = 0.5;  // m
+constexpr int kMaxProfilePoints = 4000000;
+constexpr int kMaxProfileGrid = 4194304;  // 2^22
+constexpr double kProfileMargin = 5.0;    // m
 
 // --- solver and run ----------------------------------------------------------------------------
 constexpr double kMinDt = 1.0e-6, kMaxDt = 0.05;  // s

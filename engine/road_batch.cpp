@@ -9,10 +9,17 @@
 
 namespace bridgemc {
 
-namespace {
-// FFTW's planner is not thread-safe (its executor is): plans are made one at a time.
-std::mutex g_fftw_planner;
-}  // namespace
+std::mutex& FftwPlanner() {
+  // FFTW's planner is not thread-safe (its executor is): plans are made one at a time.
+  static std::mutex m;
+  return m;
+}
+
+double PatchFactor(double n, double patch_length) {
+  if (!(patch_length > 0)) return 1.0;
+  const double arg = std::numbers::pi * n * patch_length;
+  return std::sin(arg) / arg;
+}
 
 double UnitAmplitude(int i, double period, double patch_length) {
   const double dn = 1.0 / period;
@@ -34,14 +41,14 @@ struct RoadBatch::Fft {
     spectrum = fftw_alloc_complex(static_cast<std::size_t>(n));
     signal = fftw_alloc_complex(static_cast<std::size_t>(n));
     if (!spectrum || !signal) throw std::bad_alloc();
-    std::lock_guard<std::mutex> lock(g_fftw_planner);
+    std::lock_guard<std::mutex> lock(FftwPlanner());
     // ESTIMATE: the plan follows fixed rules, so every plan of this size computes the same bits.
     plan = fftw_plan_dft_1d(n, spectrum, signal, FFTW_BACKWARD, FFTW_ESTIMATE);
     if (!plan) throw std::runtime_error("FFTW could not plan a transform of " + std::to_string(n));
   }
   ~Fft() {
     {
-      std::lock_guard<std::mutex> lock(g_fftw_planner);
+      std::lock_guard<std::mutex> lock(FftwPlanner());
       fftw_destroy_plan(plan);
     }
     fftw_free(spectrum);
@@ -60,8 +67,11 @@ RoadBatch::RoadBatch(int terms, double period, double patch_length, int lanes)
   inv_step_ = 1.0 / step_;
   inv_grid_ = 1.0 / grid_;
   unit_amplitude_.resize(terms);
-  for (int i = 1; i <= terms; ++i)
+  patch_factor_.resize(terms);
+  for (int i = 1; i <= terms; ++i) {
     unit_amplitude_[i - 1] = bridgemc::UnitAmplitude(i, period, patch_length);
+    patch_factor_[i - 1] = PatchFactor(i / period, patch_length);
+  }
   const std::size_t values = static_cast<std::size_t>(grid_ + 1) * lanes_;
   r_.assign(values, 0.0);
   dr_.assign(values, 0.0);
@@ -86,6 +96,21 @@ void RoadBatch::Build(int lane, double A_r, const double* phases) {
     return;
   }
   const double scale = std::sqrt(A_r);
+  Fill(lane, [&](int i, double* re, double* im) {
+    const double a = scale * unit_amplitude_[i - 1];
+    *re = a * std::cos(phases[i - 1]), *im = a * std::sin(phases[i - 1]);
+  });
+}
+
+void RoadBatch::BuildSpectrum(int lane, const std::complex<double>* X, double X0) {
+  Fill(lane, [&](int i, double* re, double* im) {
+    *re = patch_factor_[i - 1] * X[i - 1].real(), *im = patch_factor_[i - 1] * X[i - 1].imag();
+  });
+  for (int j = 0; j <= grid_; ++j) r_[static_cast<std::size_t>(j) * lanes_ + lane] += X0;
+}
+
+template <class Term>
+void RoadBatch::Fill(int lane, Term term) {
   fftw_complex* spec = fft_->spectrum;
   std::fill(&spec[0][0], &spec[0][0] + 2 * static_cast<std::size_t>(grid_), 0.0);
   // r + i r' is a complex signal whose spectrum at +k is (X_k + i Y_k) / 2 and at -k is
@@ -93,9 +118,9 @@ void RoadBatch::Build(int lane, double A_r, const double* phases) {
   // i Y_k = -K_k X_k and i conj Y_k = K_k conj X_k, so the two bins are real multiples of X_k and
   // its conjugate. One inverse FFT gives the profile (real part) and its slope (imaginary part).
   for (int i = 1; i <= terms_; ++i) {
-    const double a = scale * unit_amplitude_[i - 1];
+    double re, im;
+    term(i, &re, &im);
     const double K = 2 * std::numbers::pi * i / period_;
-    const double re = a * std::cos(phases[i - 1]), im = a * std::sin(phases[i - 1]);
     spec[i][0] += 0.5 * (1 - K) * re;
     spec[i][1] += 0.5 * (1 - K) * im;
     spec[grid_ - i][0] += 0.5 * (1 + K) * re;

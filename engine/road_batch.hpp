@@ -21,8 +21,10 @@
 #pragma once
 
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "road_config.hpp"
@@ -43,6 +45,10 @@ class RoadBatch {
   // Samples the series of lane `lane` for A_r (m^3/cycle) and N phases (rad). A_r = 0 (or no
   // phases, Flatten) gives a flat road.
   void Build(int lane, double A_r, const double* phases);
+  // Samples a series of explicit complex amplitudes X_k (k = 1..N) and a constant X_0:
+  // r = X_0 + sum Re(X_k e^{i K_k x}), a measured profile's (MeasureSpectrum), with the tyre
+  // patch's average applied.
+  void BuildSpectrum(int lane, const std::complex<double>* X, double X0);
   void Flatten(int lane);
 
   // r (m) and dr/dx of lanes 0..W-1 at x (the series is periodic: the approach x < 0 is covered).
@@ -109,17 +115,27 @@ class RoadBatch {
     return n;
   }
 
+  // Lane `lane`'s grid from the terms' complex amplitudes (with the patch factor): one FFT.
+  template <class Term>
+  void Fill(int lane, Term term);
+
   struct Fft;  // FFTW's plan and buffers
   int terms_ = 0, lanes_ = 0, grid_ = 0;
   double period_ = 0, patch_ = 0;
   double step_ = 0, inv_step_ = 0, inv_grid_ = 0;
   std::vector<double> unit_amplitude_;
+  std::vector<double> patch_factor_;  // sinc(pi n_i l) of term i (1 for a point contact)
   // (grid_ + 1) x lanes_, lane fastest; node grid_ repeats node 0 (the period's wrap).
   std::vector<double> r_, dr_;
   std::vector<RoadDefect> defects_;
   std::unique_ptr<Fft> fft_;
 };
 
+// The lock every FFTW plan is made under (the planner is not thread-safe; plans run in parallel).
+std::mutex& FftwPlanner();
+
+// sinc(pi n l): the average of a cosine of wavenumber n (cycles/m) over a patch of length l (m).
+double PatchFactor(double n, double patch_length);
 // a_i / sqrt(A_r) for term i of the series: sqrt(4 (n_i / n_0)^-2 dn) times the patch factor.
 double UnitAmplitude(int i, double period, double patch_length);
 

@@ -120,6 +120,11 @@ bool RoadConfig::IsValid(std::string* error) const {
                              " m (a step needs a length: a wheel cannot follow a jump)");
     if (!AtMost(error, f + ".length", d.length, lim::kMaxDefectLength, "m")) return false;
   }
+  if (measured()) {
+    if (!profile.IsValid(error)) return false;
+    if (tracks != (profile.two_tracks() ? RoadTracks::kIndependent : RoadTracks::kShared))
+      return Fail(error, "road.tracks: a measured profile's tracks are its columns (left, right)");
+  }
   if (tracks == RoadTracks::kCoherent) {
     if (coherence.empty())
       return Fail(error,
@@ -196,10 +201,12 @@ double RoadConfig::EffectiveAr() const {
 }
 
 double RoadConfig::EffectivePeriod(double deck_length, double cover) const {
+  if (measured()) return MeasuredPeriod(profile);
   return period > 0 ? period : std::max(2 * deck_length, std::ceil(cover));
 }
 
 int RoadConfig::EffectiveTerms(double deck_length, double cover) const {
+  if (measured()) return static_cast<int>(std::ceil(n_max * MeasuredPeriod(profile) - 1e-9));
   if (!phases.empty()) return static_cast<int>(two_tracks() ? phases.size() / 2 : phases.size());
   if (terms > 0) return terms;
   // Smallest N with N / L_c >= n_max (a hair of tolerance keeps 2.83 * 156 from rounding up).

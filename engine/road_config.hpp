@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "measured_profile.hpp"
+
 namespace bridgemc {
 
 // A local defect on top of the random road, across the whole deck width (every wheel track, every
@@ -69,6 +71,11 @@ struct RoadConfig {
   std::vector<CoherencePoint> coherence;
   // Local defects on top of the random profile (none by default).
   std::vector<RoadDefect> defects;
+  // A measured profile instead of the random series (empty: the series). Its tracks are one or
+  // two (`tracks` follows it); n_max low-passes it; A_r, class, terms, period, seed, phases and
+  // coherence do not apply and are refused with it.
+  MeasuredProfile profile;
+  bool measured() const { return !profile.empty(); }
 
   // Two profiles per lane (independent or coherent tracks).
   bool two_tracks() const { return tracks != RoadTracks::kShared; }

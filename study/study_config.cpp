@@ -135,6 +135,15 @@ bool StudyConfig::IsValid(std::string* error) const {
                            std::to_string(samples_per_cell) +
                            " samples = " + Num(cells * samples_per_cell) +
                            ", must be <= " + Num(static_cast<double>(lim::kMaxSamplesBudget)));
+  if (base.road.measured() && roughness == RoughnessSampling::kLogUniform)
+    return Fail(error,
+                "roughness: log_uniform draws A_r within an ISO class; a measured road "
+                "(base.road.profile) has its own (use class_mean)");
+  if (base.road.measured() && samples_per_cell > 1 && !vehicle_parameters.enabled())
+    return Fail(error,
+                "samples_per_cell: a measured road is one road, and without "
+                "vehicle_parameters every sample of a cell would be the same run (give 1, "
+                "or draw vehicle parameters)");
   if (roughness == RoughnessSampling::kLogUniform) {
     for (const RoadEntry& r : roads) {
       if (r.iso == 0 && r.A_r > 0)
@@ -307,6 +316,19 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
       c.roads.push_back({ArLabel(ars[i]), ars[i], 0});
     }
   }
+  if (c.base.road.measured()) {
+    // A measured road is the study's one road: a grid of roads would be ignored.
+    for (const char* key : {"road_classes", "A_r"}) {
+      if (g.Has(key))
+        throw ConfigError(g.Path(key),
+                          "the base road is a measured profile (base.road.profile); "
+                          "a grid of roads would be ignored");
+    }
+    const MeasuredProfile& p = c.base.road.profile;
+    const double A_r =
+        p.IsValid(nullptr) ? EstimateRoughness(p.x, p.left, c.base.road.n_max).A_r : 0.0;
+    c.roads.push_back({"measured", A_r, 0});
+  }
   if (r.Has("vehicle_parameters"))
     c.vehicle_parameters = ReadVehicleParameters(r.Object("vehicle_parameters"));
   if (const auto& v = c.vehicle_parameters.speed_kmh) {
@@ -359,7 +381,7 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
   }
   g.Finish();
   // One road for every traffic of the grid: its default period covers the longest of them.
-  if (!c.traffics.empty() && c.base.road.period == 0) {
+  if (!c.traffics.empty() && c.base.road.period == 0 && !c.base.road.measured()) {
     double period = 0;
     for (int t = 0; t < static_cast<int>(c.traffics.size()); ++t) {
       const CaseConfig alt = c.CaseFor(t);

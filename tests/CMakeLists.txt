@@ -16,6 +16,7 @@ add_executable(bridgemc_tests
   test_vehicle_parameters.cpp
   test_defects.cpp
   test_coherence.cpp
+  test_measured_road.cpp
   test_road.cpp
   test_moving_loads.cpp
   test_paper_case.cpp

@@ -65,6 +65,27 @@ int ThreadsOption(const po::variables_map& vm, const std::string& command) {
   return threads;
 }
 
+nlohmann::json MeasuredProfileJson(const CaseConfig& config, const CaseRunner& runner) {
+  const MeasuredProfile& p = config.road.profile;
+  const MeasuredSpectrum& m = runner.measured();
+  nlohmann::json tracks = nlohmann::json::array();
+  for (int side = 0; side < (p.two_tracks() ? 2 : 1); ++side) {
+    const ProfileRoughness& r = runner.roughness(side);
+    tracks.push_back({{"track", p.two_tracks() ? (side == 0 ? "left" : "right") : "both"},
+                      {"grade_removed", m.trend_slope[side]},
+                      {"gd_0_1_m3", r.gd_0_1},
+                      {"A_r", r.A_r},
+                      {"iso_class", r.iso_class},
+                      {"waviness", r.waviness},
+                      {"fit_n_low", r.n_low},
+                      {"fit_n_high", r.n_high},
+                      {"fit_bands", r.bands}});
+  }
+  return {{"source", p.source},     {"stations", p.x.size()}, {"spacing_m", p.Spacing()},
+          {"x_first_m", m.x_first}, {"x_last_m", m.x_last},   {"n_max", config.road.n_max},
+          {"tracks", tracks}};
+}
+
 nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const CaseRunner& runner,
                        const Crossing& crossing, double path_y, double vehicle_mass_kg) {
   nlohmann::json j = run.ToJson();
@@ -87,6 +108,7 @@ nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const Ca
                    {"patch_length_m", config.contact.patch_length},
                    {"approach_m", crossing.Approach(run.speed_kmh / 3.6)},
                    {"static_correction", config.solver.static_correction}};
+  if (config.road.measured()) j["settings"]["road_profile"] = MeasuredProfileJson(config, runner);
   return j;
 }
 

@@ -36,6 +36,8 @@ void ApplyModeOptions(const po::variables_map& vm, CaseConfig* c);
 // A run as `simulate --json` prints it: the summary (RunSummary::ToJson), where it ran (load path,
 // vehicle mass), and the settings it ran with (modes, dt, damping, road terms and seed,
 // coupling, contact model and patch, approach). `study replay --json` prints the same shape.
+// A measured road's data and roughness (EstimateRoughness), for simulate --json's settings.
+nlohmann::json MeasuredProfileJson(const CaseConfig& config, const CaseRunner& runner);
 nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const CaseRunner& runner,
                        const Crossing& crossing, double path_y, double vehicle_mass_kg);
 
