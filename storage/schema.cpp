@@ -127,6 +127,10 @@ CREATE TABLE cell_effect_stats (
   p95_ci_low  REAL,                         -- order statistics holding the true p95 with >= 95 %
   p95_ci_high REAL,                         -- (NULL: too few samples; README, "Statistics")
   p95_upper95 REAL,                         -- the characteristic value: p95 at 95 % confidence
+  gumbel_loc   REAL,                        -- Gumbel fit by maximum likelihood (NULL: n < 10)
+  gumbel_scale REAL,
+  gumbel_ad    REAL,                        -- its Anderson-Darling A*^2: rejected at 5 % > 0.757
+  gumbel_p999  REAL,                        -- the fit's 0.999 quantile
   PRIMARY KEY (cell_id, effect_id)
 ) WITHOUT ROWID;
 
@@ -152,7 +156,8 @@ SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg,
        CASE WHEN e.kind = 'deflection' THEN e.label END AS point,
        s.n, s.mean, s.std, s.ci95_low, s.ci95_high, s.p50, s.p90, s.p95, s.p99, s.max,
        e.label AS effect, e.kind, e.unit, e.effect_index, c.traffic, c.cell_index,
-       s.p95_ci_low, s.p95_ci_high, s.p95_upper95
+       s.p95_ci_low, s.p95_ci_high, s.p95_upper95,
+       s.gumbel_loc, s.gumbel_scale, s.gumbel_ad, s.gumbel_p999
 FROM cell_effect_stats s
 JOIN cells c ON c.id = s.cell_id
 JOIN effects e ON e.id = s.effect_id;
@@ -225,21 +230,32 @@ const std::string& SchemaSql() {
   return sql;
 }
 
-const std::string& MigrateVersion2Sql() {
-  static const std::string sql = R"sql(
+const std::string& MigrateSql(int version) {
+  // Version 3 added cells.traffic, the p95's bounds and the parameters tables; version 4 the
+  // Gumbel fit's columns.
+  static const std::string v3 = R"sql(
 ALTER TABLE cells ADD COLUMN traffic TEXT NOT NULL DEFAULT '';
 ALTER TABLE cell_effect_stats ADD COLUMN p95_ci_low REAL;
 ALTER TABLE cell_effect_stats ADD COLUMN p95_ci_high REAL;
 ALTER TABLE cell_effect_stats ADD COLUMN p95_upper95 REAL;
-
+)sql" + ParametersTablesSql();
+  static const std::string v4 = R"sql(
+ALTER TABLE cell_effect_stats ADD COLUMN gumbel_loc REAL;
+ALTER TABLE cell_effect_stats ADD COLUMN gumbel_scale REAL;
+ALTER TABLE cell_effect_stats ADD COLUMN gumbel_ad REAL;
+ALTER TABLE cell_effect_stats ADD COLUMN gumbel_p999 REAL;
+)sql";
+  static const std::string views = R"sql(
 DROP VIEW IF EXISTS daf_stats;
 DROP VIEW IF EXISTS daf_envelope;
 DROP VIEW IF EXISTS points;
 DROP VIEW IF EXISTS sample_points;
 DROP VIEW IF EXISTS cell_point_stats;
 DROP VIEW IF EXISTS cell_summary;
-)sql" + ParametersTablesSql() + ViewsSql();
-  return sql;
+DROP VIEW IF EXISTS sample_parameter_values;
+)sql" + ViewsSql();
+  static const std::string from2 = v3 + v4 + views, from3 = v4 + views;
+  return version == 2 ? from2 : from3;
 }
 
 const std::string& OldVersionViewsSql(int version) {
@@ -256,9 +272,16 @@ SELECT NULL AS study_id, NULL AS cell_index, NULL AS sample_index, NULL AS sampl
   // Version 1's cell_effect_stats is Version1ViewsSql's, with the columns already.
   static const std::string v2 = common + R"sql(
 CREATE TEMP VIEW cell_effect_stats AS
-SELECT *, NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95 FROM main.cell_effect_stats;
+SELECT *, NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95, NULL AS gumbel_loc,
+       NULL AS gumbel_scale, NULL AS gumbel_ad, NULL AS gumbel_p999 FROM main.cell_effect_stats;
 )sql";
-  return version == 2 ? v2 : common;
+  // Version 3 lacks only the Gumbel columns.
+  static const std::string v3 = R"sql(
+CREATE TEMP VIEW cell_effect_stats AS
+SELECT *, NULL AS gumbel_loc, NULL AS gumbel_scale, NULL AS gumbel_ad, NULL AS gumbel_p999
+FROM main.cell_effect_stats;
+)sql";
+  return version == 3 ? v3 : version == 2 ? v2 : common;
 }
 
 const std::string& Version1ViewsSql() {
@@ -276,7 +299,8 @@ FROM main.sample_points;
 
 CREATE TEMP VIEW cell_effect_stats AS
 SELECT cell_id, point_id AS effect_id, n, mean, std, ci95_low, ci95_high, p50, p90, p95, p99, max,
-       NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95
+       NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95, NULL AS gumbel_loc,
+       NULL AS gumbel_scale, NULL AS gumbel_ad, NULL AS gumbel_p999
 FROM main.cell_point_stats;
 
 CREATE TEMP VIEW daf_stats AS

@@ -4,9 +4,10 @@
 // and state), its cells (one road, speed, load path and vehicle mass each), its load effects
 // (deflections, moments, reactions, shears: kind, unit, location), every sample (one coupled run)
 // and every sample's result for every effect, the statistics derived from them, and a log of
-// commits for progress and rates, and the vehicle parameters drawn per sample. Version 3;
-// version 2 (bridgemc 0.2) lacked `parameters`, `sample_parameters` (no parameter was drawn) and
-// `cells.traffic` (no grid over traffic): opened for writing it gains them (MigrateVersion2Sql),
+// commits for progress and rates, and the vehicle parameters drawn per sample. Version 4;
+// version 3 (bridgemc 0.3) lacked the Gumbel fit's columns of cell_effect_stats; version 2
+// (bridgemc 0.2) also `parameters`, `sample_parameters` (no parameter was drawn) and
+// `cells.traffic` (no grid over traffic): opened for writing either gains them (MigrateSql),
 // read-only it shows them empty (OldVersionViewsSql). Version 1 (bridgemc 0.1) had `points`,
 // `sample_points` and `cell_point_stats` tables of deflections only: later versions keep them as
 // views over the deflection effects, so queries written for version 1 still run.
@@ -29,16 +30,17 @@
 
 namespace bridgemc::storage {
 
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
 constexpr int kApplicationId = 0x42524D43;  // "BRMC"
 
 // The DDL of version kSchemaVersion (tables, indexes, views).
 const std::string& SchemaSql();
-// Brings a version-2 file to version 3: cells.traffic (''), the p95's bounds (NULL until the
-// statistics are recomputed), the parameters tables (empty), the views made again.
-const std::string& MigrateVersion2Sql();
-// Temporary views that show what version 3 added for a read-only file of version 1 or 2: cells
-// with traffic '', the parameters tables empty, the p95's bounds NULL.
+// Brings a version-2 or -3 file to version 4: (from 2) cells.traffic (''), the p95's bounds, the
+// parameters tables (empty); the Gumbel fit's columns (NULL until the statistics are
+// recomputed); the views made again.
+const std::string& MigrateSql(int version);
+// Temporary views that show what later versions added for a read-only file of version 1, 2 or 3:
+// cells with traffic '', the parameters tables empty, the p95's bounds and the Gumbel fit NULL.
 const std::string& OldVersionViewsSql(int version);
 // Temporary views that show a version-1 file as version 2 to this connection (effects,
 // sample_effects, cell_effect_stats, and daf_stats / daf_envelope with their effect columns).

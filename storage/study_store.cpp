@@ -138,6 +138,7 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
   auto db = std::make_unique<Database>(
       path, read_only ? Database::Mode::kReadOnly : Database::Mode::kReadWrite, vfs);
   std::int64_t app = 0, version = 0;
+  int migrated_from = 0;
   try {
     app = db->QueryInt("PRAGMA application_id").value_or(0);
     version = db->QueryInt("PRAGMA user_version").value_or(0);
@@ -164,18 +165,21 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
                                          std::to_string(version) + ", this bridgemc reads 1 to " +
                                          std::to_string(kSchemaVersion));
   if (!read_only) ConfigureConnection(*db);
-  if (version == 2 && !read_only) {
+  if ((version == 2 || version == 3) && !read_only) {
     // Version 3 added cells.traffic and the parameters tables: a version-2 study (which has
-    // neither a traffic grid nor drawn parameters) gains them, '' and empty, with the views made
-    // again, and is a version-3 file from then on.
+    // neither a traffic grid nor drawn parameters) gains them, '' and empty; version 4 the Gumbel
+    // columns, NULL until the statistics are recomputed. The views are made again, and the file
+    // is a version-4 file from then on.
     Transaction tx(*db);
-    db->Exec(MigrateVersion2Sql());
+    migrated_from = static_cast<int>(version);
+    db->Exec(MigrateSql(static_cast<int>(version)));
     db->Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
     tx.Commit();
     version = kSchemaVersion;
   }
   std::unique_ptr<StudyStore> store(new StudyStore(std::move(db)));
   store->version_ = static_cast<int>(version);
+  store->migrated_from_ = migrated_from;
   std::vector<std::string> problems;
   store->CheckStructure(&problems);
   if (!check && !problems.empty()) return store;  // CheckInvariants() will list them
@@ -252,7 +256,7 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
       return;
     }
   }
-  if (version_ < 3 && !old_views_) {
+  if (version_ < kSchemaVersion && !old_views_) {
     db_->Exec(OldVersionViewsSql(version_));
     old_views_ = true;
   }
@@ -690,8 +694,8 @@ void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {
       .Run();
   Statement ins = db_->Prepare(
       "INSERT INTO cell_effect_stats (cell_id, effect_id, n, mean, std, ci95_low, ci95_high, p50, "
-      "p90, p95, p99, max, p95_ci_low, p95_ci_high, p95_upper95) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "p90, p95, p99, max, p95_ci_low, p95_ci_high, p95_upper95, gumbel_loc, gumbel_scale, "
+      "gumbel_ad, gumbel_p999) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   auto bind = [&](int i, double v) {
     if (std::isfinite(v)) {
       ins.Bind(i, v);
@@ -715,6 +719,10 @@ void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {
     bind(13, r.p95_ci_low);
     bind(14, r.p95_ci_high);
     bind(15, r.p95_upper95);
+    bind(16, r.gumbel_loc);
+    bind(17, r.gumbel_scale);
+    bind(18, r.gumbel_ad);
+    bind(19, r.gumbel_p999);
     ins.Run();
   }
   tx.Commit();
@@ -868,7 +876,8 @@ std::vector<CellStatsRow> StudyStore::CellStatistics() {
   Statement s = db_->Prepare(
       "SELECT c.cell_index, e.effect_index, c.road_class, c.load_path, c.traffic, e.label, "
       "c.speed_kmh, c.vehicle_mass_kg, e.kind, s.n, s.mean, s.std, s.ci95_low, s.ci95_high, "
-      "s.p50, s.p90, s.p95, s.p99, s.max, s.p95_ci_low, s.p95_ci_high, s.p95_upper95 FROM "
+      "s.p50, s.p90, s.p95, s.p99, s.max, s.p95_ci_low, s.p95_ci_high, s.p95_upper95, "
+      "s.gumbel_loc, s.gumbel_scale, s.gumbel_ad, s.gumbel_p999 FROM "
       "cell_effect_stats s JOIN cells c ON c.id = "
       "s.cell_id JOIN effects e ON e.id = s.effect_id WHERE c.study_id = ? ORDER BY c.cell_index, "
       "e.effect_index");
@@ -892,6 +901,8 @@ std::vector<CellStatsRow> StudyStore::CellStatistics() {
     t.mean = value(10), t.std = value(11), t.ci95_low = value(12), t.ci95_high = value(13);
     t.p50 = value(14), t.p90 = value(15), t.p95 = value(16), t.p99 = value(17), t.max = value(18);
     t.p95_ci_low = value(19), t.p95_ci_high = value(20), t.p95_upper95 = value(21);
+    t.gumbel_loc = value(22), t.gumbel_scale = value(23), t.gumbel_ad = value(24);
+    t.gumbel_p999 = value(25);
     rows.push_back(std::move(r));
   }
   return rows;

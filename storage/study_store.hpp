@@ -78,6 +78,8 @@ struct StatsRow {
          max = 0;
   // The p95's distribution-free bounds (daf_statistics.hpp); NaN: too few samples.
   double p95_ci_low = 0, p95_ci_high = 0, p95_upper95 = 0;
+  // The Gumbel fit (daf_statistics.hpp): location, scale, A*^2, 0.999 quantile; NaN: n < 10.
+  double gumbel_loc = 0, gumbel_scale = 0, gumbel_ad = 0, gumbel_p999 = 0;
 };
 
 // Progress of a study as `status` shows it.
@@ -135,9 +137,12 @@ class StudyStore {
   std::vector<CellRow> Cells();
   std::vector<EffectRow> Effects();
   std::vector<ParameterRow> Parameters();
-  // The file's schema version: kSchemaVersion, or 1 or 2 for a read-only file of bridgemc 0.1
-  // or 0.2 (a version-2 file opened for writing is brought to version 3).
+  // The file's schema version: kSchemaVersion, or 1, 2 or 3 for a read-only file of bridgemc
+  // 0.1, 0.2 or 0.3 (a version-2 or -3 file opened for writing is brought to version 4).
   int schema_version() const { return version_; }
+  // The version this connection migrated the file from when it opened it (0: none): its
+  // statistics then lack what the newer version adds until they are recomputed.
+  int migrated_from() const { return migrated_from_; }
 
   // Lifecycle writes (see study/lifecycle.hpp for the state machine).
   void MarkRunning(long pid, const std::string& host);
@@ -196,6 +201,7 @@ class StudyStore {
   std::vector<EffectKind> effect_kind_;     // effect index -> kind
   std::vector<std::int64_t> parameter_id_;  // parameter index -> row id
   int version_ = kSchemaVersion;
+  int migrated_from_ = 0;
   bool v1_views_ = false;                      // Version1ViewsSql() made on this connection
   bool old_views_ = false;                     // OldVersionViewsSql() made on it
   unsigned long long device_ = 0, inode_ = 0;  // the file opened

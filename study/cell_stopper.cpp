@@ -1,5 +1,6 @@
 #include "cell_stopper.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "daf_statistics.hpp"
@@ -7,7 +8,7 @@
 namespace bridgemc::study {
 
 CellStopper::CellStopper(const StoppingRule& rule, int budget, int points)
-    : rule_(rule), budget_(budget), sum_(points, 0.0), sum2_(points, 0.0) {}
+    : rule_(rule), budget_(budget), sum_(points, 0.0), sum2_(points, 0.0), values_(points) {}
 
 bool CellStopper::Add(int index, bool ok, const std::vector<double>& daf) {
   if (stopped() || index < prefix_) return false;
@@ -21,6 +22,7 @@ bool CellStopper::Add(int index, bool ok, const std::vector<double>& daf) {
       for (std::size_t p = 0; p < sum_.size(); ++p) {
         sum_[p] += it->second.daf[p];
         sum2_[p] += it->second.daf[p] * it->second.daf[p];
+        if (rule_.p95_ci_width > 0) values_[p].push_back(it->second.daf[p]);
       }
     }
     pending_.erase(it);
@@ -39,10 +41,24 @@ bool CellStopper::CheckpointMet() const {
   if ((prefix_ - rule_.min_samples) % rule_.check_every != 0) return false;
   if (ok_ < 2) return false;
   const double n = static_cast<double>(ok_);
-  const double t = StudentT975(ok_ - 1);
-  for (std::size_t p = 0; p < sum_.size(); ++p) {
-    const double var = std::max(0.0, (sum2_[p] - sum_[p] * sum_[p] / n) / (n - 1));
-    if (t * std::sqrt(var / n) > rule_.ci95_half_width) return false;
+  if (rule_.ci95_half_width > 0) {
+    const double t = StudentT975(ok_ - 1);
+    for (std::size_t p = 0; p < sum_.size(); ++p) {
+      const double var = std::max(0.0, (sum2_[p] - sum_[p] * sum_[p] / n) / (n - 1));
+      if (t * std::sqrt(var / n) > rule_.ci95_half_width) return false;
+    }
+  }
+  if (rule_.p95_ci_width > 0) {
+    long low, high, upper;
+    OrderStatisticBounds(ok_, 0.95, 0.95, &low, &high, &upper);
+    if (low < 0 || high < 0) return false;  // too few samples for the interval
+    for (const std::vector<double>& v : values_) {
+      std::vector<double> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      if (sorted[static_cast<std::size_t>(high)] - sorted[static_cast<std::size_t>(low)] >
+          rule_.p95_ci_width)
+        return false;
+    }
   }
   return true;
 }

@@ -1,7 +1,10 @@
 // The stopping rule of one cell. Samples arrive in any order (threads finish when they finish);
 // the rule only ever looks at the contiguous prefix 0..n-1 of the cell's samples, and only at the
 // checkpoints n = min_samples, min_samples + check_every, ..., so whether and where a cell stops
-// is a function of the samples' values alone, never of timing or of resumes.
+// is a function of the samples' values alone, never of timing or of resumes. It watches the
+// mean's 95 % half-width (running sums) and, if asked, the width of the p95's order-statistic
+// interval (the prefix's values kept per effect, sorted at each checkpoint: the bounds are those
+// Summarise stores, OrderStatisticBounds of the successful samples).
 #pragma once
 
 #include <map>
@@ -40,6 +43,7 @@ class CellStopper {
   int n_used_ = -1;
   long ok_ = 0;
   std::vector<double> sum_, sum2_;
+  std::vector<std::vector<double>> values_;  // per effect, the prefix's successful values
   std::map<int, Pending> pending_;
 };
 

@@ -53,9 +53,61 @@ void OrderStatisticBounds(long n, double p, double confidence, long* low, long* 
   if (k < n) *upper = k;
 }
 
+GumbelFit FitGumbel(const std::vector<double>& values) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  GumbelFit f{nan, nan, nan, nan};
+  const auto n = static_cast<double>(values.size());
+  if (values.size() < static_cast<std::size_t>(kMinGumbelSamples)) return f;
+  double mean = 0;
+  for (double v : values) mean += v / n;
+  double ss = 0;
+  for (double v : values) ss += (v - mean) * (v - mean);
+  const double sd = std::sqrt(ss / (n - 1));
+  const auto [lo_it, hi_it] = std::minmax_element(values.begin(), values.end());
+  if (*lo_it == *hi_it || !std::isfinite(sd)) return f;  // no spread: no distribution to fit
+  // The likelihood equation for the scale: g(s) = mean - sum x e^{-x/s} / sum e^{-x/s} - s = 0,
+  // x taken from the smallest value (every weight <= 1, the smallest's 1: no overflow). g > 0 as
+  // s -> 0 (the weighted mean tends to the smallest value) and g < 0 for s >= 10 sd: bisect.
+  const double least = *lo_it;
+  auto g = [&](double scale) {
+    double sw = 0, swx = 0;
+    for (double v : values) {
+      const double w = std::exp(-(v - least) / scale);
+      sw += w, swx += w * (v - least);
+    }
+    return (mean - least) - swx / sw - scale;
+  };
+  double lo = 1e-6 * sd, hi = 10 * sd;
+  if (!(g(lo) > 0 && g(hi) < 0)) return f;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (g(mid) > 0 ? lo : hi) = mid;
+  }
+  f.scale = 0.5 * (lo + hi);
+  double sw = 0;
+  for (double v : values) sw += std::exp(-(v - least) / f.scale);
+  f.loc = least - f.scale * std::log(sw / n);
+  // Anderson-Darling on the fitted F, values ascending: A^2 = -n - (1/n) sum (2i - 1)
+  // [ln F(x_(i)) + ln(1 - F(x_(n+1-i)))].
+  std::vector<double> u = values;
+  std::sort(u.begin(), u.end());
+  for (double& v : u) v = std::exp(-std::exp(-(v - f.loc) / f.scale));
+  const double tiny = 1e-300;
+  double a2 = 0;
+  const std::size_t m = u.size();
+  for (std::size_t i = 0; i < m; ++i)
+    a2 += (2.0 * i + 1) *
+          (std::log(std::max(u[i], tiny)) + std::log(std::max(1 - u[m - 1 - i], tiny)));
+  a2 = -n - a2 / n;
+  f.ad = a2 * (1 + 0.2 / std::sqrt(n));
+  f.p999 = f.loc - f.scale * std::log(-std::log(0.999));
+  return f;
+}
+
 DafSummary Summarise(const std::vector<double>& values) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  DafSummary s{0, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan};
+  DafSummary s{0, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan};
   s.n = static_cast<long>(values.size());
   if (s.n == 0) return s;
   double sum = 0;
@@ -81,6 +133,9 @@ DafSummary Summarise(const std::vector<double>& values) {
   if (low >= 0) s.p95_ci_low = sorted[low];
   if (high >= 0) s.p95_ci_high = sorted[high];
   if (upper >= 0) s.p95_upper95 = sorted[upper];
+  const GumbelFit gumbel = FitGumbel(values);
+  s.gumbel_loc = gumbel.loc, s.gumbel_scale = gumbel.scale;
+  s.gumbel_ad = gumbel.ad, s.gumbel_p999 = gumbel.p999;
   return s;
 }
 

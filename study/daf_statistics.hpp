@@ -13,6 +13,14 @@
 //    with probability >= 95 % (a DAF not exceeded with 95 % probability, at 95 % confidence).
 // A bound the sample is too small for (r < 0, s or k beyond the largest; n < 59 for the
 // characteristic value) is NaN (NULL in the file).
+//
+// The tail beyond the data: a Gumbel distribution F(x) = exp(-exp(-(x - loc) / scale)) (the
+// limit law of maxima, which a DAF is a ratio of) fitted by maximum likelihood (FitGumbel), its
+// goodness of fit as Anderson-Darling's A^2 against the fitted F, modified for estimated
+// parameters to A*^2 = A^2 (1 + 0.2 / sqrt(n)) (Stephens 1977; D'Agostino and Stephens 1986,
+// table 4.17): the fit is rejected at 5 % when A*^2 > 0.757 (a test checks that rate on Gumbel
+// samples), and gumbel_p999 = loc - scale ln(-ln 0.999), the DAF one crossing in a thousand
+// exceeds, means something only where the fit holds. NaN for n < kMinGumbelSamples.
 #pragma once
 
 #include <vector>
@@ -24,7 +32,18 @@ struct DafSummary {
   // NaN where undefined: everything for n = 0, std and the interval for n = 1.
   double mean, std, ci95_low, ci95_high, p50, p90, p95, p99, max;
   double p95_ci_low, p95_ci_high, p95_upper95;
+  double gumbel_loc, gumbel_scale, gumbel_ad, gumbel_p999;
 };
+
+// The Gumbel fit of a sample: location, scale (maximum likelihood), A*^2 and the 0.999 quantile.
+struct GumbelFit {
+  double loc, scale, ad, p999;
+};
+constexpr long kMinGumbelSamples = 10;
+// The 5 % critical value of A*^2 for a Gumbel fit with both parameters estimated.
+constexpr double kGumbelAd5 = 0.757;
+// NaN everywhere for fewer than kMinGumbelSamples values or no spread.
+GumbelFit FitGumbel(const std::vector<double>& values);
 
 // 0-based order-statistic indices for the p-quantile of n samples: *low, *high (two-sided,
 // each tail <= (1 - confidence) / 2) and *upper (one-sided, <= 1 - confidence); -1 where n is too

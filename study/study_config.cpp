@@ -29,6 +29,8 @@ std::string ArLabel(double ar) {
 bool StoppingRule::IsValid(std::string* error) const {
   if (!std::isfinite(ci95_half_width) || ci95_half_width < 0)
     return Fail(error, "stopping.ci95_half_width: must be >= 0");
+  if (!std::isfinite(p95_ci_width) || p95_ci_width < 0)
+    return Fail(error, "stopping.p95_ci_width: must be >= 0");
   if (min_samples < 2) return Fail(error, "stopping.min_samples: must be >= 2");
   if (check_every < 1) return Fail(error, "stopping.check_every: must be >= 1");
   return true;
@@ -411,7 +413,10 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
   }
   if (r.Has("stopping")) {
     ObjectReader s = r.Object("stopping");
-    c.stopping.ci95_half_width = s.Number("ci95_half_width");
+    if (!s.Has("ci95_half_width") && !s.Has("p95_ci_width"))
+      throw ConfigError(s.path(), "needs ci95_half_width, p95_ci_width or both");
+    s.Optional("ci95_half_width", &c.stopping.ci95_half_width);
+    s.Optional("p95_ci_width", &c.stopping.p95_ci_width);
     s.Optional("min_samples", &c.stopping.min_samples);
     s.Optional("check_every", &c.stopping.check_every);
     s.Finish();

@@ -31,15 +31,19 @@ bool RoadSeedingFromName(const std::string& name, RoadSeeding* seeding);
 
 struct StoppingRule {
   // Stop a cell once the 95 % confidence half-width of its mean DAF is below this at every
-  // point; 0 switches the rule off (every cell runs its full budget).
+  // effect; 0: not watched.
   double ci95_half_width = 0.0;
+  // ... and (if > 0) once the width p95_ci_high - p95_ci_low of the two-sided 95 % order-statistic
+  // interval of its p95 is below this at every effect (it exists from n = 72 on). Both 0: the
+  // rule is off (every cell runs its full budget); both given: both must hold.
+  double p95_ci_width = 0.0;
   // Samples a cell must have before the rule is first checked.
   int min_samples = 32;
   // After that, the rule is checked every this many samples (on the first n samples of the
   // cell in index order, so the decision does not depend on timing).
   int check_every = 16;
 
-  bool enabled() const { return ci95_half_width > 0; }
+  bool enabled() const { return ci95_half_width > 0 || p95_ci_width > 0; }
   bool IsValid(std::string* error) const;
 };
 

@@ -228,7 +228,7 @@ std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
       const DafSummary d = Summarise(values[p]);
       rows.push_back({cell.cell_index, static_cast<int>(p), d.n, d.mean, d.std, d.ci95_low,
                       d.ci95_high, d.p50, d.p90, d.p95, d.p99, d.max, d.p95_ci_low, d.p95_ci_high,
-                      d.p95_upper95});
+                      d.p95_upper95, d.gumbel_loc, d.gumbel_scale, d.gumbel_ad, d.gumbel_p999});
     }
   }
   return rows;

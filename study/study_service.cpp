@@ -119,9 +119,21 @@ ServiceResult ResumeStudy(const std::string& db_arg, const ServiceOptions& optio
   try {
     auto store = StudyStore::Open(db, false);
     const storage::StudyRow row = store->Study();
-    if (row.state == StudyState::kComplete)
+    if (row.state == StudyState::kComplete) {
+      // A complete study of an older schema, just migrated: its statistics gain the new columns.
+      if (store->migrated_from() > 0) {
+        UpdateStatistics(*store);
+        return Result(Outcome::kNothingToDo,
+                      "study \"" + row.name +
+                          "\" is complete already; its file was brought from "
+                          "schema " +
+                          std::to_string(store->migrated_from()) + " to " +
+                          std::to_string(storage::kSchemaVersion) +
+                          " and its statistics recomputed");
+      }
       return Result(Outcome::kNothingToDo,
                     "study \"" + row.name + "\" is complete already; nothing to resume");
+    }
     const StudyConfig config = StoredStudyConfig(*store);
     const auto mismatch = CompareWithConfig(*store, config);
     if (!mismatch.empty())

@@ -170,3 +170,104 @@ TEST_CASE("the p95's order-statistic bounds cover the true p95 as often as the b
   CHECK(std::isnan(Summarise(std::vector<double>(71, 1.0)).p95_ci_high));
   CHECK(!std::isnan(Summarise(std::vector<double>(72, 1.0)).p95_ci_high));
 }
+
+namespace {
+// x = loc - scale ln(-ln u): a Gumbel draw by inversion (std::mt19937_64, not the engine's Philox).
+std::vector<double> GumbelDraws(std::mt19937_64& g, int n, double loc, double scale) {
+  std::uniform_real_distribution<double> u(1e-300, 1.0);
+  std::vector<double> x(n);
+  for (double& v : x) v = loc - scale * std::log(-std::log(u(g)));
+  return x;
+}
+}  // namespace
+
+TEST_CASE("the Gumbel fit recovers its distribution and its A*^2 rejects at the stated rate",
+          "[physics]") {
+  std::mt19937_64 g(17);
+  // Maximum likelihood on 20000 draws of loc 1.3, scale 0.12: the estimates' sd are 1.05 and
+  // 0.78 scale / sqrt(n) (Fisher information), 8.9e-4 and 6.6e-4; held to 4 sd.
+  const GumbelFit f = FitGumbel(GumbelDraws(g, 20000, 1.3, 0.12));
+  CHECK(f.loc == Approx(1.3).margin(4 * 8.9e-4));
+  CHECK(f.scale == Approx(0.12).margin(4 * 6.6e-4));
+  // The 0.999 quantile from the fit against the closed form of the true distribution:
+  // q = 1.3 - 0.12 ln(-ln 0.999) = 2.1288; its sd from the estimates' (delta method) ~5e-3.
+  CHECK(f.p999 == Approx(1.3 - 0.12 * std::log(-std::log(0.999))).margin(0.02));
+  // Stephens' 5 % point of A*^2 with both parameters estimated, 0.757: over 2000 Gumbel samples
+  // of n = 50 and of n = 200 the fit is rejected at a rate within 3.5 binomial sd (0.017) of 5 %.
+  for (int n : {50, 200}) {
+    int rejected = 0;
+    for (int r = 0; r < 2000; ++r)
+      rejected += FitGumbel(GumbelDraws(g, n, 1.3, 0.12)).ad > kGumbelAd5;
+    INFO("n = " << n << ": rejected " << rejected << " of 2000");
+    CHECK(std::abs(rejected / 2000.0 - 0.05) < 3.5 * std::sqrt(0.05 * 0.95 / 2000));
+  }
+  // And the test has power: uniform samples of n = 200 (no tail at all) are rejected nearly
+  // always, a normal's (a lighter tail) more often than 5 %.
+  std::uniform_real_distribution<double> uni(1.0, 1.5);
+  std::normal_distribution<double> normal(1.3, 0.1);
+  int uniform_rejected = 0, normal_rejected = 0;
+  for (int r = 0; r < 200; ++r) {
+    std::vector<double> a(200), b(200);
+    for (double& v : a) v = uni(g);
+    for (double& v : b) v = normal(g);
+    uniform_rejected += FitGumbel(a).ad > kGumbelAd5;
+    normal_rejected += FitGumbel(b).ad > kGumbelAd5;
+  }
+  CHECK(uniform_rejected > 190);
+  CHECK(normal_rejected > 30);
+  // Too few samples, or none that differ: no fit.
+  CHECK(std::isnan(FitGumbel({1, 2, 3}).loc));
+  CHECK(std::isnan(FitGumbel(std::vector<double>(20, 1.2)).scale));
+  const DafSummary s = Summarise(GumbelDraws(g, 100, 1.3, 0.12));
+  CHECK(std::isfinite(s.gumbel_ad));
+}
+
+TEST_CASE("the stopping rule on the p95's interval stops where the interval first fits", "[unit]") {
+  // Exponential DAF excesses of two effects (a heavy-ish tail); the rule: the p95's two-sided
+  // order-statistic interval narrower than 0.1 at both. Checked independently: the interval's
+  // indices from the binomial written out (not OrderStatisticBounds), at every checkpoint.
+  StoppingRule rule;
+  rule.p95_ci_width = 0.1;
+  rule.min_samples = 32;
+  rule.check_every = 16;
+  std::mt19937_64 g(23);
+  std::exponential_distribution<double> ex(1 / 0.08);
+  const int budget = 4000;
+  std::vector<std::vector<double>> values(budget);
+  for (auto& v : values) v = {1 + ex(g), 1 + 0.7 * ex(g)};
+  auto width = [&](int n, int e) {
+    std::vector<double> x;
+    for (int i = 0; i < n; ++i) x.push_back(values[i][e]);
+    std::sort(x.begin(), x.end());
+    // P(B <= k) for B ~ binomial(n, 0.95), summed from the pmf in logs.
+    auto cdf = [&](int k) {
+      double c = 0;
+      for (int j = 0; j <= k; ++j)
+        c += std::exp(std::lgamma(n + 1.0) - std::lgamma(j + 1.0) - std::lgamma(n - j + 1.0) +
+                      j * std::log(0.95) + (n - j) * std::log(0.05));
+      return c;
+    };
+    int r = -1, s = -1;
+    for (int k = 0; k < n; ++k) {
+      const double c = cdf(k);
+      if (c <= 0.025) r = k;
+      if (s < 0 && c >= 0.975) s = k;
+    }
+    return r < 0 || s < 0 ? 1e9 : x[s] - x[r];
+  };
+  CellStopper stopper(rule, budget, 2);
+  int stop_at = -1;
+  for (int i = 0; i < budget && stop_at < 0; ++i)
+    if (stopper.Add(i, true, values[i])) stop_at = stopper.n_used();
+  REQUIRE(stop_at > 72);  // the interval exists from n = 72
+  CHECK((stop_at - 32) % 16 == 0);
+  CHECK(std::max(width(stop_at, 0), width(stop_at, 1)) <= 0.1);
+  for (int n = 32; n < stop_at; n += 16) CHECK(std::max(width(n, 0), width(n, 1)) > 0.1);
+  // Both criteria together: the later of the two stops.
+  rule.ci95_half_width = 0.004;  // reached near n = (1.96 x 0.08 / 0.004)^2 = 1537
+  CellStopper both(rule, budget, 2);
+  int both_at = -1;
+  for (int i = 0; i < budget && both_at < 0; ++i)
+    if (both.Add(i, true, values[i])) both_at = both.n_used();
+  CHECK(both_at > stop_at);
+}

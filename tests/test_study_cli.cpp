@@ -323,7 +323,7 @@ TEST_CASE(
   }
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
   CHECK(bytes() == before);  // reading changed nothing
-  // Resumed: the file becomes version 3 (cells.traffic '', empty parameters tables) and holds
+  // Resumed: the file becomes version 4 (cells.traffic '', empty parameters tables) and holds
   // what a new run of the same study holds, bit for bit (0.2.0's samples and this version's).
   const auto resume = Run(Exe() + " study resume --db " + db);
   REQUIRE(resume.exit_code == 0);
@@ -356,11 +356,61 @@ TEST_CASE(
   CHECK(resumed.size() == 8 * 58);
   CHECK(resumed == rows(fresh));
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->schema_version() == 3);
+  CHECK(store->schema_version() == 4);
   CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_parameters").value_or(-1) == 0);
   CHECK(store->db().QueryInt("SELECT COUNT(*) FROM daf_stats WHERE traffic = ''").value_or(0) ==
         2 * 58);
   CHECK(store->CheckInvariants().empty());
+}
+
+TEST_CASE("a schema-3 study file (bridgemc 0.3) reads as it is and gains the Gumbel fit",
+          "[study][cli]") {
+  // tests/data/study_v3.json run by bridgemc 0.3.0 (ea79f02 built in a worktree): a complete
+  // study of 2 cells of 12 samples, without the Gumbel columns. Read-only it shows them NULL and
+  // changes no byte; `resume` brings it to version 4 and recomputes its statistics, which are
+  // then those of a new run of the same study, bit for bit (0.3.0's samples are this version's).
+  testutil::TempDir dir;
+  const std::string db = CopyFixture(dir, "tests/data/study_v3.db");
+  const std::string before = FileBytes(db);
+  CHECK(Run(Exe() + " study status --db " + db).exit_code == 0);
+  const auto report = Run(Exe() + " study report --db " + db + " --json");
+  REQUIRE(report.exit_code == 0);
+  const json old_cells = json::parse(report.out)["cells"];
+  REQUIRE(old_cells.size() == 2 * 58);
+  CHECK(old_cells[0]["gumbel_ad"].is_null());
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
+  {
+    auto store = bridgemc::storage::StudyStore::Open(db, true);
+    CHECK(store->schema_version() == 3);
+    CHECK(store->CheckInvariants().empty());
+  }
+  CHECK(FileBytes(db) == before);
+  const auto resume = Run(Exe() + " study resume --db " + db);
+  CHECK_THAT(resume.out, Catch::Contains("brought from schema 3 to 4"));
+  const std::string fresh = dir.File("fresh.sqlite");
+  {
+    std::ifstream in(testutil::Source("tests/data/study_v3.json"));
+    json j = json::parse(in);
+    j["base"] = testutil::Source("examples/paper.json");
+    testutil::WriteJson(dir.File("fresh.json"), j);
+  }
+  REQUIRE(Run(Exe() + " study run " + dir.File("fresh.json") + " --db " + fresh).exit_code == 0);
+  auto stats = [](const std::string& file) {
+    auto store = bridgemc::storage::StudyStore::Open(file, true);
+    CHECK(store->schema_version() == 4);
+    std::vector<std::vector<double>> out;
+    for (const auto& c : store->CellStatistics()) {
+      const auto& t = c.stats;
+      out.push_back({double(t.cell_index), double(t.effect_index), t.mean, t.p95,
+                     t.gumbel_loc, t.gumbel_scale, t.gumbel_ad, t.gumbel_p999});
+    }
+    return out;
+  };
+  const auto migrated = stats(db);
+  REQUIRE(migrated.size() == 2 * 58);
+  CHECK(std::isfinite(migrated[0][6]));  // gumbel_ad
+  CHECK(migrated == stats(fresh));
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
 }
 
 TEST_CASE("study replay reruns any stored sample to the file's bits, with its history",

@@ -233,7 +233,11 @@ Json StatsJson(const storage::CellStatsRow& c) {
           {"max", num(t.max)},
           {"p95_ci_low", num(t.p95_ci_low)},
           {"p95_ci_high", num(t.p95_ci_high)},
-          {"p95_upper95", num(t.p95_upper95)}};
+          {"p95_upper95", num(t.p95_upper95)},
+          {"gumbel_loc", num(t.gumbel_loc)},
+          {"gumbel_scale", num(t.gumbel_scale)},
+          {"gumbel_ad", num(t.gumbel_ad)},
+          {"gumbel_p999", num(t.gumbel_p999)}};
 }
 
 int Report(const std::vector<std::string>& args) {
@@ -257,17 +261,18 @@ int Report(const std::vector<std::string>& args) {
     if (vm.count("csv") && vm.count("cells")) {
       std::printf(
           "cell_index,road_class,speed_kmh,load_path,vehicle_mass_kg,traffic,effect,kind,unit,n,"
-          "mean,std,ci95_low,ci95_high,p50,p90,p95,p99,max,p95_ci_low,p95_ci_high,p95_upper95\n");
+          "mean,std,ci95_low,ci95_high,p50,p90,p95,p99,max,p95_ci_low,p95_ci_high,p95_upper95,"
+          "gumbel_loc,gumbel_scale,gumbel_ad,gumbel_p999\n");
       for (const auto& c : cells) {
         const storage::StatsRow& t = c.stats;
         std::printf(
             "%d,%s,%g,%s,%g,%s,%s,%s,%s,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-            "%.17g,%.17g,%.17g,%.17g\n",
+            "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
             c.cell_index, Csv(c.road_class).c_str(), c.speed_kmh, Csv(c.load_path).c_str(),
             c.vehicle_mass_kg, Csv(c.traffic).c_str(), Csv(c.effect).c_str(),
             Csv(Info(c.kind).name).c_str(), Csv(Info(c.kind).unit).c_str(), t.n, t.mean, t.std,
             t.ci95_low, t.ci95_high, t.p50, t.p90, t.p95, t.p99, t.max, t.p95_ci_low, t.p95_ci_high,
-            t.p95_upper95);
+            t.p95_upper95, t.gumbel_loc, t.gumbel_scale, t.gumbel_ad, t.gumbel_p999);
       }
       return kOk;
     }
