@@ -544,23 +544,26 @@ void StudyStore::MarkState(StudyState state, const std::string& error) {
   s.Bind(5, study_id_).Run();
 }
 
-std::map<int, std::vector<StudyStore::StoredSample>> StudyStore::LoadSamples() {
+void StudyStore::ForEachCellSamples(
+    const std::function<void(int, const std::vector<StoredSample>&)>& visit) {
   // One ordered pass: a failed sample has no sample_effects and comes back as a single row. Every
-  // row is checked: an edited file must be refused here, not crash the runner later.
+  // row is checked: an edited file must be refused here, not crash the runner later. One cell's
+  // samples are held at a time, handed over when the next cell begins.
   Statement s = db_->Prepare(
       "SELECT c.cell_index, s.sample_index, s.status, e.effect_index, se.daf FROM samples s "
       "JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_effects se ON se.sample_id = s.id "
       "LEFT JOIN effects e ON e.id = se.effect_id WHERE c.study_id = ? "
       "ORDER BY c.cell_index, s.sample_index, e.effect_index");
   s.Bind(1, study_id_);
-  std::map<int, std::vector<StoredSample>> out;
+  std::vector<StoredSample> cell;  // the current cell's samples
   const std::size_t np = effect_id_.size();
   std::vector<std::size_t> seen;  // points seen of the current sample
   auto bad = [&](const std::string& what) {
     throw SqliteError(SQLITE_CORRUPT, db_->path() + ": a damaged or edited study file: " + what +
                                           " (bridgemc study verify lists every problem)");
   };
-  auto finish = [&](std::vector<StoredSample>& cell, int cell_index) {
+  // The last sample of the current cell complete: every effect's result.
+  auto finish_sample = [&](int cell_index) {
     if (cell.empty()) return;
     const StoredSample& last = cell.back();
     if (last.ok && seen.size() != np)
@@ -572,10 +575,13 @@ std::map<int, std::vector<StudyStore::StoredSample>> StudyStore::LoadSamples() {
     const int cell_index = static_cast<int>(s.Int(0));
     const auto index = s.Int(1);
     const std::string status = s.Text(2);
-    auto& cell = out[cell_index];
     const int budget = CellBudget(cell_index);
-    if (cell.empty() || cell.back().index != index || cell_index != current_cell) {
-      if (current_cell >= 0) finish(out[current_cell], current_cell);
+    if (cell_index != current_cell || cell.empty() || cell.back().index != index) {
+      if (current_cell >= 0) finish_sample(current_cell);
+      if (cell_index != current_cell && current_cell >= 0) {
+        visit(current_cell, cell);
+        cell.clear();
+      }
       current_cell = cell_index;
       if (index < 0 || index >= budget)
         bad("cell " + std::to_string(cell_index) + " holds sample index " + std::to_string(index) +
@@ -601,8 +607,10 @@ std::map<int, std::vector<StudyStore::StoredSample>> StudyStore::LoadSamples() {
     sample.daf[static_cast<std::size_t>(p)] = daf;
     seen.push_back(static_cast<std::size_t>(p));
   }
-  if (current_cell >= 0) finish(out[current_cell], current_cell);
-  return out;
+  if (current_cell >= 0) {
+    finish_sample(current_cell);
+    visit(current_cell, cell);
+  }
 }
 
 long StudyStore::SamplesDone() {
@@ -627,6 +635,8 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
   Statement par = db_->Prepare(
       "INSERT INTO sample_parameters (sample_id, parameter_id, value) VALUES (?, ?, ?)");
   const std::size_t ne = effect_id_.size(), npar = parameter_id_.size();
+  const std::int64_t done_before = samples_done_ >= 0 ? samples_done_ : SamplesDone();
+  std::int64_t inserted = 0, deleted = 0;
   for (const SampleRecord& r : samples) {
     const auto cell = cell_id_.find(r.cell_index);
     if (cell == cell_id_.end() || r.sample_index < 0 ||
@@ -651,6 +661,7 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
     ins.Bind(9, static_cast<std::int64_t>(r.steps)).Bind(10, r.wall_s);
     ins.Run();
     if (sqlite3_changes(db_->handle()) == 0) continue;  // already stored
+    ++inserted;
     const std::int64_t id = db_->LastInsertId();
     for (std::size_t i = 0; i < npar; ++i)
       par.Bind(1, id).Bind(2, parameter_id_[i]).Bind(3, r.parameters[i]).Run();
@@ -674,16 +685,18 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
         .Bind(1, cell)
         .Bind(2, s.n_used)
         .Run();
+    deleted += sqlite3_changes(db_->handle());
   }
-  db_->Prepare(
-         "INSERT INTO commits (study_id, at_unix, samples_done) SELECT ?, ?, COUNT(*) FROM samples "
-         "s "
-         "JOIN cells c ON c.id = s.cell_id WHERE c.study_id = ?")
+  // The log's count: kept from the rows this connection inserted and deleted (the run lock makes
+  // it the only writer), counted once per connection, not over every sample at every commit.
+  const std::int64_t done = done_before + inserted - deleted;
+  db_->Prepare("INSERT INTO commits (study_id, at_unix, samples_done) VALUES (?, ?, ?)")
       .Bind(1, study_id_)
       .Bind(2, UnixNow())
-      .Bind(3, study_id_)
+      .Bind(3, done)
       .Run();
   tx.Commit();
+  samples_done_ = done;
 }
 
 void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {

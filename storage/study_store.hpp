@@ -4,11 +4,13 @@
 // A file is checked before it is trusted. Open() refuses (SqliteError, SQLITE_CORRUPT or
 // SQLITE_NOTADB) a file whose structure or cheap invariants are broken: a missing table or column,
 // not exactly one study, an unknown state, cells or points that are not numbered 0..n-1, a sample
-// index outside its cell's budget. LoadSamples() checks every row it reads. CheckInvariants()
-// makes the full pass (SQLite's integrity check, foreign keys, every sample and its points) for
-// `study verify`. No edited or damaged file makes the program crash: it says what is wrong.
+// index outside its cell's budget. ForEachCellSamples() checks every row it reads.
+// CheckInvariants() makes the full pass (SQLite's integrity check, foreign keys, every sample and
+// its points) for `study verify`. No edited or damaged file makes the program crash: it says what
+// is wrong.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -154,7 +156,10 @@ class StudyStore {
     bool ok = true;
     std::vector<double> daf;  // per effect index; empty for a failed sample
   };
-  std::map<int, std::vector<StoredSample>> LoadSamples();
+  // Every stored sample, cell by cell in cell_index order (cells without samples skipped), each
+  // cell's in sample_index order: one cell is in memory at a time (a study of 10^6 samples holds
+  // one cell's, not the study's). Throws SqliteError (SQLITE_CORRUPT) on a damaged row.
+  void ForEachCellSamples(const std::function<void(int, const std::vector<StoredSample>&)>& visit);
   // One stored sample as its record (effects in effect order, drawn parameters in parameter
   // order; wall_s as stored), or nothing if the file does not hold it.
   std::optional<SampleRecord> LoadSample(int cell_index, int sample_index);
@@ -202,8 +207,10 @@ class StudyStore {
   std::vector<std::int64_t> parameter_id_;  // parameter index -> row id
   int version_ = kSchemaVersion;
   int migrated_from_ = 0;
-  bool v1_views_ = false;                      // Version1ViewsSql() made on this connection
-  bool old_views_ = false;                     // OldVersionViewsSql() made on it
+  std::int64_t samples_done_ =
+      -1;                   // the study's stored samples after this connection's last commit
+  bool v1_views_ = false;   // Version1ViewsSql() made on this connection
+  bool old_views_ = false;  // OldVersionViewsSql() made on it
   unsigned long long device_ = 0, inode_ = 0;  // the file opened
 };
 

@@ -212,25 +212,43 @@ storage::NewStudy DescribeNewStudy(const StudyConfig& config,
 }
 
 std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
+  // Cell by cell: one cell's samples in memory at a time.
   const std::size_t np = store.Effects().size();
   std::vector<storage::StatsRow> rows;
-  const auto samples = store.LoadSamples();
-  for (const auto& cell : store.Cells()) {
-    std::vector<std::vector<double>> values(np);
-    auto it = samples.find(cell.cell_index);
-    if (it != samples.end()) {
-      for (const auto& s : it->second) {
-        if (!s.ok || (cell.n_used >= 0 && s.index >= cell.n_used)) continue;
-        for (std::size_t p = 0; p < np; ++p) values[p].push_back(s.daf[p]);
-      }
-    }
+  const auto cells = store.Cells();
+  std::map<int, const storage::CellRow*> by_index;
+  for (const auto& c : cells) by_index[c.cell_index] = &c;
+  auto summarise = [&](const storage::CellRow& cell, std::vector<std::vector<double>>& values) {
+    values.resize(np);
     for (std::size_t p = 0; p < np; ++p) {
       const DafSummary d = Summarise(values[p]);
       rows.push_back({cell.cell_index, static_cast<int>(p), d.n, d.mean, d.std, d.ci95_low,
                       d.ci95_high, d.p50, d.p90, d.p95, d.p99, d.max, d.p95_ci_low, d.p95_ci_high,
                       d.p95_upper95, d.gumbel_loc, d.gumbel_scale, d.gumbel_ad, d.gumbel_p999});
     }
-  }
+  };
+  std::size_t next = 0;  // cells before it are summarised (a cell without samples: n = 0)
+  auto catch_up = [&](std::size_t until) {
+    for (; next < until; ++next) {
+      std::vector<std::vector<double>> none;
+      summarise(cells[next], none);
+    }
+  };
+  store.ForEachCellSamples(
+      [&](int cell_index, const std::vector<storage::StudyStore::StoredSample>& samples) {
+        const auto it = by_index.find(cell_index);
+        if (it == by_index.end()) return;
+        const std::size_t position = static_cast<std::size_t>(it->second - cells.data());
+        catch_up(position);
+        std::vector<std::vector<double>> v(np);
+        for (const auto& s : samples) {
+          if (!s.ok || (it->second->n_used >= 0 && s.index >= it->second->n_used)) continue;
+          for (std::size_t p = 0; p < np; ++p) v[p].push_back(s.daf[p]);
+        }
+        summarise(*it->second, v);
+        next = position + 1;
+      });
+  catch_up(cells.size());
   return rows;
 }
 
@@ -362,21 +380,24 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const 
 
   // What the file holds decides what is left: replay it through the stopping rule. Per cell,
   // the stored sample indices (ascending) and the first index no longer needed.
-  const auto stored = store.LoadSamples();
+  // The file is read one cell at a time (ForEachCellSamples); what stays is each cell's stopper
+  // and its stored indices (4 bytes a sample).
   const long done_before = store.SamplesDone();
   std::vector<CellStopper> stoppers;
   std::vector<std::vector<int>> have(cells.size());
+  for (const Cell& c : cells) stoppers.emplace_back(config.stopping, CellBudget(config, c), np);
+  store.ForEachCellSamples(
+      [&](int cell_index, const std::vector<storage::StudyStore::StoredSample>& samples) {
+        if (cell_index < 0 || cell_index >= ncells) return;  // CheckStructure refuses such files
+        for (const auto& s : samples) {
+          have[cell_index].push_back(s.index);
+          stoppers[cell_index].Add(s.index, s.ok, s.daf);
+        }
+      });
   long needed = 0;
   for (const Cell& c : cells) {
-    stoppers.emplace_back(config.stopping, CellBudget(config, c), np);
-    auto it = stored.find(c.index);
-    if (it != stored.end()) {
-      for (const auto& s : it->second) {
-        have[c.index].push_back(s.index);
-        stoppers.back().Add(s.index, s.ok, s.daf);
-      }
-    }
-    const int limit = stoppers.back().stopped() ? stoppers.back().n_used() : CellBudget(config, c);
+    const CellStopper& stopper = stoppers[c.index];
+    const int limit = stopper.stopped() ? stopper.n_used() : CellBudget(config, c);
     needed += limit - static_cast<long>(
                           std::lower_bound(have[c.index].begin(), have[c.index].end(), limit) -
                           have[c.index].begin());

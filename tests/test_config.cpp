@@ -135,7 +135,8 @@ TEST_CASE("every example case and study of examples/ loads and validates", "[uni
   // The README's examples must not rot: each case (a file with a "deck") parses and validates,
   // each study (a file with a "grid") resolves its base and parses; vehicles/ holds vehicles.
   int cases = 0, studies = 0;
-  for (const std::string dir : {"examples", "examples/own_bridge", "examples/measured_road"}) {
+  for (const std::string dir :
+       {"examples", "examples/own_bridge", "examples/measured_road", "examples/million"}) {
     for (const auto& f : std::filesystem::directory_iterator(testutil::Source(dir))) {
       if (f.path().extension() != ".json") continue;
       INFO(f.path().string());

@@ -173,6 +173,10 @@ TEST_CASE("the stopping rule stops cells at the same sample whatever the threads
               .value() == 0);
   }
   CHECK(stopped >= 1);  // class A converges within the budget
+  // The commit log's count, kept from the rows inserted and deleted (the stopped cells' samples
+  // beyond n_used), is the file's at the last commit.
+  CHECK(store->db().QueryInt("SELECT samples_done FROM commits ORDER BY rowid DESC LIMIT 1") ==
+        store->db().QueryInt("SELECT COUNT(*) FROM samples"));
 }
 
 TEST_CASE("log-uniform roughness stays within its ISO class", "[study]") {

@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)store->Progress();
       (void)bridgemc::storage::StudyStore::Envelope(store->CellStatistics());
       for (const auto& c : store->Cells()) (void)store->RoadSummary(c.road_class);
-      (void)store->LoadSamples();
+      store->ForEachCellSamples([](int, const auto&) {});
       (void)bridgemc::study::ComputeStatistics(*store);
     }
   } catch (const SqliteError&) {
