@@ -169,6 +169,14 @@ TEST_CASE("bridgemc bench reports sims/s and ns per step", "[cli]") {
   const auto d = Run(Exe() + " bench --sims 16 --deflections-only --json");
   REQUIRE(d.exit_code == 0);
   CHECK(json::parse(d.out)["effects"] == 15);
+  // The writer's benchmark (a measurement, not a timed test): it commits every record it makes.
+  const auto w = Run(Exe() + " bench --writer --effects 7 --samples 2000 --json");
+  REQUIRE(w.exit_code == 0);
+  const json wj = json::parse(w.out);
+  CHECK(wj["samples"] == 2000);
+  CHECK(wj["effects"] == 7);
+  CHECK(wj["samples_per_s"].get<double>() > 0);
+  CHECK(Run(Exe() + " bench --writer --sims 5").exit_code == 2);
 }
 
 TEST_CASE("a braking vehicle: its run is longer, and one that would stop on the deck is refused",

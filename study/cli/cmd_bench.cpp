@@ -1,19 +1,32 @@
 // bridgemc bench [CONFIG] [--threads N] [--batch B] [--seconds S] [--json]
+// bridgemc bench --writer [--effects E] [--samples M] [--writer-batch B] [--json]
 //
 // Runs the default paper case (100 km/h, load case 3, ISO class C, 25 modes, dt = 1 ms) or the
 // given case over and over, each run on a new random road as a study would, in batches of B runs
 // in lockstep (the study's default unless given), and reports the throughput. Setup (modes,
 // static reference) is timed apart: a study pays it once. The road's FFT is timed apart too, as
 // a share of a run.
+//
+// --writer measures the other end: how many samples a second the study's one writer
+// (ResultWriter on a StudyStore) takes and commits, fed by a synthetic producer that submits
+// ready records of E effects (no engine) into a new study file in a temporary directory, as
+// fast as it can. The time runs from the first Submit to Finish (everything committed).
 #include <omp.h>
 
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 
+#include <unistd.h>
+
+#include <filesystem>
+
 #include "case_runner.hpp"
 #include "cli_common.hpp"
+#include "limits.hpp"
+#include "result_writer.hpp"
 #include "study_config.hpp"
+#include "study_store.hpp"
 
 namespace bridgemc::cli {
 
@@ -30,6 +43,89 @@ CaseConfig DefaultBenchCase() {
   return c;
 }
 
+// The writer's ceiling (see the top of the file).
+int RunWriterBench(int effects, long samples, int writer_batch, bool json) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("bridgemc-writer-bench-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string db = (dir / "writer.sqlite").string();
+  const int cells = 20;
+  const long per_cell = (samples + cells - 1) / cells;
+  storage::NewStudy study;
+  study.name = "writer benchmark";
+  study.config_json = "{}";
+  study.program_version = "writer benchmark";  // a throwaway file
+  for (int c = 0; c < cells; ++c) {
+    storage::CellRow row;
+    row.cell_index = c;
+    row.road_class = "C";
+    row.speed_kmh = 60 + 5 * c;
+    row.load_path = "case 1";
+    row.samples_budget = static_cast<int>(per_cell);
+    study.cells.push_back(row);
+  }
+  for (int e = 0; e < effects; ++e) {
+    storage::EffectRow row;
+    row.effect_index = e;
+    row.label = "E" + std::to_string(e);
+    row.x = 1.0 + e, row.y = 0.5;
+    study.effects.push_back(row);
+  }
+  double seconds = 0;
+  long committed = 0;
+  {
+    auto store = storage::StudyStore::Create(db, study);
+    store->MarkRunning(static_cast<std::int64_t>(::getpid()), "bench");
+    study::WriterConfig config;
+    config.batch_samples = writer_batch;
+    std::vector<study::CellStopper> stoppers;
+    for (int c = 0; c < cells; ++c)
+      stoppers.emplace_back(study::StoppingRule{}, static_cast<int>(per_cell), effects);
+    study::ResultWriter writer(*store, config, std::move(stoppers), [](long) {});
+    writer.Start();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < per_cell * cells; ++i) {
+      storage::SampleRecord r;
+      r.cell_index = static_cast<int>(i % cells);
+      r.sample_index = static_cast<int>(i / cells);
+      r.ok = true;
+      r.A_r = 1e-5;
+      r.steps = 3000;
+      const double v = 1.0 + 1e-6 * static_cast<double>(i % 100000);
+      r.daf.assign(effects, v);
+      r.dyn_max.assign(effects, 2 * v);
+      r.dyn_min.assign(effects, -v);
+      r.sta_max.assign(effects, 2.0);
+      r.sta_min.assign(effects, -1.0);
+      writer.Submit(std::move(r));
+    }
+    writer.Finish();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (writer.failed()) throw std::runtime_error("the writer failed: " + writer.error());
+    committed = store->SamplesDone();
+  }
+  const double bytes = static_cast<double>(fs::file_size(db));
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  const double rate = committed / seconds;
+  if (json) {
+    PrintJson({{"mode", "writer"},
+               {"effects", effects},
+               {"samples", committed},
+               {"writer_batch", writer_batch},
+               {"wall_s", seconds},
+               {"samples_per_s", rate},
+               {"file_bytes", bytes}});
+  } else {
+    std::printf(
+        "writer: %ld samples of %d effects committed in %.3f s: %.0f samples/s "
+        "(batches of %d; %.0f bytes a sample on disk)\n",
+        committed, effects, seconds, rate, writer_batch, bytes / committed);
+  }
+  return kOk;
+}
+
 }  // namespace
 
 int RunBench(const std::vector<std::string>& args) {
@@ -43,15 +139,34 @@ int RunBench(const std::vector<std::string>& args) {
       "sims", po::value<long>(), "run exactly this many runs instead (for instruction counts)")(
       "deflections-only",
       "compute only the case's deflection effects (to measure what the other effects cost)")(
-      "json", "print JSON");
+      "json", "print JSON")("writer", "measure the study writer instead (synthetic records)")(
+      "effects", po::value<int>()->default_value(15), "--writer: effects per sample")(
+      "samples", po::value<long>()->default_value(100000), "--writer: samples to commit")(
+      "writer-batch", po::value<int>()->default_value(study::WriterConfig{}.batch_samples),
+      "--writer: samples per transaction");
   po::positional_options_description pos;
   pos.add("config", 1);
   po::variables_map vm;
   if (!Parse(args, o, pos,
              "bridgemc bench [CONFIG] [--threads N] [--batch B] [--seconds S | --sims N] "
-             "[--deflections-only] [--json]",
+             "[--deflections-only] [--json]\n       bridgemc bench --writer [--effects E] "
+             "[--samples M] [--writer-batch B] [--json]",
              &vm))
     return kOk;
+  if (vm.count("writer")) {
+    for (const char* engine_only : {"config", "sims", "deflections-only"})
+      if (vm.count(engine_only))
+        throw UsageError(std::string("--") + engine_only + ": not with --writer");
+    const int effects = vm["effects"].as<int>();
+    const long samples = vm["samples"].as<long>();
+    const int batch_samples = vm["writer-batch"].as<int>();
+    if (effects < 1 || effects > limits::kMaxEffects)
+      throw UsageError("--effects: must be from 1 to " + std::to_string(limits::kMaxEffects));
+    if (samples < 20 || samples > 100000000) throw UsageError("--samples: must be from 20 to 1e8");
+    if (batch_samples < 1 || batch_samples > 1000000)
+      throw UsageError("--writer-batch: must be from 1 to 1e6");
+    return RunWriterBench(effects, samples, batch_samples, vm.count("json") > 0);
+  }
   const int threads = ThreadsOption(vm, "bench");
   const int batch = vm["batch"].as<int>();
   if (batch < 1 || batch > kMaxBatch)
