@@ -302,6 +302,23 @@ TEST_CASE(
   CHECK(bytes() == before);
 }
 
+TEST_CASE("under an MPI launcher with several ranks a study is refused before anything is written",
+          "[study][cli]") {
+  // This build has no MPI: every rank would run the whole study. One rank is a plain run.
+  testutil::TempDir dir;
+  const std::string db = dir.File("mpi.sqlite");
+  const std::string study = testutil::Source("examples/traffic_grid_study.json");
+  for (const char* env : {"OMPI_COMM_WORLD_SIZE=3", "PMI_SIZE=2"}) {
+    const auto r = Run(std::string(env) + " " + Exe() + " study run " + study + " --db " + db);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.out, Catch::Contains("started by an MPI launcher with"));
+    CHECK_FALSE(std::filesystem::exists(db));
+  }
+  CHECK(Run("OMPI_COMM_WORLD_SIZE=1 " + Exe() + " study run " + study + " --db " + db).exit_code ==
+        0);
+  CHECK(Run("OMPI_COMM_WORLD_SIZE=4 " + Exe() + " study resume --db " + db).exit_code == 2);
+}
+
 TEST_CASE(
     "a schema-2 study file (bridgemc 0.2) reads as it is and resumes to the bits of a new run",
     "[study][cli]") {
@@ -401,8 +418,8 @@ TEST_CASE("a schema-3 study file (bridgemc 0.3) reads as it is and gains the Gum
     std::vector<std::vector<double>> out;
     for (const auto& c : store->CellStatistics()) {
       const auto& t = c.stats;
-      out.push_back({double(t.cell_index), double(t.effect_index), t.mean, t.p95,
-                     t.gumbel_loc, t.gumbel_scale, t.gumbel_ad, t.gumbel_p999});
+      out.push_back({double(t.cell_index), double(t.effect_index), t.mean, t.p95, t.gumbel_loc,
+                     t.gumbel_scale, t.gumbel_ad, t.gumbel_p999});
     }
     return out;
   };

@@ -179,6 +179,38 @@ TEST_CASE("the stopping rule stops cells at the same sample whatever the threads
         store->db().QueryInt("SELECT COUNT(*) FROM samples"));
 }
 
+TEST_CASE("with roads seeded by sample, a part of a grid is that part of the whole study",
+          "[study]") {
+  // What running parts of a grid on different machines rests on ("Studies on a cluster"): the
+  // class-B, 100 km/h cell of a 2 x 2 grid holds the numbers of a study of that cell alone.
+  testutil::TempDir dir;
+  json part = studytest::Study(6, {"B"}, {100.0}),
+       whole = studytest::Study(6, {"A", "B"}, {80.0, 100.0});
+  part["road_seeding"] = whole["road_seeding"] = "by_sample";
+  REQUIRE(studytest::RunInProcess(dir.File("part.sqlite"), part, 1).outcome ==
+          study::RunReport::kComplete);
+  REQUIRE(studytest::RunInProcess(dir.File("whole.sqlite"), whole, 2).outcome ==
+          study::RunReport::kComplete);
+  auto cell = [](const std::string& file) {
+    auto store = storage::StudyStore::Open(file, true);
+    auto q = store->db().Prepare(
+        "SELECT s.sample_index, e.effect_index, se.daf, se.dyn_max, se.dyn_min, se.sta_max, "
+        "se.sta_min FROM sample_effects se JOIN samples s ON s.id = se.sample_id JOIN cells c ON "
+        "c.id = s.cell_id JOIN effects e ON e.id = se.effect_id WHERE c.road_class = 'B' AND "
+        "c.speed_kmh = 100 ORDER BY 1, 2");
+    std::vector<std::vector<double>> rows;
+    while (q.Step()) {
+      std::vector<double> r;
+      for (int k = 0; k < 7; ++k) r.push_back(q.Double(k));
+      rows.push_back(r);
+    }
+    return rows;
+  };
+  const auto a = cell(dir.File("part.sqlite"));
+  CHECK(a.size() == 6 * 58);
+  CHECK(a == cell(dir.File("whole.sqlite")));
+}
+
 TEST_CASE("log-uniform roughness stays within its ISO class", "[study]") {
   testutil::TempDir dir;
   json s = studytest::Study(30, {"C"}, {100.0});

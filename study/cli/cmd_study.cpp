@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 
@@ -68,7 +69,28 @@ int ExitCode(const study::ServiceResult& r, const std::string& db) {
   return kFailed;
 }
 
+// The ranks an MPI launcher started this process among (Open MPI's mpirun, MPICH's Hydra), 1
+// when none did.
+long LauncherRanks() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    if (const char* v = std::getenv(name)) {
+      char* end = nullptr;
+      const long n = std::strtol(v, &end, 10);
+      if (end != v && n > 1) return n;
+    }
+  }
+  return 1;
+}
+
 study::ServiceOptions Options(const po::variables_map& vm) {
+  // This build has no MPI: under mpirun every rank would run the whole study on its own (the
+  // run lock lets one of them write, the others would wait and fail). Refused before anything
+  // is written.
+  if (const long ranks = LauncherRanks(); ranks > 1)
+    throw UsageError("started by an MPI launcher with " + std::to_string(ranks) +
+                     " ranks, but this bridgemc runs a study as one process (no MPI: README, "
+                     "\"Studies on a cluster\"); run it once, with --threads for the machine's "
+                     "cores");
   study::ServiceOptions o;
   o.threads = ThreadsOption(vm, "study");
   o.batch = vm["batch"].as<int>();
