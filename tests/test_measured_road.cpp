@@ -12,6 +12,7 @@
 #include "engine_cases.hpp"
 #include "measured_profile.hpp"
 #include "study_config.hpp"
+#include "study_store.hpp"
 #include "test_util.hpp"
 
 using namespace bridgemc;
@@ -256,4 +257,34 @@ TEST_CASE("simulate on a measured profile reports its class", "[cli]") {
   CHECK(t["grade_removed"].get<double>() == Approx(0.015).margin(1e-3));
   CHECK(out["settings"]["road_profile"]["stations"] == p.x.size());
   CHECK(out["A_r"].get<double>() == Approx(t["A_r"].get<double>()));
+}
+
+TEST_CASE("a study on a measured road holds its road: resumed and replayed without the CSV",
+          "[study][cli]") {
+  // The record is read into the stored configuration: with the CSV gone, a stored sample replays
+  // to the file's bits and verify recomputes the statistics.
+  const testutil::TempDir tmp;
+  const std::string dir = tmp.File("");
+  std::filesystem::copy_file(testutil::Source("examples/measured_road/profile.csv"),
+                             dir + "/profile.csv");
+  nlohmann::json study;
+  {
+    std::ifstream in(testutil::Source("examples/measured_road/study.json"));
+    study = nlohmann::json::parse(in);
+  }
+  study["base"] = testutil::Source("examples/paper.json");
+  study["grid"]["speeds_kmh"] = {60, 120};
+  std::ofstream(dir + "/study.json") << study.dump();
+  const std::string db = dir + "/m.sqlite", exe = BRIDGEMC_EXE;
+  REQUIRE(testutil::Run(exe + " study run " + dir + "/study.json --db " + db).exit_code == 0);
+  std::filesystem::remove(dir + "/profile.csv");
+  for (int cell = 0; cell < 4; ++cell) {
+    const auto r = testutil::Run(exe + " study replay --db " + db + " --cell " +
+                                 std::to_string(cell) + " --sample 0");
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("bit for bit"));
+  }
+  CHECK(testutil::Run(exe + " study verify --db " + db).exit_code == 0);
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  CHECK(store->Cells()[0].road_class == "measured");
 }
