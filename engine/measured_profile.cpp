@@ -53,7 +53,9 @@ bool MeasuredProfile::IsValid(std::string* error) const {
   return true;
 }
 
-double MeasuredProfile::Spacing() const {
+double MeasuredProfile::Spacing() const { return MedianSpacing(x); }
+
+double MedianSpacing(const std::vector<double>& x) {
   std::vector<double> d;
   for (std::size_t i = 1; i < x.size(); ++i) d.push_back(x[i] - x[i - 1]);
   if (d.empty()) return 0;
@@ -185,9 +187,7 @@ std::size_t PowerOfTwoAtLeast(double v) {
 ProfileRoughness EstimateRoughness(const std::vector<double>& x, const std::vector<double>& z,
                                    double n_max) {
   ProfileRoughness r;
-  MeasuredProfile p;
-  p.x = x;
-  const double s = p.Spacing();
+  const double s = MedianSpacing(x);
   const double length = x.back() - x.front();
   double a, b;
   Trend(x, z, &a, &b);

@@ -55,6 +55,9 @@ struct MeasuredProfile {
   double Spacing() const;
 };
 
+// The median gap between increasing stations x (m); 0 for fewer than two.
+double MedianSpacing(const std::vector<double>& x);
+
 // Reads a CSV of stations: a header naming the columns `x` and `left` (or `elevation`), and
 // optionally `right`, then one row per station; '#' lines and blank lines skipped. Throws
 // ConfigError naming `field` (and the line) for anything else.

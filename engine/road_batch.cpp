@@ -26,10 +26,7 @@ double UnitAmplitude(int i, double period, double patch_length) {
   const double n = i * dn;
   const double n0 = 1.0 / (2 * std::numbers::pi);
   double a = std::sqrt(4.0 * std::pow(n / n0, -2.0) * dn);
-  if (patch_length > 0) {
-    const double arg = std::numbers::pi * n * patch_length;
-    a *= std::sin(arg) / arg;
-  }
+  if (patch_length > 0) a *= PatchFactor(n, patch_length);
   return a;
 }
 

@@ -53,7 +53,12 @@ void OrderStatisticBounds(long n, double p, double confidence, long* low, long* 
   if (k < n) *upper = k;
 }
 
-GumbelFit FitGumbel(const std::vector<double>& values) {
+GumbelFit FitGumbel(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return FitGumbelSorted(values);
+}
+
+GumbelFit FitGumbelSorted(const std::vector<double>& values) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   GumbelFit f{nan, nan, nan, nan};
   const auto n = static_cast<double>(values.size());
@@ -63,12 +68,11 @@ GumbelFit FitGumbel(const std::vector<double>& values) {
   double ss = 0;
   for (double v : values) ss += (v - mean) * (v - mean);
   const double sd = std::sqrt(ss / (n - 1));
-  const auto [lo_it, hi_it] = std::minmax_element(values.begin(), values.end());
-  if (*lo_it == *hi_it || !std::isfinite(sd)) return f;  // no spread: no distribution to fit
+  if (values.front() == values.back() || !std::isfinite(sd)) return f;  // no spread: no fit
   // The likelihood equation for the scale: g(s) = mean - sum x e^{-x/s} / sum e^{-x/s} - s = 0,
   // x taken from the smallest value (every weight <= 1, the smallest's 1: no overflow). g > 0 as
   // s -> 0 (the weighted mean tends to the smallest value) and g < 0 for s >= 10 sd: bisect.
-  const double least = *lo_it;
+  const double least = values.front();
   auto g = [&](double scale) {
     double sw = 0, swx = 0;
     for (double v : values) {
@@ -90,9 +94,9 @@ GumbelFit FitGumbel(const std::vector<double>& values) {
   f.loc = least - f.scale * std::log(sw / n);
   // Anderson-Darling on the fitted F, values ascending: A^2 = -n - (1/n) sum (2i - 1)
   // [ln F(x_(i)) + ln(1 - F(x_(n+1-i)))].
-  std::vector<double> u = values;
-  std::sort(u.begin(), u.end());
-  for (double& v : u) v = std::exp(-std::exp(-(v - f.loc) / f.scale));
+  std::vector<double> u(values.size());
+  for (std::size_t i = 0; i < u.size(); ++i)
+    u[i] = std::exp(-std::exp(-(values[i] - f.loc) / f.scale));
   const double tiny = 1e-300;
   double a2 = 0;
   const std::size_t m = u.size();
@@ -133,7 +137,7 @@ DafSummary Summarise(const std::vector<double>& values) {
   if (low >= 0) s.p95_ci_low = sorted[low];
   if (high >= 0) s.p95_ci_high = sorted[high];
   if (upper >= 0) s.p95_upper95 = sorted[upper];
-  const GumbelFit gumbel = FitGumbel(values);
+  const GumbelFit gumbel = FitGumbelSorted(sorted);
   s.gumbel_loc = gumbel.loc, s.gumbel_scale = gumbel.scale;
   s.gumbel_ad = gumbel.ad, s.gumbel_p999 = gumbel.p999;
   return s;

@@ -42,8 +42,10 @@ struct GumbelFit {
 constexpr long kMinGumbelSamples = 10;
 // The 5 % critical value of A*^2 for a Gumbel fit with both parameters estimated.
 constexpr double kGumbelAd5 = 0.757;
-// NaN everywhere for fewer than kMinGumbelSamples values or no spread.
-GumbelFit FitGumbel(const std::vector<double>& values);
+// NaN everywhere for fewer than kMinGumbelSamples values or no spread. FitGumbelSorted takes
+// them ascending (as Summarise has them), FitGumbel in any order.
+GumbelFit FitGumbelSorted(const std::vector<double>& sorted);
+GumbelFit FitGumbel(std::vector<double> values);
 
 // 0-based order-statistic indices for the p-quantile of n samples: *low, *high (two-sided,
 // each tail <= (1 - confidence) / 2) and *upper (one-sided, <= 1 - confidence); -1 where n is too

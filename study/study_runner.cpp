@@ -212,43 +212,51 @@ storage::NewStudy DescribeNewStudy(const StudyConfig& config,
 }
 
 std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
-  // Cell by cell: one cell's samples in memory at a time.
   const std::size_t np = store.Effects().size();
-  std::vector<storage::StatsRow> rows;
   const auto cells = store.Cells();
-  std::map<int, const storage::CellRow*> by_index;
-  for (const auto& c : cells) by_index[c.cell_index] = &c;
-  auto summarise = [&](const storage::CellRow& cell, std::vector<std::vector<double>>& values) {
-    values.resize(np);
-    for (std::size_t p = 0; p < np; ++p) {
-      const DafSummary d = Summarise(values[p]);
-      rows.push_back({cell.cell_index, static_cast<int>(p), d.n, d.mean, d.std, d.ci95_low,
-                      d.ci95_high, d.p50, d.p90, d.p95, d.p99, d.max, d.p95_ci_low, d.p95_ci_high,
-                      d.p95_upper95, d.gumbel_loc, d.gumbel_scale, d.gumbel_ad, d.gumbel_p999});
-    }
+  auto row = [&](int cell_index, std::size_t p, const std::vector<double>& values) {
+    const DafSummary d = Summarise(values);
+    return storage::StatsRow{cell_index,
+                             static_cast<int>(p),
+                             d.n,
+                             d.mean,
+                             d.std,
+                             d.ci95_low,
+                             d.ci95_high,
+                             d.p50,
+                             d.p90,
+                             d.p95,
+                             d.p99,
+                             d.max,
+                             d.p95_ci_low,
+                             d.p95_ci_high,
+                             d.p95_upper95,
+                             d.gumbel_loc,
+                             d.gumbel_scale,
+                             d.gumbel_ad,
+                             d.gumbel_p999};
   };
-  std::size_t next = 0;  // cells before it are summarised (a cell without samples: n = 0)
-  auto catch_up = [&](std::size_t until) {
-    for (; next < until; ++next) {
-      std::vector<std::vector<double>> none;
-      summarise(cells[next], none);
-    }
-  };
+  // Every cell's rows, in cell order, those of a cell without samples n = 0; then each cell's
+  // from its samples, one cell's samples in memory at a time.
+  std::vector<storage::StatsRow> rows;
+  std::map<int, std::size_t> position;  // cell_index -> its place in `cells`
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    position[cells[c].cell_index] = c;
+    for (std::size_t p = 0; p < np; ++p) rows.push_back(row(cells[c].cell_index, p, {}));
+  }
   store.ForEachCellSamples(
       [&](int cell_index, const std::vector<storage::StudyStore::StoredSample>& samples) {
-        const auto it = by_index.find(cell_index);
-        if (it == by_index.end()) return;
-        const std::size_t position = static_cast<std::size_t>(it->second - cells.data());
-        catch_up(position);
-        std::vector<std::vector<double>> v(np);
+        const auto it = position.find(cell_index);
+        if (it == position.end()) return;
+        const storage::CellRow& cell = cells[it->second];
+        std::vector<std::vector<double>> values(np);
         for (const auto& s : samples) {
-          if (!s.ok || (it->second->n_used >= 0 && s.index >= it->second->n_used)) continue;
-          for (std::size_t p = 0; p < np; ++p) v[p].push_back(s.daf[p]);
+          if (!s.ok || (cell.n_used >= 0 && s.index >= cell.n_used)) continue;
+          for (std::size_t p = 0; p < np; ++p) values[p].push_back(s.daf[p]);
         }
-        summarise(*it->second, v);
-        next = position + 1;
+        for (std::size_t p = 0; p < np; ++p)
+          rows[it->second * np + p] = row(cell_index, p, values[p]);
       });
-  catch_up(cells.size());
   return rows;
 }
 

@@ -50,6 +50,25 @@ inline bridgemc::study::RunReport RunInProcess(
   return bridgemc::study::RunStudy(*store, config, opt);
 }
 
+// Every stored sample-effect of the cells `where` selects (SQL over cells c), keyed: cell_index,
+// sample_index, effect_index, then daf, dyn_max, dyn_min, sta_max, sta_min; in key order.
+inline std::vector<std::vector<double>> SampleEffects(const std::string& db,
+                                                      const std::string& where = "1") {
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  auto s = store->db().Prepare(
+      "SELECT c.cell_index, s.sample_index, e.effect_index, se.daf, se.dyn_max, se.dyn_min, "
+      "se.sta_max, se.sta_min FROM sample_effects se JOIN samples s ON s.id = se.sample_id "
+      "JOIN cells c ON c.id = s.cell_id JOIN effects e ON e.id = se.effect_id WHERE " +
+      where + " ORDER BY 1, 2, 3");
+  std::vector<std::vector<double>> out;
+  while (s.Step()) {
+    std::vector<double> r;
+    for (int c = 0; c < 8; ++c) r.push_back(s.Double(c));
+    out.push_back(r);
+  }
+  return out;
+}
+
 // daf_stats in a canonical order, every column as a number (NaN for NULL).
 using StatsRow = std::vector<double>;
 inline std::vector<StatsRow> DafStats(const std::string& db) {

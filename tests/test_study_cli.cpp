@@ -355,23 +355,9 @@ TEST_CASE(
     testutil::WriteJson(dir.File("fresh.json"), j);
   }
   REQUIRE(Run(Exe() + " study run " + dir.File("fresh.json") + " --db " + fresh).exit_code == 0);
-  auto rows = [](const std::string& file) {
-    auto store = bridgemc::storage::StudyStore::Open(file, true);
-    auto s = store->db().Prepare(
-        "SELECT c.cell_index, s.sample_index, e.effect_index, se.daf, se.dyn_max, se.dyn_min, "
-        "se.sta_max, se.sta_min FROM sample_effects se JOIN samples s ON s.id = se.sample_id "
-        "JOIN cells c ON c.id = s.cell_id JOIN effects e ON e.id = se.effect_id ORDER BY 1, 2, 3");
-    std::vector<std::vector<double>> out;
-    while (s.Step()) {
-      std::vector<double> r;
-      for (int c = 0; c < 8; ++c) r.push_back(s.Double(c));
-      out.push_back(r);
-    }
-    return out;
-  };
-  const auto resumed = rows(db);
+  const auto resumed = studytest::SampleEffects(db);
   CHECK(resumed.size() == 8 * 58);
-  CHECK(resumed == rows(fresh));
+  CHECK(resumed == studytest::SampleEffects(fresh));
   auto store = bridgemc::storage::StudyStore::Open(db, true);
   CHECK(store->schema_version() == 4);
   CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_parameters").value_or(-1) == 0);

@@ -191,19 +191,10 @@ TEST_CASE("with roads seeded by sample, a part of a grid is that part of the who
           study::RunReport::kComplete);
   REQUIRE(studytest::RunInProcess(dir.File("whole.sqlite"), whole, 2).outcome ==
           study::RunReport::kComplete);
+  // The one cell of each file, without its cell_index (its place in the grid differs).
   auto cell = [](const std::string& file) {
-    auto store = storage::StudyStore::Open(file, true);
-    auto q = store->db().Prepare(
-        "SELECT s.sample_index, e.effect_index, se.daf, se.dyn_max, se.dyn_min, se.sta_max, "
-        "se.sta_min FROM sample_effects se JOIN samples s ON s.id = se.sample_id JOIN cells c ON "
-        "c.id = s.cell_id JOIN effects e ON e.id = se.effect_id WHERE c.road_class = 'B' AND "
-        "c.speed_kmh = 100 ORDER BY 1, 2");
-    std::vector<std::vector<double>> rows;
-    while (q.Step()) {
-      std::vector<double> r;
-      for (int k = 0; k < 7; ++k) r.push_back(q.Double(k));
-      rows.push_back(r);
-    }
+    auto rows = studytest::SampleEffects(file, "c.road_class = 'B' AND c.speed_kmh = 100");
+    for (auto& r : rows) r.erase(r.begin());
     return rows;
   };
   const auto a = cell(dir.File("part.sqlite"));
