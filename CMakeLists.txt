@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(bridgemc VERSION 0.4.0 LANGUAGES CXX)
+project(bridgemc VERSION 0.5.0 LANGUAGES CXX)
 
 # Release unless told otherwise: a study is millions of runs.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BRIDGEMC_NATIVE "Tune the build for this machine's CPU (-march=native)" ON)
 option(BRIDGEMC_TESTS "Build the test suite" ON)
+option(BRIDGEMC_MPI "Build the MPI study runner when MPI is found" ON)
 # The fuzz build (Clang only): every library with AddressSanitizer, UndefinedBehaviorSanitizer
 # and libFuzzer's coverage, the fuzz targets of tests/fuzz, and their ctest tests (label "fuzz").
 option(BRIDGEMC_FUZZ "Build the libFuzzer targets with ASan and UBSan (Clang)" OFF)
@@ -48,6 +49,16 @@ find_package(Threads REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+set(BRIDGEMC_MPI_FOUND OFF)
+if(BRIDGEMC_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(BRIDGEMC_MPI_FOUND ON)
+    message(STATUS "bridgemc: MPI found (MPI ${MPI_CXX_VERSION}): studies run on ranks")
+  else()
+    message(STATUS "bridgemc: no MPI: studies run as one process (cmake/bootstrap.sh installs Open MPI)")
+  endif()
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(storage)

@@ -8,7 +8,7 @@ set -eu
 # OpenMP) serve the fuzz build that cmake/test.sh runs after the suite.
 PACKAGES="cmake g++ make pkg-config libeigen3-dev libboost-program-options-dev libboost-math-dev \
 nlohmann-json3-dev libsqlite3-dev sqlite3 catch2 librandom123-dev python3 python3-matplotlib \
-clang libclang-rt-14-dev libomp-dev libfftw3-dev"
+clang libclang-rt-14-dev libomp-dev libfftw3-dev libopenmpi-dev openmpi-bin"
 
 missing=""
 for p in $PACKAGES; do

@@ -8,6 +8,6 @@ cd "$(dirname "$0")/.."
 ./cmake/build.sh
 ctest --test-dir build -j "$(nproc)" --output-on-failure
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DBRIDGEMC_FUZZ=ON -DBRIDGEMC_TESTS=OFF \
-  -DBRIDGEMC_NATIVE=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DBRIDGEMC_NATIVE=OFF -DBRIDGEMC_MPI=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-fuzz -j "$(nproc)"
 ctest --test-dir build-fuzz -j "$(nproc)" -L fuzz --output-on-failure

@@ -10,6 +10,10 @@ add_library(bridgemc_study STATIC
   run_lock.cpp
   study_config.cpp
   vehicle_parameters.cpp
+  interrupt.cpp
+  record_gate.cpp
+  sample_worker.cpp
+  wire_format.cpp
   study_runner.cpp
   study_service.cpp
   study_verify.cpp
@@ -18,6 +22,14 @@ target_include_directories(bridgemc_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bridgemc_study PUBLIC bridgemc_engine bridgemc_storage Boost::boost OpenMP::OpenMP_CXX
                                      Threads::Threads)
 target_compile_definitions(bridgemc_study PRIVATE BRIDGEMC_VERSION="${PROJECT_VERSION}")
+# A study on MPI (cluster_runner.hpp), when MPI is found: Open MPI from Debian's libopenmpi-dev
+# (cmake/bootstrap.sh installs it). Without it the program runs studies as one process and
+# refuses to start under a launcher with more ranks.
+if(BRIDGEMC_MPI_FOUND)
+  target_sources(bridgemc_study PRIVATE cluster_runner.cpp)
+  target_link_libraries(bridgemc_study PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(bridgemc_study PUBLIC BRIDGEMC_HAVE_MPI=1)
+endif()
 
 if(BRIDGEMC_FUZZ)
   return()  # the fuzz build needs the libraries only

@@ -1,5 +1,6 @@
 #include "result_writer.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace bridgemc::study {
@@ -10,7 +11,9 @@ ResultWriter::ResultWriter(storage::StudyStore& store, const WriterConfig& confi
       config_(config),
       stoppers_(std::move(stoppers)),
       n_used_(new std::atomic<int>[stoppers_.size()]),
-      on_tick_(std::move(on_tick)) {
+      on_tick_(std::move(on_tick)),
+      capacity_(std::max<std::size_t>(
+          kQueueCapacity, 2 * static_cast<std::size_t>(std::max(1, config.batch_samples)))) {
   for (std::size_t c = 0; c < stoppers_.size(); ++c) n_used_[c].store(stoppers_[c].n_used());
 }
 
@@ -30,7 +33,11 @@ bool ResultWriter::Needed(int cell, int index) const {
 void ResultWriter::Submit(storage::SampleRecord record) {
   bool wake = false;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_lock<std::mutex> lock(mutex_);
+    // The writer notifies after each swap; the timeout covers a failure set meanwhile.
+    while (queue_.size() >= capacity_ && !failed_ && !finishing_)
+      space_cv_.wait_for(lock, std::chrono::milliseconds(50));
+    if (failed_) return;
     queue_.push_back(std::move(record));
     wake = static_cast<int>(queue_.size()) >= config_.batch_samples;
   }
@@ -64,6 +71,7 @@ void ResultWriter::Loop() {
       if (finishing || due || static_cast<int>(queue_.size()) >= config_.batch_samples)
         batch.swap(queue_);
     }
+    space_cv_.notify_all();
     if (!batch.empty() && !failed_) {
       CommitPending(&batch);
       last_commit = clock::now();

@@ -6,7 +6,9 @@
 // committed in the same transaction as the samples that triggered it; after a storage error
 // nothing more is written and failed() says why, the committed samples stay as they are; a
 // malformed record (a cell or index that does not exist, the wrong number of points) fails the
-// study cleanly and writes nothing of its batch; nothing escapes the writer thread.
+// study cleanly and writes nothing of its batch; nothing escapes the writer thread. The queue is
+// bounded (kQueueCapacity records): a producer faster than the file waits in Submit, so memory
+// stays bounded however many ranks send (their sends then wait in MPI: back-pressure).
 #pragma once
 
 #include <atomic>
@@ -34,7 +36,12 @@ class ResultWriter {
   ~ResultWriter();
 
   void Start();
-  // Thread-safe; a sample of a cell that no longer needs it is dropped.
+  // Records held before Submit waits: 64 commits' worth at the default batch, ~12 MB at 60
+  // effects (2.9 kB a record); twice writer.batch_samples when that is larger.
+  static constexpr std::size_t kQueueCapacity = 4096;
+
+  // Thread-safe; a sample of a cell that no longer needs it is dropped. Waits while the queue is
+  // full; after a storage error it returns at once (nothing more is written).
   void Submit(storage::SampleRecord record);
   // Whether sample `index` of `cell` is still wanted (lock-free, for producers).
   bool Needed(int cell, int index) const;
@@ -58,6 +65,8 @@ class ResultWriter {
 
   std::mutex mutex_;
   std::condition_variable cv_;
+  std::condition_variable space_cv_;  // the queue has room again
+  std::size_t capacity_;
   std::vector<storage::SampleRecord> queue_;
   bool finishing_ = false;
   std::thread thread_;

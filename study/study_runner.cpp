@@ -14,154 +14,13 @@
 #include "case_runner.hpp"
 #include "config_error.hpp"
 #include "daf_statistics.hpp"
+#include "interrupt.hpp"
 #include "lifecycle.hpp"
 #include "progress_display.hpp"
 #include "result_writer.hpp"
+#include "sample_worker.hpp"
 
 namespace bridgemc::study {
-
-namespace {
-
-std::atomic<int> g_signal{0};
-
-extern "C" void OnSignal(int sig) {
-  if (g_signal.exchange(sig) != 0) _exit(128 + sig);  // a second signal: leave now
-}
-
-// SIGINT and SIGTERM ask the run to stop taking new samples; restored on destruction.
-class SignalGuard {
- public:
-  SignalGuard() {
-    g_signal = 0;
-    struct sigaction sa {};
-    sa.sa_handler = OnSignal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~SignalGuard() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-
- private:
-  struct sigaction old_int_ {
-  }, old_term_{};
-};
-
-struct Task {
-  int cell, sample;
-};
-
-// One sample's drawn vehicles and speed, ready to run: its variant (when vehicles are drawn),
-// its speed, the values the file stores, and why it cannot run (a failed draw or vehicle).
-struct PreparedSample {
-  VehicleVariant variant;
-  bool has_variant = false;
-  double speed_kmh = 0;
-  std::vector<double> parameters;
-  std::string error;  // empty: it runs
-};
-
-PreparedSample PrepareSample(const StudyConfig& config, const StudyPlan& plan, const Cell& cell,
-                             const SampleRandom& random) {
-  PreparedSample p;
-  p.speed_kmh = cell.speed_kmh;
-  const VehicleParameters& vp = config.vehicle_parameters;
-  if (!vp.enabled()) return p;
-  const std::vector<VehicleConfig>& vehicles = plan.vehicles(cell.index);
-  const SampleDraw draw = DrawSample(vp, static_cast<int>(vehicles.size()), random);
-  if (vp.speed_kmh) p.speed_kmh = draw.speed_kmh;
-  std::vector<double> gross;
-  std::vector<VehicleModel> models;
-  try {
-    for (std::size_t i = 0; i < vehicles.size(); ++i) {
-      const VehicleConfig v = ApplyFactors(vehicles[i], draw.factors[i]);
-      gross.push_back(v.GrossMass());
-      if (vp.draws_vehicle() && draw.ok) models.push_back(BuildVehicle(v));
-    }
-    if (vp.draws_vehicle() && draw.ok) {
-      p.variant = plan.crossing(cell.index).MakeVariant(models);
-      p.has_variant = true;
-    }
-  } catch (const ConfigError& e) {
-    p.error = std::string("drawn vehicle: ") + e.what();
-  }
-  if (!draw.ok) p.error = "vehicle_parameters: " + draw.error;
-  p.parameters = StoredValues(vp, draw, gross);
-  return p;
-}
-
-// Runs the prepared samples of one batch: in lockstep when they share the speed (each lane with
-// its own vehicles if they are drawn), one by one when each has its own speed. A sample that
-// could not be prepared fails with its reason and runs nowhere.
-void RunSamples(const CaseRunner& runner, const Crossing& crossing, const VehicleParameters& vp,
-                const Cell& cell, const RoadSample* roads, const PreparedSample* prepared,
-                int count, RunWorkspace* ws, RunSummary* out) {
-  std::vector<int> lanes;
-  for (int l = 0; l < count; ++l) {
-    if (prepared[l].error.empty()) {
-      lanes.push_back(l);
-    } else {
-      out[l] = RunSummary{};
-      out[l].ok = false;
-      out[l].error = prepared[l].error;
-    }
-  }
-  if (lanes.empty()) return;
-  auto variant = [&](int l) { return prepared[l].has_variant ? &prepared[l].variant : nullptr; };
-  if (vp.speed_kmh) {
-    for (int l : lanes) {
-      const VehicleVariant* v = variant(l);
-      runner.RunBatch(crossing, prepared[l].speed_kmh, &roads[l], 1, ws, &out[l], v ? &v : nullptr);
-    }
-    return;
-  }
-  if (static_cast<int>(lanes.size()) == count && !vp.draws_vehicle()) {
-    runner.RunBatch(crossing, cell.speed_kmh, roads, count, ws, out);
-    return;
-  }
-  std::vector<RoadSample> r;
-  std::vector<const VehicleVariant*> v;
-  for (int l : lanes) r.push_back(roads[l]), v.push_back(variant(l));
-  std::vector<RunSummary> runs(lanes.size());
-  runner.RunBatch(crossing, cell.speed_kmh, r.data(), static_cast<int>(lanes.size()), ws,
-                  runs.data(), vp.draws_vehicle() ? v.data() : nullptr);
-  for (std::size_t i = 0; i < lanes.size(); ++i) out[lanes[i]] = std::move(runs[i]);
-}
-
-RunReport Finished(RunReport report, const std::string& message) {
-  report.message = message;
-  return report;
-}
-
-storage::SampleRecord ToRecord(const Cell& cell, int sample, double ar, const RunSummary& s,
-                               std::vector<double> parameters) {
-  storage::SampleRecord r;
-  r.parameters = std::move(parameters);
-  r.cell_index = cell.index;
-  r.sample_index = sample;
-  r.A_r = ar;
-  r.ok = s.ok;
-  r.error = s.error;
-  r.lift_off_steps = s.lift_off_steps;
-  r.max_contact_N = s.max_contact_N;
-  r.w_max_abs_deck = s.w_max_abs_deck;
-  r.steps = s.steps;
-  r.wall_s = s.wall_s;
-  if (s.ok) {
-    for (const EffectResult& e : s.effects) {
-      r.daf.push_back(e.daf);
-      r.dyn_max.push_back(e.dyn_max);
-      r.dyn_min.push_back(e.dyn_min);
-      r.sta_max.push_back(e.sta_max);
-      r.sta_min.push_back(e.sta_min);
-    }
-  }
-  return r;
-}
-
-}  // namespace
 
 storage::EffectRow DescribeEffect(const EffectConfig& e, int index) {
   storage::EffectRow row;
@@ -351,28 +210,6 @@ void StudyPlan::CheckVehicleParameters(const StudyConfig& config, std::set<std::
   }
 }
 
-ReplayedSample ReplaySample(const StudyConfig& config, const StudyPlan& plan, const Cell& cell,
-                            int sample, StepObserver* observer) {
-  const CaseRunner& runner = plan.runner();
-  const auto index = static_cast<std::uint32_t>(sample);
-  const SampleRandom random = RandomFor(config, cell, index);
-  const RoadSample road = runner.DrawRoad(SampleAr(config, cell, index), random,
-                                          plan.crossing(cell.index).road_tracks() / 2);
-  PreparedSample prepared = PrepareSample(config, plan, cell, random);
-  ReplayedSample r;
-  r.speed_kmh = prepared.speed_kmh;
-  if (prepared.error.empty()) {
-    RunWorkspace ws;
-    r.run = runner.Run(plan.crossing(cell.index), prepared.speed_kmh, road, &ws, observer,
-                       prepared.has_variant ? &prepared.variant : nullptr);
-  } else {
-    r.run.ok = false;
-    r.run.error = prepared.error;
-  }
-  r.record = ToRecord(cell, sample, road.A_r, r.run, prepared.parameters);
-  return r;
-}
-
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
                    const RunOptions& options) {
   const StudyPlan plan(config);
@@ -381,155 +218,77 @@ RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
 
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const StudyPlan& plan,
                    const RunOptions& options) {
-  std::ostream& out = *options.out;
-  const std::vector<Cell>& cells = plan.cells();
-  const int np = static_cast<int>(plan.runner().config().effects.size());
-  const int ncells = static_cast<int>(cells.size());
-
-  // What the file holds decides what is left: replay it through the stopping rule. Per cell,
-  // the stored sample indices (ascending) and the first index no longer needed.
-  // The file is read one cell at a time (ForEachCellSamples); what stays is each cell's stopper
-  // and its stored indices (4 bytes a sample).
-  const long done_before = store.SamplesDone();
-  std::vector<CellStopper> stoppers;
-  std::vector<std::vector<int>> have(cells.size());
-  for (const Cell& c : cells) stoppers.emplace_back(config.stopping, CellBudget(config, c), np);
-  store.ForEachCellSamples(
-      [&](int cell_index, const std::vector<storage::StudyStore::StoredSample>& samples) {
-        if (cell_index < 0 || cell_index >= ncells) return;  // CheckStructure refuses such files
-        for (const auto& s : samples) {
-          have[cell_index].push_back(s.index);
-          stoppers[cell_index].Add(s.index, s.ok, s.daf);
-        }
-      });
-  long needed = 0;
-  for (const Cell& c : cells) {
-    const CellStopper& stopper = stoppers[c.index];
-    const int limit = stopper.stopped() ? stopper.n_used() : CellBudget(config, c);
-    needed += limit - static_cast<long>(
-                          std::lower_bound(have[c.index].begin(), have[c.index].end(), limit) -
-                          have[c.index].begin());
-  }
-  const CaseRunner& runner = plan.runner();
-
-  ProgressDisplay progress(out, needed, options.tty);
-  ResultWriter writer(store, config.writer, std::move(stoppers),
-                      [&](long done) { progress.Update(done); });
   SignalGuard signals;
-  writer.Start();
+  RunParts parts(store, config, plan, options);
   const auto start = std::chrono::steady_clock::now();
-  // Tasks are batches of one cell: samples b B .. (b + 1) B - 1 of cell c, in the order
-  // (b, c), so that every cell's statistics grow together; enumerated on the fly, never held as
-  // a list. A batch's lanes are the samples of its range still needed (a resumed cell's batch may
-  // be short); a sample's numbers do not depend on its batch (crossing.hpp).
-  const int batch = std::clamp(options.batch, 1, kMaxBatch);
-  const long per_cell = (config.samples_per_cell + batch - 1) / batch;
-  const long ntasks = per_cell * ncells;
-
 #pragma omp parallel num_threads(options.threads)
-  {
-    RunWorkspace ws;
-    std::vector<RoadSample> roads(batch);
-    std::vector<RunSummary> runs(batch);
-    std::vector<PreparedSample> prepared(batch);
-    std::vector<int> samples;
-    samples.reserve(batch);
-#pragma omp for schedule(dynamic, 1)
-    for (long t = 0; t < ntasks; ++t) {
-      if (g_signal.load(std::memory_order_relaxed) != 0 || writer.failed()) continue;
-      const int c = static_cast<int>(t % ncells);
-      const Cell& cell = cells[c];
-      const int first = static_cast<int>(t / ncells) * batch;
-      const int last = std::min(first + batch, CellBudget(config, cell));
-      samples.clear();
-      for (int i = first; i < last; ++i) {
-        if (!std::binary_search(have[c].begin(), have[c].end(), i) && writer.Needed(c, i))
-          samples.push_back(i);
-      }
-      if (samples.empty()) continue;
-      const int lanes = static_cast<int>(samples.size());
-      std::vector<storage::SampleRecord> records(lanes);
-      try {
-        for (int l = 0; l < lanes; ++l) {
-          const auto sample = static_cast<std::uint32_t>(samples[l]);
-          const double ar = SampleAr(config, cell, sample);
-          const SampleRandom random = RandomFor(config, cell, sample);
-          roads[l] = runner.DrawRoad(ar, random, plan.crossing(cell.index).road_tracks() / 2);
-          prepared[l] = PrepareSample(config, plan, cell, random);
-        }
-        RunSamples(runner, plan.crossing(cell.index), config.vehicle_parameters, cell, roads.data(),
-                   prepared.data(), lanes, &ws, runs.data());
-        for (int l = 0; l < lanes; ++l) {
-          if (options.inject) options.inject(cell, samples[l], &runs[l]);
-          records[l] =
-              ToRecord(cell, samples[l], roads[l].A_r, runs[l], std::move(prepared[l].parameters));
-        }
-      } catch (const std::exception& e) {
-        for (int l = 0; l < lanes; ++l) {
-          records[l] = storage::SampleRecord{};
-          records[l].cell_index = cell.index;
-          records[l].sample_index = samples[l];
-          records[l].ok = false;
-          records[l].error = std::string("exception: ") + e.what();
-          records[l].parameters = prepared[l].parameters;
-        }
-      }
-      for (auto& r : records) writer.Submit(std::move(r));
-    }
-  }
+  Compute(config, plan, options, parts, [] { return PendingSignal() != 0; });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  writer.Finish();
-  progress.Finish(writer.submitted());
+  parts.writer.Finish();
+  parts.progress.Finish(parts.writer.submitted());
+  return ConcludeRun(
+      store, parts.writer, parts.remaining.done_before, wall, "", options.resume_command,
+      "on " + std::to_string(options.threads) + " thread" + (options.threads > 1 ? "s" : ""));
+}
 
+RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, long done_before,
+                      double wall, const std::string& fault, const std::string& resume_command,
+                      const std::string& where) {
   RunReport report;
   report.wall_s = wall;
   std::ostringstream msg;
+  const std::string resume = "resume with: " + resume_command;
   if (writer.failed()) {
     report.outcome = RunReport::kStorageError;
     report.storage_condition = writer.disk_full_or_read_only();
     msg << "the study file cannot be written: " << writer.error()
-        << "\nno committed sample is lost; when the file is "
-        << "writable again, resume with: " << options.resume_command;
+        << "\nno committed sample is lost; when the file is writable again, " << resume;
     try {
       store.MarkState(StudyState::kInterrupted, writer.error());
     } catch (const storage::SqliteError&) {
       // The file is not writable: its state stays "running" with no lock holder, which status
       // and resume read as interrupted (lifecycle.hpp).
     }
-    return Finished(report, msg.str());
+    report.message = msg.str();
+    return report;
   }
   // What this run added to the file, counted in the file: samples a stopped cell dropped are
   // not in it, so this agrees with `study status`. The statistics and the final state are
   // writes too: a storage error there is reported like one during the run (every sample is
-  // committed; the next resume recomputes the statistics and completes the study).
+  // committed; the next resume recomputes the statistics and completes the study). An ended run
+  // is marked before its statistics are computed: under mpirun a process has one second between
+  // SIGTERM and SIGKILL (Open MPI's odls_base_sigkill_timeout), and the state must be in the file
+  // by then; the statistics of an unfinished study are recomputed by the resume that ends it.
   try {
     report.samples_run = store.SamplesDone() - done_before;
     report.sims_per_s = wall > 0 ? writer.submitted() / wall : 0;
-    if (g_signal != 0) {
-      report.outcome = RunReport::kInterrupted;
+    if (!fault.empty()) {
+      report.outcome = RunReport::kWorkerFault;
+      store.MarkState(StudyState::kInterrupted, fault);
       UpdateStatistics(store);
-      store.MarkState(StudyState::kInterrupted,
-                      "stopped by signal " + std::to_string(g_signal.load()));
-      msg << "interrupted: " << store.SamplesDone()
-          << " samples are in the file; resume with: " << options.resume_command;
+      msg << "the run failed: " << fault << "\nno committed sample is lost; " << resume;
+    } else if (const int sig = PendingSignal(); sig != 0) {
+      report.outcome = RunReport::kInterrupted;
+      store.MarkState(StudyState::kInterrupted, "stopped by signal " + std::to_string(sig));
+      UpdateStatistics(store);
+      msg << "interrupted: " << store.SamplesDone() << " samples are in the file; " << resume;
     } else {
       report.outcome = RunReport::kComplete;
       UpdateStatistics(store);
       store.MarkState(StudyState::kComplete);
       msg << "study complete: " << report.samples_run << " samples stored in " << wall << " s ("
-          << report.sims_per_s << " sims/s on " << options.threads << " thread"
-          << (options.threads > 1 ? "s" : "") << ")";
+          << report.sims_per_s << " sims/s " << where << ")";
     }
   } catch (const storage::SqliteError& e) {
     report.outcome = RunReport::kStorageError;
     report.storage_condition = e.disk_full() || e.read_only() || e.io_error();
     msg.str("");
     msg << "the study file cannot be written: " << e.what()
-        << "\nno committed sample is lost; when the file is writable again, resume with: "
-        << options.resume_command;
+        << "\nno committed sample is lost; when the file is writable again, " << resume;
   }
-  return Finished(report, msg.str());
+  report.message = msg.str();
+  return report;
 }
 
 }  // namespace bridgemc::study

@@ -34,7 +34,8 @@ struct RunOptions {
 };
 
 struct RunReport {
-  enum Outcome { kComplete, kInterrupted, kStorageError } outcome = kComplete;
+  // kWorkerFault: a study on MPI lost a rank or had a record refused (cluster_runner.hpp).
+  enum Outcome { kComplete, kInterrupted, kStorageError, kWorkerFault } outcome = kComplete;
   std::string message;             // for the user
   long samples_run = 0;            // samples made by this run
   double wall_s = 0;               // the parallel phase
@@ -81,6 +82,14 @@ class StudyPlan {
 
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config, const StudyPlan& plan,
                    const RunOptions& options);
+
+class ResultWriter;
+// The end of a run, for every way a study runs, once its writer has finished: the final state
+// (complete; interrupted by a signal, PendingSignal; interrupted by `fault`, non-empty; or a
+// storage error), the statistics, and the message. `where`: "on 2 threads", for the message.
+RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, long done_before,
+                      double wall, const std::string& fault, const std::string& resume_command,
+                      const std::string& where);
 
 // One sample of a study run alone, as the study runs it: its road and roughness, its drawn
 // vehicles and speed (a lane of a batch has the bits of a batch of one, crossing.hpp), for

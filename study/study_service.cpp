@@ -34,7 +34,8 @@ ServiceResult Execute(StudyStore& store, const StudyConfig& config, const StudyP
   opt.resume_command = "bridgemc study resume --db " + db;
   store.MarkRunning(getpid(), HostName());
   ServiceResult r;
-  r.report = RunStudy(store, config, plan, opt);
+  r.report =
+      options.run ? options.run(store, config, plan, opt) : RunStudy(store, config, plan, opt);
   r.message = r.report.message;
   switch (r.report.outcome) {
     case RunReport::kComplete:
@@ -45,6 +46,9 @@ ServiceResult Execute(StudyStore& store, const StudyConfig& config, const StudyP
       break;
     case RunReport::kStorageError:
       r.outcome = Outcome::kFileError;
+      break;
+    case RunReport::kWorkerFault:
+      r.outcome = Outcome::kWorkerFault;
       break;
   }
   // The lock keeps other bridgemc processes away, not `rm`: a file removed or replaced under a

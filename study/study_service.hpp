@@ -4,6 +4,7 @@
 // and maps the Outcome to an exit code; the MPI runner reuses the same steps.
 #pragma once
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@ enum class Outcome {
   kBadInput,     // the study or the command (exit 2)
   kFileError,    // the study file cannot be read, written or trusted (exit 3)
   kHeld,         // another process runs this study (exit 4)
+  kWorkerFault,  // on MPI: a rank was lost or sent what was refused; resumable (exit 1)
 };
 
 struct ServiceResult {
@@ -35,6 +37,11 @@ struct ServiceOptions {
   std::ostream* out = nullptr;  // progress
   // Printed as they are found, before the run starts (may be null).
   void (*on_warnings)(const std::vector<std::string>&) = nullptr;
+  // What runs the samples once the file is open, locked and marked running: RunStudy (one
+  // process) when empty, RunStudyOnRanks on MPI (cluster_runner.hpp).
+  std::function<RunReport(storage::StudyStore&, const StudyConfig&, const StudyPlan&,
+                          const RunOptions&)>
+      run;
 };
 
 // `study run STUDY.json --db FILE [--replace]`.

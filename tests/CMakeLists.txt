@@ -1,6 +1,7 @@
 # The test suite: Catch2 (Debian's v2, header only), one ctest test per test case.
 # Labels: "unit" (fast checks of one part), "physics" (model against an independent result),
-# "study" (the study service and its file), "cli" (the program as a user runs it), "long" (long checks; CI runs them in a short form unless
+# "study" (the study service and its file), "cli" (the program as a user runs it), "mpi" (a study
+# on mpirun's ranks; built when MPI is found), "long" (long checks; CI runs them in a short form unless
 # BRIDGEMC_LONG=1 is set, which the README explains).
 find_package(Catch2 2 REQUIRED)
 
@@ -29,6 +30,8 @@ add_executable(bridgemc_tests
   test_hostile.cpp
   test_batch.cpp
   test_effects.cpp
+  test_wire.cpp
+  test_mpi.cpp
   fault_vfs.cpp
 )
 target_link_libraries(bridgemc_tests PRIVATE bridgemc_study Catch2::Catch2)
@@ -36,13 +39,21 @@ target_compile_definitions(bridgemc_tests PRIVATE
   BRIDGEMC_EXE="$<TARGET_FILE:bridgemc>"
   BRIDGEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bridgemc_tests bridgemc)
+# The MPI tests (test_mpi.cpp, label "mpi") run mpirun, with a misbehaving worker of their own.
+if(BRIDGEMC_MPI_FOUND)
+  add_executable(bridgemc_rogue_worker mpi_rogue_worker.cpp)
+  target_link_libraries(bridgemc_rogue_worker PRIVATE bridgemc_study)
+  target_compile_definitions(bridgemc_tests PRIVATE
+    BRIDGEMC_ROGUE_WORKER="$<TARGET_FILE:bridgemc_rogue_worker>")
+  add_dependencies(bridgemc_tests bridgemc_rogue_worker)
+endif()
 
 # Each test case becomes a ctest test, its tags ([unit], [physics], [study], [cli], [long])
 # its labels: ctest -L physics runs the physics checks alone.
 set(ctest_file "${CMAKE_CURRENT_BINARY_DIR}/bridgemc_tests_list.cmake")
 add_custom_command(TARGET bridgemc_tests POST_BUILD
   COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:bridgemc_tests> -D CTEST_FILE=${ctest_file}
-          -D TEST_LABELS=unit,physics,study,cli,long -D TEST_TIMEOUT=600
+          -D TEST_LABELS=unit,physics,study,cli,long,mpi -D TEST_TIMEOUT=600
           -P ${PROJECT_SOURCE_DIR}/cmake/CatchTestsWithLabels.cmake
   BYPRODUCTS ${ctest_file}
   VERBATIM)

@@ -177,6 +177,12 @@ TEST_CASE("bridgemc bench reports sims/s and ns per step", "[cli]") {
   CHECK(wj["effects"] == 7);
   CHECK(wj["samples_per_s"].get<double>() > 0);
   CHECK(Run(Exe() + " bench --writer --sims 5").exit_code == 2);
+  // The same through the wire format and rank 0's gate: every record decoded and accepted.
+  const auto ww = Run(Exe() + " bench --writer --wire --effects 7 --samples 2000 --json");
+  REQUIRE(ww.exit_code == 0);
+  CHECK(json::parse(ww.out)["samples"] == 2000);
+  CHECK(json::parse(ww.out)["wire"] == true);
+  CHECK(Run(Exe() + " bench --wire --sims 5").exit_code == 2);
 }
 
 TEST_CASE("a braking vehicle: its run is longer, and one that would stop on the deck is refused",

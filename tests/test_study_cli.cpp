@@ -304,7 +304,9 @@ TEST_CASE(
 
 TEST_CASE("under an MPI launcher with several ranks a study is refused before anything is written",
           "[study][cli]") {
-  // This build has no MPI: every rank would run the whole study. One rank is a plain run.
+  // Without MPI in the build every rank would run the whole study; with it, a launcher whose
+  // ranks MPI does not see (here: none, the variables alone) would do the same. One rank is a
+  // plain run.
   testutil::TempDir dir;
   const std::string db = dir.File("mpi.sqlite");
   const std::string study = testutil::Source("examples/traffic_grid_study.json");

@@ -37,8 +37,10 @@ inline CommandResult Run(const std::string& command) {
 }
 
 // Starts the program in the background with `args`, its output to `log`; returns the pid.
-inline pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
-  std::vector<std::string> all = {BRIDGEMC_EXE};
+// Starts `program` with `args`, its output appended to `log`; its pid.
+inline pid_t SpawnProgram(const std::string& program, const std::vector<std::string>& args,
+                          const std::string& log) {
+  std::vector<std::string> all = {program};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
@@ -48,9 +50,14 @@ inline pid_t Spawn(const std::vector<std::string>& args, const std::string& log)
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
   pid_t pid = -1;
-  posix_spawn(&pid, BRIDGEMC_EXE, &fa, nullptr, argv.data(), environ);
+  posix_spawnp(&pid, program.c_str(), &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   return pid;
+}
+
+// bridgemc with `args`.
+inline pid_t Spawn(const std::vector<std::string>& args, const std::string& log) {
+  return SpawnProgram(BRIDGEMC_EXE, args, log);
 }
 
 // Waits for a child; its exit code, or 128 + the signal that ended it.

@@ -1,5 +1,5 @@
 // bridgemc bench [CONFIG] [--threads N] [--batch B] [--seconds S] [--json]
-// bridgemc bench --writer [--effects E] [--samples M] [--writer-batch B] [--json]
+// bridgemc bench --writer [--effects E] [--samples M] [--writer-batch B] [--wire] [--json]
 //
 // Runs the default paper case (100 km/h, load case 3, ISO class C, 25 modes, dt = 1 ms) or the
 // given case over and over, each run on a new random road as a study would, in batches of B runs
@@ -10,12 +10,19 @@
 // --writer measures the other end: how many samples a second the study's one writer
 // (ResultWriter on a StudyStore) takes and commits, fed by a synthetic producer that submits
 // ready records of E effects (no engine) into a new study file in a temporary directory, as
-// fast as it can. The time runs from the first Submit to Finish (everything committed).
+// fast as it can. The time runs from the first Submit to Finish (everything committed). With
+// --wire the records come as a study on MPI sends them (wire_format.hpp: messages of 64,
+// encoded by a producer thread in a worker's place) and rank 0's work is timed with them: each
+// message decoded, each record through the RecordGate, then submitted.
 #include <omp.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <iostream>
+#include <mutex>
+#include <thread>
 
 #include <unistd.h>
 
@@ -24,9 +31,11 @@
 #include "case_runner.hpp"
 #include "cli_common.hpp"
 #include "limits.hpp"
+#include "record_gate.hpp"
 #include "result_writer.hpp"
 #include "study_config.hpp"
 #include "study_store.hpp"
+#include "wire_format.hpp"
 
 namespace bridgemc::cli {
 
@@ -43,8 +52,62 @@ CaseConfig DefaultBenchCase() {
   return c;
 }
 
-// The writer's ceiling (see the top of the file).
-int RunWriterBench(int effects, long samples, int writer_batch, bool json) {
+// The writer's ceiling (see the top of the file): record i of the synthetic producer.
+storage::SampleRecord SyntheticRecord(long i, int cells, int effects) {
+  storage::SampleRecord r;
+  r.cell_index = static_cast<int>(i % cells);
+  r.sample_index = static_cast<int>(i / cells);
+  r.ok = true;
+  r.A_r = 1e-5;
+  r.steps = 3000;
+  const double v = 1.0 + 1e-6 * static_cast<double>(i % 100000);
+  r.daf.assign(effects, v);
+  r.dyn_max.assign(effects, 2 * v);
+  r.dyn_min.assign(effects, -v);
+  r.sta_max.assign(effects, 2.0);
+  r.sta_min.assign(effects, -1.0);
+  return r;
+}
+
+// A worker rank's side of --wire: encodes the records of its work, as a worker does, into
+// messages of kMessageRecords, handed over through a bounded queue (the network's place).
+class WireProducer {
+ public:
+  static constexpr long kMessageRecords = 64;
+  WireProducer(long samples, int cells, int effects) {
+    thread_ = std::thread([=, this] {
+      std::vector<storage::SampleRecord> records;
+      for (long i = 0; i < samples; ++i) {
+        records.push_back(SyntheticRecord(i, cells, effects));
+        if (static_cast<long>(records.size()) == kMessageRecords || i + 1 == samples) {
+          study::wire::Bytes m = study::wire::EncodeRecords(records);
+          records.clear();
+          std::unique_lock<std::mutex> lock(mutex_);
+          cv_.wait(lock, [&] { return queue_.size() < 64; });
+          queue_.push_back(std::move(m));
+          cv_.notify_all();
+        }
+      }
+    });
+  }
+  ~WireProducer() { thread_.join(); }
+  study::wire::Bytes Next() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [&] { return !queue_.empty(); });
+    study::wire::Bytes m = std::move(queue_.front());
+    queue_.pop_front();
+    cv_.notify_all();
+    return m;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<study::wire::Bytes> queue_;
+  std::thread thread_;
+};
+
+int RunWriterBench(int effects, long samples, int writer_batch, bool wire_format, bool json) {
   namespace fs = std::filesystem;
   const fs::path dir =
       fs::temp_directory_path() / ("bridgemc-writer-bench-" + std::to_string(::getpid()));
@@ -85,20 +148,26 @@ int RunWriterBench(int effects, long samples, int writer_batch, bool json) {
     study::ResultWriter writer(*store, config, std::move(stoppers), [](long) {});
     writer.Start();
     const auto t0 = std::chrono::steady_clock::now();
-    for (long i = 0; i < per_cell * cells; ++i) {
-      storage::SampleRecord r;
-      r.cell_index = static_cast<int>(i % cells);
-      r.sample_index = static_cast<int>(i / cells);
-      r.ok = true;
-      r.A_r = 1e-5;
-      r.steps = 3000;
-      const double v = 1.0 + 1e-6 * static_cast<double>(i % 100000);
-      r.daf.assign(effects, v);
-      r.dyn_max.assign(effects, 2 * v);
-      r.dyn_min.assign(effects, -v);
-      r.sta_max.assign(effects, 2.0);
-      r.sta_min.assign(effects, -1.0);
-      writer.Submit(std::move(r));
+    const long total = per_cell * cells;
+    if (wire_format) {
+      // Rank 0's serving thread: each message decoded, every record through the gate, then
+      // to the writer (cluster_runner.cpp's Dispatcher).
+      study::RecordGate gate(cells, effects, 0);
+      for (long i = 0; i < total; ++i)
+        gate.Handed(1, {static_cast<int>(i % cells), {static_cast<int>(i / cells)}});
+      WireProducer producer(total, cells, effects);
+      std::vector<storage::SampleRecord> records;
+      std::string why;
+      for (long received = 0; received < total; received += static_cast<long>(records.size())) {
+        const study::wire::Bytes m = producer.Next();
+        if (!study::wire::DecodeRecords(m.data(), m.size(), &records, &why))
+          throw std::runtime_error(why);
+        for (const auto& r : records)
+          if (!gate.Accept(1, r, &why)) throw std::runtime_error(why);
+        for (auto& r : records) writer.Submit(std::move(r));
+      }
+    } else {
+      for (long i = 0; i < total; ++i) writer.Submit(SyntheticRecord(i, cells, effects));
     }
     writer.Finish();
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -111,6 +180,7 @@ int RunWriterBench(int effects, long samples, int writer_batch, bool json) {
   const double rate = committed / seconds;
   if (json) {
     PrintJson({{"mode", "writer"},
+               {"wire", wire_format},
                {"effects", effects},
                {"samples", committed},
                {"writer_batch", writer_batch},
@@ -119,9 +189,10 @@ int RunWriterBench(int effects, long samples, int writer_batch, bool json) {
                {"file_bytes", bytes}});
   } else {
     std::printf(
-        "writer: %ld samples of %d effects committed in %.3f s: %.0f samples/s "
+        "writer%s: %ld samples of %d effects committed in %.3f s: %.0f samples/s "
         "(batches of %d; %.0f bytes a sample on disk)\n",
-        committed, effects, seconds, rate, writer_batch, bytes / committed);
+        wire_format ? " (through the wire format and rank 0's gate)" : "", committed, effects,
+        seconds, rate, writer_batch, bytes / committed);
   }
   return kOk;
 }
@@ -140,6 +211,7 @@ int RunBench(const std::vector<std::string>& args) {
       "deflections-only",
       "compute only the case's deflection effects (to measure what the other effects cost)")(
       "json", "print JSON")("writer", "measure the study writer instead (synthetic records)")(
+      "wire", "--writer: records sent as wire messages, decoded and checked as rank 0 does")(
       "effects", po::value<int>()->default_value(15), "--writer: effects per sample")(
       "samples", po::value<long>()->default_value(100000), "--writer: samples to commit")(
       "writer-batch", po::value<int>()->default_value(study::WriterConfig{}.batch_samples),
@@ -150,7 +222,7 @@ int RunBench(const std::vector<std::string>& args) {
   if (!Parse(args, o, pos,
              "bridgemc bench [CONFIG] [--threads N] [--batch B] [--seconds S | --sims N] "
              "[--deflections-only] [--json]\n       bridgemc bench --writer [--effects E] "
-             "[--samples M] [--writer-batch B] [--json]",
+             "[--samples M] [--writer-batch B] [--wire] [--json]",
              &vm))
     return kOk;
   if (vm.count("writer")) {
@@ -165,8 +237,10 @@ int RunBench(const std::vector<std::string>& args) {
     if (samples < 20 || samples > 100000000) throw UsageError("--samples: must be from 20 to 1e8");
     if (batch_samples < 1 || batch_samples > 1000000)
       throw UsageError("--writer-batch: must be from 1 to 1e6");
-    return RunWriterBench(effects, samples, batch_samples, vm.count("json") > 0);
+    return RunWriterBench(effects, samples, batch_samples, vm.count("wire") > 0,
+                          vm.count("json") > 0);
   }
+  if (vm.count("wire")) throw UsageError("--wire: only with --writer");
   const int threads = ThreadsOption(vm, "bench");
   const int batch = vm["batch"].as<int>();
   if (batch < 1 || batch > kMaxBatch)

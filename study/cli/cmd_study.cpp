@@ -1,5 +1,5 @@
-// bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace]
-// bridgemc study resume --db FILE [--threads N] [--batch B]
+// bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace] [--rank0-threads N]
+// bridgemc study resume --db FILE [--threads N] [--batch B] [--rank0-threads N]
 // bridgemc study status --db FILE [--json]
 // bridgemc study report --db FILE [--csv | --json] [--cells]
 // bridgemc study verify --db FILE [--json]
@@ -12,13 +12,19 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <optional>
 
 #include "allowances.hpp"
+#if BRIDGEMC_HAVE_MPI
+#include "cluster_runner.hpp"
+#endif
 #include "cli_common.hpp"
 #include "history_recorder.hpp"
+#include "launcher.hpp"
 #include "lifecycle.hpp"
+#include "limits.hpp"
 #include "run_lock.hpp"
 #include "study_service.hpp"
 #include "study_verify.hpp"
@@ -32,8 +38,9 @@ using storage::StudyStore;
 
 const char* kStudyUsage =
     "usage:\n"
-    "  bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace]\n"
-    "  bridgemc study resume --db FILE [--threads N] [--batch B]\n"
+    "  bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace] "
+    "[--rank0-threads N]\n"
+    "  bridgemc study resume --db FILE [--threads N] [--batch B] [--rank0-threads N]\n"
     "  bridgemc study status --db FILE [--json]\n"
     "  bridgemc study report --db FILE [--csv | --json] [--cells]\n"
     "  bridgemc study verify --db FILE [--json]\n"
@@ -65,32 +72,25 @@ int ExitCode(const study::ServiceResult& r, const std::string& db) {
     case study::Outcome::kHeld:
       std::cerr << "bridgemc study: " << r.message << std::endl;
       return kBusy;
+    case study::Outcome::kWorkerFault:
+      std::cerr << "bridgemc study: " << r.message << std::endl;
+      return kFailed;
   }
   return kFailed;
 }
 
-// The ranks an MPI launcher started this process among (Open MPI's mpirun, MPICH's Hydra), 1
-// when none did.
-long LauncherRanks() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
-    if (const char* v = std::getenv(name)) {
-      char* end = nullptr;
-      const long n = std::strtol(v, &end, 10);
-      if (end != v && n > 1) return n;
-    }
-  }
-  return 1;
-}
-
 study::ServiceOptions Options(const po::variables_map& vm) {
+#if !BRIDGEMC_HAVE_MPI
   // This build has no MPI: under mpirun every rank would run the whole study on its own (the
   // run lock lets one of them write, the others would wait and fail). Refused before anything
   // is written.
-  if (const long ranks = LauncherRanks(); ranks > 1)
+  if (const long ranks = study::LauncherRanks(); ranks > 1)
     throw UsageError("started by an MPI launcher with " + std::to_string(ranks) +
-                     " ranks, but this bridgemc runs a study as one process (no MPI: README, "
-                     "\"Studies on a cluster\"); run it once, with --threads for the machine's "
-                     "cores");
+                     " ranks, but this bridgemc was built without MPI and runs a study as one "
+                     "process (README, \"Studies on a cluster\"); rebuild with Open MPI "
+                     "installed (cmake/bootstrap.sh), or run it once, with --threads for the "
+                     "machine's cores");
+#endif
   study::ServiceOptions o;
   o.threads = ThreadsOption(vm, "study");
   o.batch = vm["batch"].as<int>();
@@ -102,6 +102,62 @@ study::ServiceOptions Options(const po::variables_map& vm) {
   return o;
 }
 
+// This process's part of a run or resume: the whole of it, or, under mpirun with more than one
+// rank, rank 0's (the service, with the samples run on every rank) or a worker's (serving rank
+// 0 until it is told the study is done). Rank 0 tells the workers to quit when it ends without
+// giving them a study (a refused study, a held file), however it ends.
+int RunOnThisRank(const po::variables_map& vm, const std::string& db,
+                  const std::function<study::ServiceResult(const study::ServiceOptions&)>& run) {
+  study::ServiceOptions o = Options(vm);
+  bool ranks = false;
+  int rank = 0;
+#if BRIDGEMC_HAVE_MPI
+  study::MpiWorld* world = study::MpiWorld::Get();
+  ranks = world && world->active();
+  if (ranks) rank = world->rank();
+#endif
+  // Rank 0's own compute threads (beside its writer and the thread serving the workers); 0
+  // leaves its cores to the writer. A setting that would be ignored is refused.
+  if (vm.count("rank0-threads")) {
+    if (!ranks)
+      throw UsageError(
+          "--rank0-threads: only for a study on several MPI ranks (mpirun -np N); one process "
+          "computes on --threads");
+    const int t = vm["rank0-threads"].as<int>();
+    if (t < 0 || t > limits::kMaxThreads)
+      throw UsageError("--rank0-threads: must be from 0 to " + std::to_string(limits::kMaxThreads));
+    if (rank == 0) o.threads = t;
+  }
+#if BRIDGEMC_HAVE_MPI
+  if (ranks) {
+    if (world->rank() != 0) {
+      const study::WorkerResult w = study::ServeAsWorker(*world, o.threads);
+      switch (w.outcome) {
+        case study::WorkerResult::kDone:
+        case study::WorkerResult::kDismissed:
+          return kOk;
+        case study::WorkerResult::kStopped:
+          return kInterrupted;
+        case study::WorkerResult::kFailed:
+          std::cerr << "bridgemc study: " << w.message << std::endl;
+          return kFailed;
+      }
+      return kFailed;
+    }
+    o.run = [world](storage::StudyStore& store, const study::StudyConfig& config,
+                    const study::StudyPlan& plan, const study::RunOptions& options) {
+      return study::RunStudyOnRanks(*world, store, config, plan, options);
+    };
+    struct Dismiss {
+      study::MpiWorld& world;
+      ~Dismiss() { study::DismissWorkers(world); }
+    } dismiss{*world};
+    return ExitCode(run(o), db);
+  }
+#endif
+  return ExitCode(run(o), db);
+}
+
 int Run(const std::vector<std::string>& args) {
   po::options_description o("study run options");
   o.add_options()("study", po::value<std::string>()->required(), "study file (JSON)")(
@@ -109,17 +165,23 @@ int Run(const std::vector<std::string>& args) {
       "threads", po::value<int>()->default_value(1), "worker threads")(
       "batch", po::value<int>()->default_value(study::kDefaultBatch),
       "samples of a cell run in lockstep (1..16)")("replace",
-                                                   "replace a study file that exists already");
+                                                   "replace a study file that exists already")(
+      "rank0-threads", po::value<int>(),
+      "under mpirun: rank 0's compute threads (default --threads; 0: it only writes)");
   po::positional_options_description pos;
   pos.add("study", 1);
   po::variables_map vm;
   if (!Parse(args, o, pos,
-             "bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace]", &vm))
+             "bridgemc study run STUDY.json --db FILE [--threads N] [--batch B] [--replace] "
+             "[--rank0-threads N]",
+             &vm))
     return kOk;
   const std::string db = vm["db"].as<std::string>();
-  const auto r =
-      study::RunNewStudy(vm["study"].as<std::string>(), db, vm.count("replace") > 0, Options(vm));
-  return ExitCode(r, db);
+  const std::string study_file = vm["study"].as<std::string>();
+  const bool replace = vm.count("replace") > 0;
+  return RunOnThisRank(vm, db, [&](const study::ServiceOptions& o) {
+    return study::RunNewStudy(study_file, db, replace, o);
+  });
 }
 
 int Resume(const std::vector<std::string>& args) {
@@ -127,12 +189,16 @@ int Resume(const std::vector<std::string>& args) {
   o.add_options()("db", po::value<std::string>()->required(), "SQLite study file")(
       "threads", po::value<int>()->default_value(1), "worker threads")(
       "batch", po::value<int>()->default_value(study::kDefaultBatch),
-      "samples of a cell run in lockstep (1..16)");
+      "samples of a cell run in lockstep (1..16)")(
+      "rank0-threads", po::value<int>(),
+      "under mpirun: rank 0's compute threads (default --threads; 0: it only writes)");
   po::variables_map vm;
-  if (!Parse(args, o, {}, "bridgemc study resume --db FILE [--threads N] [--batch B]", &vm))
+  if (!Parse(args, o, {},
+             "bridgemc study resume --db FILE [--threads N] [--batch B] [--rank0-threads N]", &vm))
     return kOk;
   const std::string db = vm["db"].as<std::string>();
-  return ExitCode(study::ResumeStudy(db, Options(vm)), db);
+  return RunOnThisRank(vm, db,
+                       [&](const study::ServiceOptions& o) { return study::ResumeStudy(db, o); });
 }
 
 std::string Clock(double s) {

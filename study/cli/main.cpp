@@ -7,6 +7,9 @@
 
 #include "cli_common.hpp"
 #include "config_error.hpp"
+#if BRIDGEMC_HAVE_MPI
+#include "cluster_runner.hpp"
+#endif
 
 namespace {
 
@@ -27,6 +30,27 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   using namespace bridgemc::cli;
+#if BRIDGEMC_HAVE_MPI
+  // MPI starts only under a launcher with more ranks (cluster_runner.hpp); there only `study
+  // run` and `study resume` have something for every rank to do.
+  bridgemc::study::MpiWorld mpi(&argc, &argv);
+  if (mpi.mismatched()) {
+    std::cerr << "bridgemc: started by an MPI launcher with " << mpi.launcher_ranks()
+              << " ranks, but MPI sees this process alone: a launcher of another MPI than the "
+                 "one bridgemc was built with (Open MPI's mpirun starts it); nothing was run"
+              << std::endl;
+    return kBadInput;
+  }
+  if (mpi.active() && !(argc >= 3 && !std::strcmp(argv[1], "study") &&
+                        (!std::strcmp(argv[2], "run") || !std::strcmp(argv[2], "resume")))) {
+    if (mpi.rank() == 0)
+      std::cerr << "bridgemc: under an MPI launcher with " << mpi.size()
+                << " ranks only `study run` and `study resume` run (on every rank); run "
+                   "anything else as one process"
+                << std::endl;
+    return kBadInput;
+  }
+#endif
   const std::map<std::string, Command> commands = {{"modes", RunModes},
                                                    {"vehicles", RunVehicles},
                                                    {"simulate", RunSimulate},

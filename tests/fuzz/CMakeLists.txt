@@ -1,8 +1,8 @@
 # Fuzz targets (libFuzzer, with AddressSanitizer and UndefinedBehaviorSanitizer): the case reader,
-# the study reader and the study file opener. Built by a Clang build with -DBRIDGEMC_FUZZ=ON
+# the study reader, the study file opener and the wire format between MPI ranks. Built by a Clang build with -DBRIDGEMC_FUZZ=ON
 # (cmake/test.sh makes one in build-fuzz); each ctest test labelled "fuzz" runs one target on the
 # seed corpus in tests/fuzz/corpus for BRIDGEMC_FUZZ_SECONDS (20 s, or 600 s with BRIDGEMC_LONG=1).
-foreach(target case_reader study_reader study_file)
+foreach(target case_reader study_reader study_file wire)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE bridgemc_study)
   target_compile_definitions(fuzz_${target} PRIVATE
@@ -13,7 +13,8 @@ endforeach()
 set(corpus_of_case_reader case)
 set(corpus_of_study_reader study)
 set(corpus_of_study_file study_file)
-foreach(target case_reader study_reader study_file)
+set(corpus_of_wire wire)
+foreach(target case_reader study_reader study_file wire)
   set(work "${CMAKE_CURRENT_BINARY_DIR}/corpus_${target}")
   add_test(NAME "fuzz ${target}"
            COMMAND ${CMAKE_COMMAND} -D FUZZER=$<TARGET_FILE:fuzz_${target}> -D WORK=${work}

@@ -1,0 +1,26 @@
+// SIGINT and SIGTERM during a run: the first asks the run to stop taking new samples (what is
+// finished is committed and the study marked interrupted), a second ends the process at once.
+// One flag per process, read by every thread that takes work.
+#pragma once
+
+#include <csignal>
+
+namespace bridgemc::study {
+
+// Installs the handlers for its lifetime (and clears the flag); restores the old ones after.
+class SignalGuard {
+ public:
+  SignalGuard();
+  ~SignalGuard();
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{};
+};
+
+// The signal that asked the run to stop, 0 while none has.
+int PendingSignal();
+
+}  // namespace bridgemc::study
