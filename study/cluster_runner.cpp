@@ -398,6 +398,96 @@ class WorkerState {
   bool no_more_ = false, stop_ = false;
 };
 
+// A worker's serving thread: its exchange with rank 0, as stages (ask before running dry, send
+// what is finished, take what comes), until its work is done, rank 0 stops it, or a signal.
+class WorkerLink {
+ public:
+  WorkerLink(WorkerState& state, int threads, int cells)
+      : state_(state),
+        low_water_(static_cast<std::size_t>(threads)),
+        ask_(2 * threads),
+        cells_(cells) {}
+
+  void Serve() {
+    while (error_.empty()) {
+      if (PendingSignal() != 0) {
+        stopped_ = true;
+        break;
+      }
+      if (!AskIfLow() || !FlushIfDue()) break;
+      if (Receive()) continue;
+      if (!error_.empty() || stopped_ || state_.Drained()) break;
+      state_.Wait(asked_ ? std::chrono::microseconds(kAnswerPoll)
+                         : std::chrono::microseconds(kStopPoll));
+    }
+    if (!stopped_ && error_.empty()) Flush();
+    state_.Stop();
+    // Done, also after a Stop (rank 0 drains until every worker has said it).
+    std::string ignored;
+    SendBlocking(wire::Encode(wire::Done{sent_}), 0, Type::kDone,
+                 error_.empty() ? &error_ : &ignored);
+  }
+  const std::string& error() const { return error_; }
+  bool stopped() const { return stopped_; }
+
+ private:
+  // Asks for more while this many items are still in hand: each thread has one to go on with
+  // while the answer travels.
+  bool AskIfLow() {
+    if (asked_ || no_more_ || state_.queued() >= low_water_) return true;
+    if (!SendBlocking(wire::Encode(wire::Request{ask_}), 0, Type::kRequest, &error_)) return false;
+    asked_ = true;
+    return true;
+  }
+  bool FlushIfDue() {
+    if (state_.records() >= kFlushRecords ||
+        Clock::now() - last_flush_ > std::chrono::duration<double>(kFlushSeconds))
+      return Flush();
+    return true;
+  }
+  bool Flush() {
+    std::vector<storage::SampleRecord> records = state_.TakeRecords();
+    last_flush_ = Clock::now();
+    if (records.empty()) return true;
+    sent_ += static_cast<long>(records.size());
+    return SendBlocking(wire::EncodeRecords(records), 0, Type::kRecords, &error_);
+  }
+  // Takes one message from rank 0 if one waits: work (none: the end), or a Stop.
+  bool Receive() {
+    if (!TryReceive(0, &m_, &error_)) return false;
+    if (m_.type == Type::kStop) {
+      stopped_ = true;
+      return false;
+    }
+    wire::Work w;
+    if (m_.type != Type::kWork) {
+      error_ = std::string("rank 0 sent a ") + wire::TypeName(m_.type) + " message";
+      return false;
+    }
+    if (!wire::Decode(m_.bytes.data(), m_.bytes.size(), &w, &error_)) return false;
+    for (const WorkItem& item : w.items) {
+      if (item.cell < 0 || item.cell >= cells_) {
+        error_ = "rank 0 sent work for cell " + std::to_string(item.cell);
+        return false;
+      }
+    }
+    no_more_ = w.items.empty();
+    asked_ = false;
+    state_.Add(std::move(w.items));
+    return true;
+  }
+
+  WorkerState& state_;
+  const std::size_t low_water_;
+  const int ask_;
+  const int cells_;
+  Message m_;
+  std::string error_;
+  bool asked_ = false, no_more_ = false, stopped_ = false;
+  long sent_ = 0;
+  Clock::time_point last_flush_ = Clock::now();
+};
+
 }  // namespace
 
 MpiWorld::MpiWorld(int* argc, char*** argv) {
@@ -533,73 +623,11 @@ WorkerResult ServeAsWorker(MpiWorld& world, int threads) {
 
   SignalGuard signals;
   WorkerState state;
-  long sent = 0;
-  bool stopped = false;
-  // Ask for more while this many items are still in hand: each thread has one to go on with
-  // while the answer travels.
-  const std::size_t low_water = static_cast<std::size_t>(threads);
-  const int ask = 2 * threads;
+  WorkerLink link(state, threads, static_cast<int>(plan->cells().size()));
 #pragma omp parallel num_threads(threads + 1)
   {
     if (omp_get_thread_num() == 0) {
-      bool asked = false, no_more = false;
-      auto last_flush = Clock::now();
-      auto flush = [&] {
-        std::vector<storage::SampleRecord> records = state.TakeRecords();
-        last_flush = Clock::now();
-        if (records.empty()) return true;
-        sent += static_cast<long>(records.size());
-        return SendBlocking(wire::EncodeRecords(records), 0, Type::kRecords, &error);
-      };
-      while (error.empty()) {
-        if (PendingSignal() != 0) {
-          stopped = true;
-          break;
-        }
-        if (!asked && !no_more && state.queued() < low_water) {
-          wire::Request q;
-          q.items = ask;
-          if (!SendBlocking(wire::Encode(q), 0, Type::kRequest, &error)) break;
-          asked = true;
-        }
-        if (state.records() >= kFlushRecords ||
-            Clock::now() - last_flush > std::chrono::duration<double>(kFlushSeconds)) {
-          if (!flush()) break;
-        }
-        if (TryReceive(0, &m, &error)) {
-          if (m.type == Type::kStop) {
-            stopped = true;
-            break;
-          }
-          wire::Work w;
-          if (m.type != Type::kWork) {
-            error = std::string("rank 0 sent a ") + wire::TypeName(m.type) + " message";
-            break;
-          }
-          if (!wire::Decode(m.bytes.data(), m.bytes.size(), &w, &error)) break;
-          for (const WorkItem& item : w.items) {
-            if (item.cell < 0 || item.cell >= static_cast<int>(plan->cells().size())) {
-              error = "rank 0 sent work for cell " + std::to_string(item.cell);
-              break;
-            }
-          }
-          if (!error.empty()) break;
-          no_more = w.items.empty();
-          asked = false;
-          state.Add(std::move(w.items));
-          continue;
-        }
-        if (!error.empty()) break;
-        if (state.Drained()) break;
-        state.Wait(asked ? std::chrono::microseconds(kAnswerPoll)
-                         : std::chrono::microseconds(kStopPoll));
-      }
-      if (!stopped && error.empty()) flush();
-      state.Stop();
-      wire::Done done;
-      done.records = sent;
-      std::string ignored;
-      SendBlocking(wire::Encode(done), 0, Type::kDone, error.empty() ? &error : &ignored);
+      link.Serve();
     } else {
       SampleWorker worker(*config, *plan, setup.batch);
       WorkItem item;
@@ -611,8 +639,9 @@ WorkerResult ServeAsWorker(MpiWorld& world, int threads) {
       }
     }
   }
+  error = link.error();
   if (!error.empty()) return failed(error);
-  if (stopped) result.outcome = WorkerResult::kStopped;
+  if (link.stopped()) result.outcome = WorkerResult::kStopped;
   return result;
 }
 

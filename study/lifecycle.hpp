@@ -1,6 +1,8 @@
 // The lifecycle of a study, as a state machine. The state lives in studies.state (one typed enum,
 // storage/study_state.hpp); the process that runs a study holds an exclusive lock (run_lock.hpp)
-// for as long as it runs.
+// for as long as it runs. On MPI ranks that process is rank 0, the only one that opens the file
+// (cluster_runner.hpp); the states and their moves are the same, made by the same code
+// (study_service.cpp, ConcludeRun in study_runner.hpp).
 //
 //              study run                          every needed sample stored
 //   pending ---------------> running ---------------------------------------> complete

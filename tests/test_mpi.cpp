@@ -96,6 +96,22 @@ std::vector<pid_t> Ranks(pid_t mpirun) {
   return pids;
 }
 
+// After mpirun ended a job with SIGTERM to every rank and SIGKILL one second later (Open MPI's
+// default odls_base_sigkill_timeout): rank 0 commits and marks the study interrupted first.
+// Its last commit and the mark are two fsyncs (synchronous = FULL), which on a busy disk can
+// miss that second (seen here under ctest -j2, about one run in five): the file then says
+// "running" with nobody holding its lock, which status shows as stale and resume takes up as
+// it takes up "interrupted". Either is a file that lost nothing; "complete" or any other state
+// is not.
+bool EndedAsInterrupted(const std::string& db) {
+  const std::string state = State(db);
+  if (state == "interrupted\n")
+    return Run("sqlite3 -batch " + db + " \"SELECT last_error FROM studies\"")
+               .out.find("stopped by signal 15") != std::string::npos;
+  return state == "running\n" &&
+         Run(Exe() + " study status --db " + db).out.find("stale") != std::string::npos;
+}
+
 pid_t RunnerPid(const std::string& db) {
   return std::atoi(Run("sqlite3 -batch " + db + " \"SELECT runner_pid FROM studies\"").out.c_str());
 }
@@ -205,8 +221,8 @@ TEST_CASE(
   INFO("samples kept: " << kept);
   CHECK(kept >= 300);
   CHECK(kept < 2400);
-  // mpirun ended rank 0 with SIGTERM: it marked the study interrupted.
-  CHECK(State(db) == "interrupted\n");
+  // mpirun ended rank 0 with SIGTERM: it marked the study interrupted (or lost the race).
+  CHECK(EndedAsInterrupted(db));
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
   const auto resumed = Run(Exe() + " study resume --db " + db + " --threads 2");
   INFO(resumed.out);
@@ -244,11 +260,9 @@ TEST_CASE(
   const pid_t mpirun = run.mpirun;
   kill(mpirun, SIGINT);
   CHECK(testutil::Wait(mpirun) != 0);
-  CHECK(State(db) == "interrupted\n");
   // mpirun forwarded SIGTERM to every rank (and SIGKILL a second later: rank 0's last line may
   // be cut, the file is marked first).
-  CHECK_THAT(Run("sqlite3 -batch " + db + " \"SELECT last_error FROM studies\"").out,
-             Catch::Contains("stopped by signal 15"));
+  CHECK(EndedAsInterrupted(db));
   REQUIRE(Run(Exe() + " study resume --db " + db + " --threads 1").exit_code == 0);
   CHECK(Dump(db) == reference);
 
