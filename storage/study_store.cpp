@@ -622,7 +622,7 @@ long StudyStore::SamplesDone() {
 }
 
 void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
-                             const std::vector<StopDecision>& stops) {
+                             const std::vector<StopDecision>& stops, const StateChange* change) {
   Transaction tx(*db_);
   Statement ins = db_->Prepare(
       "INSERT INTO samples (cell_id, sample_index, A_r, status, error, lift_off_steps, "
@@ -695,6 +695,7 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
       .Bind(2, UnixNow())
       .Bind(3, done)
       .Run();
+  if (change) MarkState(change->state, change->error);
   tx.Commit();
   samples_done_ = done;
 }

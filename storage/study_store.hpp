@@ -166,9 +166,14 @@ class StudyStore {
   long SamplesDone();
 
   // One transaction: the samples (skipping any already stored), the stop decisions (deleting
-  // samples a stopped cell does not use), and a line in the commit log.
-  void CommitBatch(const std::vector<SampleRecord>& samples,
-                   const std::vector<StopDecision>& stops);
+  // samples a stopped cell does not use), a line in the commit log, and, if given, the study's
+  // new state (MarkState's change in the same transaction: one fsync where time is short).
+  struct StateChange {
+    StudyState state;
+    std::string error;
+  };
+  void CommitBatch(const std::vector<SampleRecord>& samples, const std::vector<StopDecision>& stops,
+                   const StateChange* change = nullptr);
   // Replaces cell_effect_stats in one transaction.
   void ReplaceStatistics(const std::vector<StatsRow>& rows);
   // cell_effect_stats as stored, by (cell index, effect index); NaN for NULL.

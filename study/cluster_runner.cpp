@@ -555,7 +555,12 @@ RunReport RunStudyOnRanks(MpiWorld& world, storage::StudyStore& store, const Stu
       while (computing > 0 && PendingSignal() == 0 && !faulted && !writer.failed())
         std::this_thread::sleep_for(kIdleSleep);
       const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-      writer.Finish();
+      // Stopped by a signal: the last commit marks the study interrupted too (one fsync within
+      // mpirun's second, not two); ConcludeRun marks it again, the same.
+      const int sig = PendingSignal();
+      const storage::StudyStore::StateChange interrupted{storage::StudyState::kInterrupted,
+                                                         SignalReason(sig)};
+      writer.Finish(sig != 0 && dispatcher.fault().empty() ? &interrupted : nullptr);
       parts.progress.Finish(writer.submitted());
       report = ConcludeRun(store, writer, parts.remaining.done_before, wall, dispatcher.fault(),
                            options.resume_command,

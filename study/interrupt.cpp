@@ -32,4 +32,6 @@ SignalGuard::~SignalGuard() {
 
 int PendingSignal() { return g_signal.load(std::memory_order_relaxed); }
 
+std::string SignalReason(int sig) { return "stopped by signal " + std::to_string(sig); }
+
 }  // namespace bridgemc::study

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <csignal>
+#include <string>
 
 namespace bridgemc::study {
 
@@ -22,5 +23,7 @@ class SignalGuard {
 
 // The signal that asked the run to stop, 0 while none has.
 int PendingSignal();
+// The study's last_error for a run a signal stopped: "stopped by signal N".
+std::string SignalReason(int sig);
 
 }  // namespace bridgemc::study

@@ -45,10 +45,11 @@ void ResultWriter::Submit(storage::SampleRecord record) {
   if (wake) cv_.notify_one();
 }
 
-void ResultWriter::Finish() {
+void ResultWriter::Finish(const storage::StudyStore::StateChange* change) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     finishing_ = true;
+    if (change) change_ = *change;
   }
   cv_.notify_one();
   if (thread_.joinable()) thread_.join();
@@ -59,21 +60,25 @@ void ResultWriter::Loop() {
   auto last_commit = clock::now();
   const auto period = std::chrono::duration<double>(config_.batch_seconds);
   std::vector<storage::SampleRecord> batch;
+  bool changed = false;
   for (;;) {
     bool finishing;
+    std::optional<storage::StudyStore::StateChange> change;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       cv_.wait_for(lock, std::chrono::milliseconds(200), [&] {
         return finishing_ || static_cast<int>(queue_.size()) >= config_.batch_samples;
       });
       finishing = finishing_;
+      if (finishing && !changed) change = change_;
       const bool due = clock::now() - last_commit >= period;
       if (finishing || due || static_cast<int>(queue_.size()) >= config_.batch_samples)
         batch.swap(queue_);
     }
     space_cv_.notify_all();
-    if (!batch.empty() && !failed_) {
-      CommitPending(&batch);
+    if ((!batch.empty() || change) && !failed_) {
+      CommitPending(&batch, change ? &*change : nullptr);
+      changed = changed || change.has_value();
       last_commit = clock::now();
     }
     batch.clear();
@@ -85,7 +90,8 @@ void ResultWriter::Loop() {
   }
 }
 
-void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch) {
+void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch,
+                                 const storage::StudyStore::StateChange* change) {
   // Stopping decisions first, on the samples in hand; then keep only what a cell still uses.
   std::vector<storage::StopDecision> stops;
   for (const auto& r : *batch) {
@@ -109,7 +115,7 @@ void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch) {
     if (stoppers_[r.cell_index].Needs(r.sample_index)) kept.push_back(std::move(r));
   }
   try {
-    store_.CommitBatch(kept, stops);
+    store_.CommitBatch(kept, stops, change);
   } catch (const storage::SqliteError& e) {
     storage_condition_ = e.disk_full() || e.read_only() || e.io_error();
     error_ = e.what();

@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -45,8 +46,10 @@ class ResultWriter {
   void Submit(storage::SampleRecord record);
   // Whether sample `index` of `cell` is still wanted (lock-free, for producers).
   bool Needed(int cell, int index) const;
-  // Commits what is left and joins the thread.
-  void Finish();
+  // Commits what is left and joins the thread. With `change`, the last transaction also moves
+  // the study to that state (one commit, for a run that must be marked quickly: under mpirun
+  // SIGKILL follows SIGTERM by one second); it is committed even if no record is left.
+  void Finish(const storage::StudyStore::StateChange* change = nullptr);
 
   bool failed() const { return failed_.load(); }
   const std::string& error() const { return error_; }  // valid once failed() and Finish()
@@ -55,7 +58,8 @@ class ResultWriter {
 
  private:
   void Loop();
-  void CommitPending(std::vector<storage::SampleRecord>* batch);
+  void CommitPending(std::vector<storage::SampleRecord>* batch,
+                     const storage::StudyStore::StateChange* change = nullptr);
 
   storage::StudyStore& store_;
   WriterConfig config_;
@@ -69,6 +73,7 @@ class ResultWriter {
   std::size_t capacity_;
   std::vector<storage::SampleRecord> queue_;
   bool finishing_ = false;
+  std::optional<storage::StudyStore::StateChange> change_;  // for the last commit
   std::thread thread_;
 
   std::atomic<bool> failed_{false};

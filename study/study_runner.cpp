@@ -270,7 +270,7 @@ RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, lo
       msg << "the run failed: " << fault << "\nno committed sample is lost; " << resume;
     } else if (const int sig = PendingSignal(); sig != 0) {
       report.outcome = RunReport::kInterrupted;
-      store.MarkState(StudyState::kInterrupted, "stopped by signal " + std::to_string(sig));
+      store.MarkState(StudyState::kInterrupted, SignalReason(sig));
       UpdateStatistics(store);
       msg << "interrupted: " << store.SamplesDone() << " samples are in the file; " << resume;
     } else {

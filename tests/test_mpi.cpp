@@ -98,8 +98,9 @@ std::vector<pid_t> Ranks(pid_t mpirun) {
 
 // After mpirun ended a job with SIGTERM to every rank and SIGKILL one second later (Open MPI's
 // default odls_base_sigkill_timeout): rank 0 commits and marks the study interrupted first.
-// Its last commit and the mark are two fsyncs (synchronous = FULL), which on a busy disk can
-// miss that second (seen here under ctest -j2, in two of five runs): the file then says
+// Its writer's last commit carries the mark (one fsync, synchronous = FULL), which on a busy disk
+// can miss that second (seen under ctest -j2 while the mark was a second fsync, and with a dd
+// writing beside it since): the file then says
 // "running" with nobody holding its lock, which status shows as stale and resume takes up as
 // it takes up "interrupted". Either is a file that lost nothing; "complete" or any other state
 // is not.
