@@ -100,10 +100,9 @@ std::vector<pid_t> Ranks(pid_t mpirun) {
 // default odls_base_sigkill_timeout): rank 0 commits and marks the study interrupted first.
 // Its writer's last commit carries the mark (one fsync, synchronous = FULL), which on a busy disk
 // can miss that second (seen under ctest -j2 while the mark was a second fsync, and with a dd
-// writing beside it since): the file then says
-// "running" with nobody holding its lock, which status shows as stale and resume takes up as
-// it takes up "interrupted". Either is a file that lost nothing; "complete" or any other state
-// is not.
+// writing beside it since): the file then says "running" with nobody holding its lock, which
+// status shows as stale and resume takes up as it takes up "interrupted". Either is a file that
+// lost nothing; "complete" or any other state is not.
 bool EndedAsInterrupted(const std::string& db) {
   const std::string state = State(db);
   if (state == "interrupted\n")
