@@ -149,12 +149,11 @@ int ParameterCount(const StudyConfig& config) {
 // Rank 0's side of the workers: their state, the work handed out, the records taken in.
 class Dispatcher {
  public:
-  Dispatcher(MpiWorld& world, const StudyPlan& plan, int parameters, WorkQueue& work,
-             ResultWriter& writer)
+  Dispatcher(MpiWorld& world, const StudyPlan& plan, int parameters, RunParts& parts)
       : world_(world),
         plan_(plan),
-        work_(work),
-        writer_(writer),
+        parts_(parts),
+        writer_(parts.writer),
         gate_(static_cast<int>(plan.cells().size()),
               static_cast<int>(plan.runner().config().effects.size()), parameters),
         parameters_(parameters),
@@ -275,8 +274,8 @@ class Dispatcher {
         if (!wire::Decode(data, size, &q, &why)) return Fault(m.from, why);
         wire::Work work;
         WorkItem item;
-        const WorkQueue::Needed needed = [&](int c, int i) { return writer_.Needed(c, i); };
-        while (static_cast<int>(work.items.size()) < q.items && work_.Next(needed, &item)) {
+        while (static_cast<int>(work.items.size()) < q.items &&
+               parts_.work.Next(parts_.needed, &item)) {
           gate_.Handed(m.from, item);
           work.items.push_back(item);
         }
@@ -314,7 +313,7 @@ class Dispatcher {
 
   MpiWorld& world_;
   const StudyPlan& plan_;
-  WorkQueue& work_;
+  RunParts& parts_;  // the work left and its writer
   ResultWriter& writer_;
   RecordGate gate_;
   int parameters_;
@@ -532,7 +531,7 @@ RunReport RunStudyOnRanks(MpiWorld& world, storage::StudyStore& store, const Stu
   RunParts parts(store, config, plan, options);
   const int batch = std::clamp(options.batch, 1, kMaxBatch);
   ResultWriter& writer = parts.writer;
-  Dispatcher dispatcher(world, plan, ParameterCount(config), parts.work, writer);
+  Dispatcher dispatcher(world, plan, ParameterCount(config), parts);
   wire::Setup setup;
   setup.program_version = BRIDGEMC_VERSION;
   setup.config_json = store.Study().config_json;

@@ -1,12 +1,7 @@
 #include "study_runner.hpp"
 
-#include <omp.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <map>
 #include <set>
 #include <sstream>

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "enum_names.hpp"
 #include "limits.hpp"
 
 namespace bridgemc::study::wire {
@@ -129,27 +130,13 @@ class In {
 
 }  // namespace
 
-const char* TypeName(Type type) {
-  switch (type) {
-    case Type::kSetup:
-      return "Setup";
-    case Type::kReady:
-      return "Ready";
-    case Type::kRequest:
-      return "Request";
-    case Type::kWork:
-      return "Work";
-    case Type::kRecords:
-      return "Records";
-    case Type::kDone:
-      return "Done";
-    case Type::kStop:
-      return "Stop";
-    case Type::kQuit:
-      return "Quit";
-  }
-  return "unknown";
-}
+// The message types' names, for messages (enum_names.hpp).
+constexpr EnumName<Type> kTypeNames[] = {{Type::kSetup, "Setup"},     {Type::kReady, "Ready"},
+                                         {Type::kRequest, "Request"}, {Type::kWork, "Work"},
+                                         {Type::kRecords, "Records"}, {Type::kDone, "Done"},
+                                         {Type::kStop, "Stop"},       {Type::kQuit, "Quit"}};
+
+std::string TypeName(Type type) { return NameIn(kTypeNames, type); }
 
 std::string BuildId() {
   std::string id = std::string("bridgemc ") + BRIDGEMC_VERSION + ", " + __VERSION__;

@@ -45,7 +45,7 @@ enum class Type : std::uint16_t {
   kStop = 7,     // 0 -> worker: stop now (interrupted or failed); send nothing more
   kQuit = 8,     // 0 -> worker, before Setup: there is no study to run (rank 0 refused it)
 };
-const char* TypeName(Type type);
+std::string TypeName(Type type);
 
 using Bytes = std::vector<unsigned char>;
 

@@ -130,7 +130,7 @@ int RunOnThisRank(const po::variables_map& vm, const std::string& db,
   }
 #if BRIDGEMC_HAVE_MPI
   if (ranks) {
-    if (world->rank() != 0) {
+    if (rank != 0) {
       const study::WorkerResult w = study::ServeAsWorker(*world, o.threads);
       switch (w.outcome) {
         case study::WorkerResult::kDone:
