@@ -1,5 +1,8 @@
 #include "schema.hpp"
 
+#include <algorithm>
+#include <array>
+
 namespace bridgemc::storage {
 
 namespace {
@@ -30,7 +33,8 @@ CREATE TABLE sample_parameters (
   return sql;
 }
 
-// The tables and indexes of version 3.
+// The tables and indexes of version 5 but the results' table, which ResultsTableSql() makes for
+// the study's number of effects.
 const std::string& TablesSql() {
   static const std::string sql = R"sql(
 CREATE TABLE studies (
@@ -100,20 +104,6 @@ CREATE TABLE samples (
   UNIQUE (cell_id, sample_index)
 );
 
--- One row per successful sample and effect, in the effect's unit. daf follows the DAF rule
--- (README, "Load effects"): max|dyn| / max|sta| for a deflection; for any other effect the
--- static extreme of larger magnitude against the dynamic extreme of the same sign.
-CREATE TABLE sample_effects (
-  sample_id INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
-  effect_id INTEGER NOT NULL REFERENCES effects(id) ON DELETE CASCADE,
-  daf       REAL NOT NULL,
-  dyn_max   REAL NOT NULL,
-  dyn_min   REAL NOT NULL,
-  sta_max   REAL NOT NULL,
-  sta_min   REAL NOT NULL,
-  PRIMARY KEY (sample_id, effect_id)
-) WITHOUT ROWID;
-
 CREATE TABLE cell_effect_stats (
   cell_id   INTEGER NOT NULL REFERENCES cells(id) ON DELETE CASCADE,
   effect_id INTEGER NOT NULL REFERENCES effects(id) ON DELETE CASCADE,
@@ -148,7 +138,8 @@ CREATE INDEX commits_by_study ON commits (study_id, at_unix);
   return sql;
 }
 
-// Every view of version 3: derived, so a migration drops the old ones and makes these.
+// Every view of version 5 but sample_effects (ResultsViewSql()): derived, so a migration drops
+// the old ones and makes these.
 const std::string& ViewsSql() {
   static const std::string sql = R"sql(
 CREATE VIEW daf_stats AS
@@ -225,9 +216,116 @@ JOIN parameters p ON p.id = sp.parameter_id;
 
 }  // namespace
 
-const std::string& SchemaSql() {
-  static const std::string sql = TablesSql() + ViewsSql();
+int ResultColumns(int effects) { return std::clamp(effects, 1, kEffectsPerRow); }
+
+int ResultParts(int effects) {
+  const int k = ResultColumns(effects);
+  return (std::max(effects, 1) + k - 1) / k;
+}
+
+const std::array<const char*, 5>& ResultQuantities() {
+  static const std::array<const char*, 5> names = {"daf", "dyn_max", "dyn_min", "sta_max",
+                                                   "sta_min"};
+  return names;
+}
+
+std::string ResultColumn(const char* quantity, int j) {
+  return std::string(quantity) + "_" + std::to_string(j);
+}
+
+std::string ResultsTableSql(int effects) {
+  std::string sql = R"sql(
+-- Every successful sample's results, packed: one row per sample (per part of kEffectsPerRow
+-- effects when a study has more), effect part * K + j in the columns daf_j, dyn_max_j,
+-- dyn_min_j, sta_max_j, sta_min_j, K = min(effects, kEffectsPerRow); columns past the last
+-- effect of the last part are NULL. The effect's unit; daf follows the DAF rule (README, "Load
+-- effects"): max|dyn| / max|sta| for a deflection; for any other effect the static extreme of
+-- larger magnitude against the dynamic extreme of the same sign. The view sample_effects shows
+-- it a row per sample and effect.
+CREATE TABLE sample_results (
+  sample_id INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
+  part      INTEGER NOT NULL)sql";
+  const int k = ResultColumns(effects);
+  for (int j = 0; j < k; ++j) {
+    sql += ",\n ";
+    for (const char* q : ResultQuantities()) {
+      sql += ' ';  // (not " " + ...: GCC 12 warns falsely of -Wrestrict there)
+      sql += ResultColumn(q, j);
+      sql += " REAL,";
+    }
+    sql.pop_back();
+  }
+  sql += ",\n  PRIMARY KEY (sample_id, part)\n);\n";
   return sql;
+}
+
+namespace {
+
+// The column of quantity q of the effect whose index within its part is `local`, as a search
+// over [lo, hi): log2(K) comparisons a row, not K (a CASE of K arms took 15x as long).
+std::string PickColumn(const char* q, const std::string& local, int lo, int hi) {
+  if (hi - lo == 1) return "r." + ResultColumn(q, lo);
+  const int mid = (lo + hi) / 2;
+  return "CASE WHEN " + local + " < " + std::to_string(mid) + " THEN " +
+         PickColumn(q, local, lo, mid) + " ELSE " + PickColumn(q, local, mid, hi) + " END";
+}
+
+}  // namespace
+
+std::string ResultsViewSql(int effects) {
+  const int k = ResultColumns(effects);
+  const bool parts = ResultParts(effects) > 1;
+  const std::string local = parts ? "e.effect_index % " + std::to_string(k) : "e.effect_index";
+  std::string sql =
+      "\n-- Version 4's table sample_effects, a row per successful sample and effect, as a view "
+      "over\n-- sample_results.\nCREATE VIEW sample_effects AS\nSELECT r.sample_id, e.id AS "
+      "effect_id";
+  for (const char* q : ResultQuantities()) sql += ",\n  " + PickColumn(q, local, 0, k) + " AS " + q;
+  sql += "\nFROM effects e JOIN sample_results r";
+  if (parts) sql += " ON r.part = e.effect_index / " + std::to_string(k);
+  return sql + ";\n";
+}
+
+std::string OldResultsViewSql(const std::string& name, int version,
+                              const std::vector<std::int64_t>& ids) {
+  const int n = static_cast<int>(ids.size());
+  const int k = ResultColumns(n), parts = ResultParts(n);
+  // Version 1 stored the magnitudes of deflections only: shown as the extremes +-|w|, for which
+  // the DAF rule gives its w_dyn_max_abs / w_sta_max_abs.
+  const bool v1 = version == 1;
+  const char* table = v1 ? "main.sample_points" : "sample_effects";
+  const char* id = v1 ? "point_id" : "effect_id";
+  const std::array<const char*, 5> v1_values = {"daf", "w_dyn_max_abs", "-w_dyn_max_abs",
+                                                "w_sta_max_abs", "-w_sta_max_abs"};
+  auto value = [&](std::size_t q, int effect) {
+    if (effect >= n) return std::string("NULL");
+    return std::string("(SELECT ") + (v1 ? v1_values[q] : ResultQuantities()[q]) + " FROM " +
+           table + " WHERE sample_id = s.id AND " + id + " = " +
+           std::to_string(ids[static_cast<std::size_t>(effect)]) + ")";
+  };
+  std::string sql = "CREATE TEMP VIEW " + name + " AS\nSELECT s.id AS sample_id, p.part AS part";
+  for (int j = 0; j < k; ++j) {
+    for (std::size_t q = 0; q < ResultQuantities().size(); ++q) {
+      std::string column;
+      if (parts == 1) {
+        column = value(q, j);
+      } else {
+        column = "CASE p.part";
+        for (int part = 0; part < parts; ++part)
+          column += " WHEN " + std::to_string(part) + " THEN " + value(q, part * k + j);
+        column += " END";
+      }
+      sql += ",\n  " + column + " AS " + ResultColumn(ResultQuantities()[q], j);
+    }
+  }
+  sql += "\nFROM main.samples s JOIN (SELECT 0 AS part";
+  for (int part = 1; part < parts; ++part) sql += " UNION ALL SELECT " + std::to_string(part);
+  sql += std::string(") p\nWHERE EXISTS (SELECT 1 FROM ") + table + " WHERE sample_id = s.id);\n";
+  return sql;
+}
+
+std::string SchemaSql(int effects) {
+  return TablesSql() + ResultsTableSql(effects) + ResultsViewSql(effects) + ViewsSql();
 }
 
 const std::string& MigrateSql(int version) {
@@ -255,7 +353,7 @@ DROP VIEW IF EXISTS cell_summary;
 DROP VIEW IF EXISTS sample_parameter_values;
 )sql" + ViewsSql();
   static const std::string from2 = v3 + v4 + views, from3 = v4 + views;
-  return version == 2 ? from2 : from3;
+  return version == 2 ? from2 : version == 3 ? from3 : views;
 }
 
 const std::string& OldVersionViewsSql(int version) {
@@ -281,7 +379,8 @@ CREATE TEMP VIEW cell_effect_stats AS
 SELECT *, NULL AS gumbel_loc, NULL AS gumbel_scale, NULL AS gumbel_ad, NULL AS gumbel_p999
 FROM main.cell_effect_stats;
 )sql";
-  return version == 3 ? v3 : version == 2 ? v2 : common;
+  static const std::string none;
+  return version == 4 ? none : version == 3 ? v3 : version == 2 ? v2 : common;
 }
 
 const std::string& Version1ViewsSql() {

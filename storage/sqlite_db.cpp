@@ -47,7 +47,13 @@ bool Statement::Step() {
 }
 
 void Statement::Run() {
-  while (Step()) {
+  // Reset on failure too: a statement kept for reuse (the writer's) must not stay mid-step.
+  try {
+    while (Step()) {
+    }
+  } catch (...) {
+    Reset();
+    throw;
   }
   Reset();
 }

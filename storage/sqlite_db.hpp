@@ -45,7 +45,8 @@ class Statement {
   Statement& BindNull(int i);
   // Steps once: true while a row is available, false when done. Throws on error.
   bool Step();
-  // Runs a statement that returns no rows, then resets it for reuse.
+  // Runs a statement that returns no rows, then resets it (and clears its bindings) for reuse,
+  // also when it fails.
   void Run();
   void Reset();
 
@@ -53,6 +54,8 @@ class Statement {
   std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
   std::string Text(int col) const;
   bool IsNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+  // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL.
+  int Type(int col) const { return sqlite3_column_type(stmt_, col); }
 
  private:
   void Check(int rc, const char* what) const;

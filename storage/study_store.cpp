@@ -34,6 +34,27 @@ void ConfigureConnection(Database& db) {
   db.Exec("PRAGMA synchronous = FULL");
 }
 
+// The effects' row ids in effect order (version 1: its points', through Version1ViewsSql's view).
+std::vector<std::int64_t> EffectIds(Database& db) {
+  std::vector<std::int64_t> ids;
+  Statement s = db.Prepare("SELECT id FROM effects ORDER BY effect_index");
+  while (s.Step()) ids.push_back(s.Int(0));
+  return ids;
+}
+
+// Version 4's table of a row per sample and effect packed into version 5's sample_results (the
+// same REAL values, copied by SQLite), then made a view of the same name.
+void MigrateResults(Database& db, int version) {
+  const std::vector<std::int64_t> ids = EffectIds(db);
+  const int n = static_cast<int>(ids.size());
+  db.Exec(ResultsTableSql(n));
+  db.Exec(OldResultsViewSql("old_results", version, ids));
+  db.Exec(
+      "INSERT INTO main.sample_results SELECT * FROM temp.old_results; DROP VIEW "
+      "temp.old_results; DROP TABLE main.sample_effects;");
+  db.Exec(ResultsViewSql(n));
+}
+
 void RemoveStudyFiles(const std::string& path) {
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm", "-journal"})
@@ -56,10 +77,11 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
   try {
     {
       Database db(building, Database::Mode::kReadWriteCreate, vfs);
+      db.Exec("PRAGMA page_size = " + std::to_string(kPageSize));  // before the first table
       db.Exec("PRAGMA journal_mode = WAL");
       ConfigureConnection(db);
       Transaction tx(db);
-      db.Exec(SchemaSql());
+      db.Exec(SchemaSql(static_cast<int>(study.effects.size())));
       db.Exec("PRAGMA application_id = " + std::to_string(kApplicationId));
       db.Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
       long budget = 0;
@@ -165,14 +187,15 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
                                          std::to_string(version) + ", this bridgemc reads 1 to " +
                                          std::to_string(kSchemaVersion));
   if (!read_only) ConfigureConnection(*db);
-  if ((version == 2 || version == 3) && !read_only) {
+  if (version >= 2 && version < kSchemaVersion && !read_only) {
     // Version 3 added cells.traffic and the parameters tables: a version-2 study (which has
     // neither a traffic grid nor drawn parameters) gains them, '' and empty; version 4 the Gumbel
-    // columns, NULL until the statistics are recomputed. The views are made again, and the file
-    // is a version-4 file from then on.
+    // columns, NULL until the statistics are recomputed; version 5 packs the results. The views
+    // are made again, and the file is a version-5 file from then on (its pages keep their size).
     Transaction tx(*db);
     migrated_from = static_cast<int>(version);
     db->Exec(MigrateSql(static_cast<int>(version)));
+    MigrateResults(*db, static_cast<int>(version));
     db->Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
     tx.Commit();
     version = kSchemaVersion;
@@ -211,6 +234,7 @@ namespace {
 // was not made by this schema, or was edited.
 // Version 1's tables are main.points, main.sample_points and main.cell_point_stats (version 2
 // has views of those names); the temporary views of Version1ViewsSql() stand in for version 2's.
+// sample_results is checked with its columns once the effects are known (CheckResultsTable).
 const char* const kRequiredColumns[] = {
     "SELECT id, name, config_json, master_seed, program_version, state, samples_budget, "
     "created_at, started_at, finished_at, runner_pid, runner_host, last_error FROM studies",
@@ -307,6 +331,8 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
     if (s.Int(4) != 0) problems->push_back(std::string(t.table) + " of another study");
   }
   if (!problems->empty()) return;
+  CheckResultsTable(problems);
+  if (!problems->empty()) return;
   // Per cell: its budget, its stop, and the range of its sample indices (by the index on
   // (cell_id, sample_index): cheap however many samples there are).
   Statement c = db_->Prepare(
@@ -345,6 +371,31 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
                         " is not the sum of the cells' budgets, " + std::to_string(budget_sum));
 }
 
+void StudyStore::CheckResultsTable(std::vector<std::string>* problems) {
+  const std::vector<std::int64_t> ids = EffectIds(*db_);
+  const int n = static_cast<int>(ids.size()), k = ResultColumns(n);
+  if (version_ < kSchemaVersion && !results_view_) {
+    db_->Exec(OldResultsViewSql("sample_results", version_, ids));
+    results_view_ = true;
+  }
+  std::string sql = "SELECT sample_id, part";
+  for (int j = 0; j < k; ++j)
+    for (const char* q : ResultQuantities()) sql += ", " + ResultColumn(q, j);
+  try {
+    db_->Prepare(sql + " FROM sample_results LIMIT 0");
+  } catch (const SqliteError& e) {
+    problems->push_back("sample_results lacks the columns of " + std::to_string(n) + " effects (" +
+                        e.what() + ")");
+    return;
+  }
+  if (version_ < kSchemaVersion) return;
+  const auto columns =
+      db_->QueryInt("SELECT COUNT(*) FROM pragma_table_info('sample_results')").value_or(0);
+  if (columns != 2 + 5 * k)
+    problems->push_back("sample_results has " + std::to_string(columns) + " columns, not the " +
+                        std::to_string(2 + 5 * k) + " of " + std::to_string(n) + " effects");
+}
+
 int StudyStore::CellBudget(int cell_index) const {
   return cell_index >= 0 && cell_index < static_cast<int>(cell_budget_.size())
              ? cell_budget_[cell_index]
@@ -367,6 +418,9 @@ void StudyStore::LoadIds() {
     effect_id_.push_back(e.id);
     effect_kind_.push_back(e.kind);
   }
+  const int n = static_cast<int>(effect_id_.size());
+  result_columns_ = ResultColumns(n);
+  result_parts_ = ResultParts(n);
 }
 
 StudyRow StudyStore::Study() {
@@ -499,16 +553,21 @@ std::optional<SampleRecord> StudyStore::LoadSample(int cell_index, int sample_in
   r.w_max_abs_deck = s.Double(6);
   r.steps = s.Int(7);
   r.wall_s = s.Double(8);
-  Statement e = db_->Prepare(
-      "SELECT se.daf, se.dyn_max, se.dyn_min, se.sta_max, se.sta_min FROM sample_effects se JOIN "
-      "effects e ON e.id = se.effect_id WHERE se.sample_id = ? ORDER BY e.effect_index");
+  Statement e = db_->Prepare("SELECT r.part" + ResultColumnList(true) +
+                             " FROM sample_results r WHERE r.sample_id = ? ORDER BY r.part");
   e.Bind(1, id);
-  while (e.Step()) {
-    r.daf.push_back(e.Double(0));
-    r.dyn_max.push_back(e.Double(1));
-    r.dyn_min.push_back(e.Double(2));
-    r.sta_max.push_back(e.Double(3));
-    r.sta_min.push_back(e.Double(4));
+  const std::size_t ne = effect_id_.size(), k = static_cast<std::size_t>(result_columns_);
+  // Parts in order; a part missing or out of place ends the results (the record is then short,
+  // which every user of it checks).
+  for (std::size_t part = 0; e.Step() && e.Int(0) == static_cast<std::int64_t>(part); ++part) {
+    for (std::size_t j = 0; j < k && part * k + j < ne; ++j) {
+      const int col = 1 + 5 * static_cast<int>(j);
+      r.daf.push_back(e.Double(col));
+      r.dyn_max.push_back(e.Double(col + 1));
+      r.dyn_min.push_back(e.Double(col + 2));
+      r.sta_max.push_back(e.Double(col + 3));
+      r.sta_min.push_back(e.Double(col + 4));
+    }
   }
   Statement p = db_->Prepare(
       "SELECT sp.value FROM sample_parameters sp JOIN parameters p ON p.id = sp.parameter_id "
@@ -546,18 +605,19 @@ void StudyStore::MarkState(StudyState state, const std::string& error) {
 
 void StudyStore::ForEachCellSamples(
     const std::function<void(int, const std::vector<StoredSample>&)>& visit) {
-  // One ordered pass: a failed sample has no sample_effects and comes back as a single row. Every
-  // row is checked: an edited file must be refused here, not crash the runner later. One cell's
-  // samples are held at a time, handed over when the next cell begins.
+  // One ordered pass, a row per sample and part of its results: a failed sample has none and
+  // comes back as a single row. Every row is checked: an edited file must be refused here, not
+  // crash the runner later. One cell's samples are held at a time, handed over when the next
+  // cell begins.
   Statement s = db_->Prepare(
-      "SELECT c.cell_index, s.sample_index, s.status, e.effect_index, se.daf FROM samples s "
-      "JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_effects se ON se.sample_id = s.id "
-      "LEFT JOIN effects e ON e.id = se.effect_id WHERE c.study_id = ? "
-      "ORDER BY c.cell_index, s.sample_index, e.effect_index");
+      "SELECT c.cell_index, s.sample_index, s.status, r.part" + ResultColumnList(false) +
+      " FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_results r ON "
+      "r.sample_id = s.id WHERE c.study_id = ? ORDER BY c.cell_index, s.sample_index, r.part");
   s.Bind(1, study_id_);
   std::vector<StoredSample> cell;  // the current cell's samples
-  const std::size_t np = effect_id_.size();
-  std::vector<std::size_t> seen;  // points seen of the current sample
+  const std::size_t np = effect_id_.size(), k = static_cast<std::size_t>(result_columns_);
+  std::size_t seen = 0;        // effects with a result in the current sample
+  std::int64_t next_part = 0;  // its parts come in order, each once
   auto bad = [&](const std::string& what) {
     throw SqliteError(SQLITE_CORRUPT, db_->path() + ": a damaged or edited study file: " + what +
                                           " (bridgemc study verify lists every problem)");
@@ -566,9 +626,9 @@ void StudyStore::ForEachCellSamples(
   auto finish_sample = [&](int cell_index) {
     if (cell.empty()) return;
     const StoredSample& last = cell.back();
-    if (last.ok && seen.size() != np)
+    if (last.ok && seen != np)
       bad("sample " + std::to_string(last.index) + " of cell " + std::to_string(cell_index) +
-          " has " + std::to_string(seen.size()) + " effects' results, not " + std::to_string(np));
+          " has " + std::to_string(seen) + " effects' results, not " + std::to_string(np));
   };
   int current_cell = -1;
   while (s.Step()) {
@@ -590,22 +650,32 @@ void StudyStore::ForEachCellSamples(
         bad("sample " + std::to_string(index) + " has status \"" + status + "\"");
       cell.push_back({static_cast<int>(index), status == "ok", {}});
       if (cell.back().ok) cell.back().daf.assign(np, 0.0);
-      seen.clear();
+      seen = 0, next_part = 0;
     }
     if (s.IsNull(3)) continue;
-    const auto p = s.Int(3);
-    const double daf = s.Double(4);
     StoredSample& sample = cell.back();
-    if (!sample.ok) bad("failed sample " + std::to_string(index) + " has effects' results");
-    if (p < 0 || p >= static_cast<std::int64_t>(np))
-      bad("sample " + std::to_string(index) + " has a result for effect " + std::to_string(p));
-    // A deflection's DAF is a ratio of magnitudes; another effect's may in principle be <= 0
-    // (a dynamic response that never reached the static extreme's sign), never non-finite.
-    if (!std::isfinite(daf) ||
-        (effect_kind_[static_cast<std::size_t>(p)] == EffectKind::kDeflection && !(daf > 0)))
-      bad("sample " + std::to_string(index) + " has a DAF of " + std::to_string(daf));
-    sample.daf[static_cast<std::size_t>(p)] = daf;
-    seen.push_back(static_cast<std::size_t>(p));
+    const std::string at = "sample " + std::to_string(index);
+    if (!sample.ok) bad("failed " + at + " has effects' results");
+    if (s.Int(3) != next_part || next_part >= result_parts_)
+      bad(at + " has a results part " + std::to_string(s.Int(3)) + " out of place");
+    for (std::size_t j = 0; j < k; ++j) {
+      const std::size_t p = static_cast<std::size_t>(next_part) * k + j;
+      const int col = 4 + static_cast<int>(j);
+      if (p >= np) {
+        if (!s.IsNull(col)) bad(at + " has a result past its last effect");
+        continue;
+      }
+      if (s.IsNull(col)) continue;  // not there: counted short when the sample ends
+      // A deflection's DAF is a ratio of magnitudes; another effect's may in principle be <= 0
+      // (a dynamic response that never reached the static extreme's sign), never non-finite.
+      const double daf = s.Double(col);
+      if (s.Type(col) != SQLITE_FLOAT || !std::isfinite(daf) ||
+          (effect_kind_[p] == EffectKind::kDeflection && !(daf > 0)))
+        bad(at + " has a DAF of " + s.Text(col) + " for effect " + std::to_string(p));
+      sample.daf[p] = daf;
+      ++seen;
+    }
+    ++next_part;
   }
   if (current_cell >= 0) {
     finish_sample(current_cell);
@@ -621,20 +691,47 @@ long StudyStore::SamplesDone() {
   return static_cast<long>(s.Int(0));
 }
 
+struct StudyStore::WriterStatements {
+  Statement sample, results, parameter;
+};
+
+StudyStore::StudyStore(std::unique_ptr<Database> db) : db_(std::move(db)) {}
+StudyStore::~StudyStore() = default;
+
+std::string StudyStore::ResultColumnList(bool all) const {
+  std::string list;
+  for (int j = 0; j < result_columns_; ++j) {
+    if (!all) {
+      list += ", r." + ResultColumn("daf", j);
+      continue;
+    }
+    for (const char* q : ResultQuantities()) list += ", r." + ResultColumn(q, j);
+  }
+  return list;
+}
+
+StudyStore::WriterStatements& StudyStore::Writer() {
+  if (!writer_) {
+    std::string results = "INSERT INTO sample_results VALUES (?, ?";
+    for (int i = 0; i < 5 * result_columns_; ++i) results += ", ?";
+    writer_ = std::make_unique<WriterStatements>(WriterStatements{
+        db_->Prepare("INSERT INTO samples (cell_id, sample_index, A_r, status, error, "
+                     "lift_off_steps, max_contact_N, w_max_abs_deck, steps, wall_s) VALUES (?, ?, "
+                     "?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (cell_id, sample_index) DO NOTHING"),
+        db_->Prepare(results + ")"),
+        db_->Prepare(
+            "INSERT INTO sample_parameters (sample_id, parameter_id, value) VALUES (?, ?, ?)")});
+  }
+  return *writer_;
+}
+
 void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
                              const std::vector<StopDecision>& stops, const StateChange* change) {
   Transaction tx(*db_);
-  Statement ins = db_->Prepare(
-      "INSERT INTO samples (cell_id, sample_index, A_r, status, error, lift_off_steps, "
-      "max_contact_N, "
-      "w_max_abs_deck, steps, wall_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
-      "ON CONFLICT (cell_id, sample_index) DO NOTHING");
-  Statement pt = db_->Prepare(
-      "INSERT INTO sample_effects (sample_id, effect_id, daf, dyn_max, dyn_min, sta_max, sta_min) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?)");
-  Statement par = db_->Prepare(
-      "INSERT INTO sample_parameters (sample_id, parameter_id, value) VALUES (?, ?, ?)");
+  WriterStatements& w = Writer();
+  Statement &ins = w.sample, &res = w.results, &par = w.parameter;
   const std::size_t ne = effect_id_.size(), npar = parameter_id_.size();
+  const std::size_t k = static_cast<std::size_t>(result_columns_);
   const std::int64_t done_before = samples_done_ >= 0 ? samples_done_ : SamplesDone();
   std::int64_t inserted = 0, deleted = 0;
   for (const SampleRecord& r : samples) {
@@ -666,9 +763,14 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
     for (std::size_t i = 0; i < npar; ++i)
       par.Bind(1, id).Bind(2, parameter_id_[i]).Bind(3, r.parameters[i]).Run();
     if (!r.ok) continue;  // a failed sample has no numbers
-    for (std::size_t e = 0; e < ne; ++e) {
-      pt.Bind(1, id).Bind(2, effect_id_[e]).Bind(3, r.daf[e]).Bind(4, r.dyn_max[e]);
-      pt.Bind(5, r.dyn_min[e]).Bind(6, r.sta_max[e]).Bind(7, r.sta_min[e]).Run();
+    // One row a part; the columns past the last effect stay NULL (Run clears the bindings).
+    for (std::size_t part = 0, e = 0; e < ne; ++part) {
+      res.Bind(1, id).Bind(2, static_cast<std::int64_t>(part));
+      for (int col = 3; e < ne && e < (part + 1) * k; ++e, col += 5) {
+        res.Bind(col, r.daf[e]).Bind(col + 1, r.dyn_max[e]).Bind(col + 2, r.dyn_min[e]);
+        res.Bind(col + 3, r.sta_max[e]).Bind(col + 4, r.sta_min[e]);
+      }
+      res.Run();
     }
   }
   for (const StopDecision& s : stops) {
@@ -769,72 +871,103 @@ std::vector<std::string> StudyStore::CheckInvariants() {
   }
   CheckStructure(&problems);
   if (!problems.empty()) return problems;
-  const long np = static_cast<long>(
-      db_->QueryInt("SELECT COUNT(*) FROM effects WHERE study_id = " + std::to_string(study_id_))
-          .value_or(0));
-  // Every sample: its status, its error, its number of effects, and every number finite, with
-  // the DAF exactly the engine's rule applied to the stored extremes (a flipped bit shows here):
-  // for a deflection max(|dyn_max|, |dyn_min|) / max(|sta_max|, |sta_min|); for any other effect
-  // the static extreme of larger magnitude, against the dynamic extreme of its sign. A version-1
-  // file stored magnitudes of deflections: daf = w_dyn_max_abs / w_sta_max_abs.
-  const char* const finite = " BETWEEN -1.7976931348623157e308 AND 1.7976931348623157e308";
-  auto f = [&](const char* column) { return std::string("se.") + column + finite; };
-  const std::string sta =
-      "(CASE WHEN ABS(se.sta_max) >= ABS(se.sta_min) THEN se.sta_max ELSE se.sta_min END)";
-  const std::string rule =
-      version_ == 1
-          ? std::string(
-                "sp.daf = sp.w_dyn_max_abs / sp.w_sta_max_abs AND sp.w_sta_max_abs > 0 "
-                "AND sp.daf > 0")
-          : "typeof(se.daf) = 'real' AND " + f("daf") + " AND " + f("dyn_max") + " AND " +
-                f("dyn_min") + " AND " + f("sta_max") + " AND " + f("sta_min") +
-                " AND se.daf = CASE WHEN e.kind = 'deflection' THEN MAX(ABS(se.dyn_max), "
-                "ABS(se.dyn_min)) / MAX(ABS(se.sta_max), ABS(se.sta_min)) ELSE (CASE WHEN " +
-                sta + " > 0 THEN se.dyn_max ELSE se.dyn_min END) / " + sta +
-                " END AND (e.kind <> 'deflection' OR se.daf > 0)";
-  const std::string results =
-      version_ == 1 ? "LEFT JOIN main.sample_points sp ON sp.sample_id = s.id "
-                      "LEFT JOIN sample_effects se ON se.sample_id = sp.sample_id AND "
-                      "se.effect_id = sp.point_id "
-                    : "LEFT JOIN sample_effects se ON se.sample_id = s.id ";
+  // Every sample: its status, its error, its results' rows, and every number a finite REAL, with
+  // the DAF exactly the rule applied to the stored extremes (a flipped bit shows here), written
+  // out here as the README states it, not taken from the engine: for a deflection
+  // max(|dyn_max|, |dyn_min|) / max(|sta_max|, |sta_min|), > 0; for any other effect the static
+  // extreme of larger magnitude, against the dynamic extreme of its sign. (A version-1 file's
+  // magnitudes show as +-|w|: its daf = w_dyn_max_abs / w_sta_max_abs.)
+  const std::size_t np = effect_id_.size(), k = static_cast<std::size_t>(result_columns_);
+  auto rule_holds = [&](std::size_t e, const double* v) {
+    const double daf = v[0], dyn_max = v[1], dyn_min = v[2], sta_max = v[3], sta_min = v[4];
+    if (effect_kind_[e] == EffectKind::kDeflection)
+      return daf == std::max(std::abs(dyn_max), std::abs(dyn_min)) /
+                        std::max(std::abs(sta_max), std::abs(sta_min)) &&
+             daf > 0;
+    const double sta = std::abs(sta_max) >= std::abs(sta_min) ? sta_max : sta_min;
+    return daf == (sta > 0 ? dyn_max : dyn_min) / sta;
+  };
   Statement s = db_->Prepare(
-      "SELECT c.cell_index, s.sample_index, s.status, s.error, COUNT(se.effect_id), "
-      "SUM(CASE WHEN se.effect_id IS NULL THEN 0 ELSE IFNULL(NOT (" +
-      rule +
-      "), 1) END), "
-      "s.steps, typeof(s.A_r) FROM samples s JOIN cells c ON c.id = s.cell_id " +
-      results +
-      "LEFT JOIN effects e ON e.id = se.effect_id GROUP BY s.id ORDER BY c.cell_index, "
-      "s.sample_index");
+      "SELECT c.cell_index, s.sample_index, s.status, s.error, s.steps, typeof(s.A_r), r.part" +
+      ResultColumnList(true) +
+      " FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_results r ON "
+      "r.sample_id = s.id ORDER BY c.cell_index, s.sample_index, r.part");
   long bad = 0;
   auto report = [&](const std::string& what) {
     if (bad++ < 20) problems.push_back(what);
   };
-  while (s.Step()) {
+  // One sample's rows, gathered: then judged whole.
+  struct Sample {
+    std::int64_t cell = -1, index = -1;
+    std::string status, error, a_r_type;
+    std::int64_t steps = 0;
+    long results = 0, wrong = 0, misplaced = 0;
+    std::vector<bool> part_seen;
+  } cur;
+  auto judge = [&](const Sample& x) {
+    if (x.cell < 0) return;
     const std::string at =
-        "cell " + std::to_string(s.Int(0)) + " sample " + std::to_string(s.Int(1)) + ": ";
-    const std::string status = s.Text(2);
-    const long results = static_cast<long>(s.Int(4));
-    if (status == "ok") {
-      if (results != np)
-        report(at + "has " + std::to_string(results) + " effects' results, not " +
+        "cell " + std::to_string(x.cell) + " sample " + std::to_string(x.index) + ": ";
+    if (x.status == "ok") {
+      if (x.results != static_cast<long>(np))
+        report(at + "has " + std::to_string(x.results) + " effects' results, not " +
                std::to_string(np));
-      if (!s.IsNull(5) && s.Int(5) > 0)
-        report(at + std::to_string(s.Int(5)) +
+      if (x.wrong > 0)
+        report(at + std::to_string(x.wrong) +
                " results that are not finite numbers, or whose DAF is not the DAF rule applied "
                "to the stored extremes");
-      if (s.Int(6) < 1) report(at + "ok with no time step");
-    } else if (status == "failed") {
-      if (results != 0) report(at + "failed, yet it has effects' results");
-      if (s.Text(3).empty()) report(at + "failed without its reason");
+      if (x.steps < 1) report(at + "ok with no time step");
+    } else if (x.status == "failed") {
+      if (x.results != 0) report(at + "failed, yet it has effects' results");
+      if (x.error.empty()) report(at + "failed without its reason");
     } else {
-      report(at + "status \"" + status + "\"");
+      report(at + "status \"" + x.status + "\"");
     }
-    if (s.Text(7) != "real" && s.Text(7) != "integer") report(at + "A_r is not a number");
+    if (x.misplaced > 0)
+      report(at + std::to_string(x.misplaced) +
+             " results rows of a part it cannot have, or twice, or numbers past its last effect");
+    if (x.a_r_type != "real" && x.a_r_type != "integer") report(at + "A_r is not a number");
+  };
+  while (s.Step()) {
+    const std::int64_t cell = s.Int(0), index = s.Int(1);
+    if (cell != cur.cell || index != cur.index) {
+      judge(cur);
+      cur = Sample{};
+      cur.cell = cell, cur.index = index;
+      cur.status = s.Text(2), cur.error = s.Text(3), cur.steps = s.Int(4), cur.a_r_type = s.Text(5);
+      cur.part_seen.assign(static_cast<std::size_t>(result_parts_), false);
+    }
+    if (s.IsNull(6)) continue;
+    const std::int64_t part = s.Int(6);
+    if (part < 0 || part >= result_parts_ || cur.part_seen[static_cast<std::size_t>(part)]) {
+      ++cur.misplaced;
+      continue;
+    }
+    cur.part_seen[static_cast<std::size_t>(part)] = true;
+    for (std::size_t j = 0; j < k; ++j) {
+      const std::size_t e = static_cast<std::size_t>(part) * k + j;
+      const int col = 7 + 5 * static_cast<int>(j);
+      int nulls = 0, reals = 0;
+      double v[5];
+      for (int q = 0; q < 5; ++q) {
+        nulls += s.Type(col + q) == SQLITE_NULL;
+        reals += s.Type(col + q) == SQLITE_FLOAT && std::isfinite(s.Double(col + q));
+        v[q] = s.Double(col + q);
+      }
+      if (e >= np) {
+        if (nulls != 5) ++cur.misplaced;
+        continue;
+      }
+      if (nulls == 5) continue;  // not there: counted short above
+      ++cur.results;
+      if (reals != 5 || !rule_holds(e, v)) ++cur.wrong;
+    }
   }
+  judge(cur);
   if (bad > 20) problems.push_back(std::to_string(bad - 20) + " more problems with samples");
   // Every sample has every drawn parameter, a finite number, or none when none is drawn.
   {
+    const char* const finite = " BETWEEN -1.7976931348623157e308 AND 1.7976931348623157e308";
     const std::string bad_value =
         "SUM(sp.parameter_id IS NOT NULL AND NOT (typeof(sp.value) IN "
         "('real', 'integer') AND sp.value" +

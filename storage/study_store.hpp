@@ -139,8 +139,8 @@ class StudyStore {
   std::vector<CellRow> Cells();
   std::vector<EffectRow> Effects();
   std::vector<ParameterRow> Parameters();
-  // The file's schema version: kSchemaVersion, or 1, 2 or 3 for a read-only file of bridgemc
-  // 0.1, 0.2 or 0.3 (a version-2 or -3 file opened for writing is brought to version 4).
+  // The file's schema version: kSchemaVersion, or 1 to 4 for a read-only file of bridgemc 0.1,
+  // 0.2, 0.3 or 0.4-0.5 (a file of version 2 to 4 opened for writing is brought to version 5).
   int schema_version() const { return version_; }
   // The version this connection migrated the file from when it opened it (0: none): its
   // statistics then lack what the newer version adds until they are recomputed.
@@ -194,29 +194,42 @@ class StudyStore {
   bool IsAt(const std::string& path) const;
 
   Database& db() { return *db_; }
+  ~StudyStore();
 
  private:
-  explicit StudyStore(std::unique_ptr<Database> db) : db_(std::move(db)) {}
+  explicit StudyStore(std::unique_ptr<Database> db);
   void LoadIds();
   // The structure and the cheap invariants; problems are appended to *problems.
   void CheckStructure(std::vector<std::string>* problems);
+  // sample_results with the columns of the study's effects (for an old file: its temporary view
+  // over the old table, made here).
+  void CheckResultsTable(std::vector<std::string>* problems);
+  // The columns of sample_results a reader selects after its own: ", r.daf_0" (all: every
+  // quantity of every effect of a part; else the DAF alone).
+  std::string ResultColumnList(bool all) const;
+  // The writer's statements, prepared once (the results' insert has 2 + 5 K parameters).
+  struct WriterStatements;
+  WriterStatements& Writer();
   int CellBudget(int cell_index) const;
   // The kind a row names; SQLITE_CORRUPT naming the effect if it names none.
   EffectKind KindOf(const std::string& text, const std::string& label) const;
   std::unique_ptr<Database> db_;
   std::int64_t study_id_ = 0;
-  std::map<int, std::int64_t> cell_id_;     // cell index -> row id
-  std::vector<int> cell_budget_;            // cell index -> samples budget
-  std::vector<std::int64_t> effect_id_;     // effect index -> row id
-  std::vector<EffectKind> effect_kind_;     // effect index -> kind
-  std::vector<std::int64_t> parameter_id_;  // parameter index -> row id
+  std::map<int, std::int64_t> cell_id_;        // cell index -> row id
+  std::vector<int> cell_budget_;               // cell index -> samples budget
+  std::vector<std::int64_t> effect_id_;        // effect index -> row id
+  std::vector<EffectKind> effect_kind_;        // effect index -> kind
+  std::vector<std::int64_t> parameter_id_;     // parameter index -> row id
+  int result_columns_ = 1, result_parts_ = 1;  // K and rows of sample_results a sample
   int version_ = kSchemaVersion;
   int migrated_from_ = 0;
   std::int64_t samples_done_ =
-      -1;                   // the study's stored samples after this connection's last commit
-  bool v1_views_ = false;   // Version1ViewsSql() made on this connection
-  bool old_views_ = false;  // OldVersionViewsSql() made on it
+      -1;                      // the study's stored samples after this connection's last commit
+  bool v1_views_ = false;      // Version1ViewsSql() made on this connection
+  bool old_views_ = false;     // OldVersionViewsSql() made on it
+  bool results_view_ = false;  // an old file's temporary sample_results made on it
   unsigned long long device_ = 0, inode_ = 0;  // the file opened
+  std::unique_ptr<WriterStatements> writer_;   // finalized before db_ closes
 };
 
 // The current time, UTC, ISO 8601 ("2026-12-13T16:45:44Z").

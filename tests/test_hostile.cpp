@@ -378,8 +378,13 @@ TEST_CASE("edited or damaged study files are exit 3 with what is wrong, never a 
       {"UPDATE samples SET sample_index = -1 WHERE id = 3", "a sample index outside 0..3"},
       {"UPDATE samples SET sample_index = 99 WHERE id = 3", "a sample index outside 0..3"},
       {"UPDATE studies SET config_json = '{bad'", "its stored configuration is damaged"},
-      {"DELETE FROM sample_effects WHERE sample_id = 2 AND effect_id = 3",
+      {"UPDATE sample_results SET daf_2 = NULL, dyn_max_2 = NULL, dyn_min_2 = NULL, sta_max_2 = "
+       "NULL, sta_min_2 = NULL WHERE sample_id = 2",
        "has 57 effects' results, not 58"},
+      {"DELETE FROM sample_results WHERE sample_id = 2", "has 0 effects' results, not 58"},
+      {"ALTER TABLE sample_results RENAME COLUMN sta_min_57 TO sta_min_99",
+       "sample_results lacks the columns of 58 effects"},
+      {"ALTER TABLE sample_results ADD COLUMN note TEXT", "sample_results has 293 columns"},
       {"PRAGMA ignore_check_constraints = ON; UPDATE effects SET kind = 'torque' WHERE "
        "effect_index = 40",
        "not a kind"},
@@ -431,20 +436,27 @@ TEST_CASE("study verify recomputes everything and finds a flipped bit", "[study]
   // A result edited by hand: its DAF is no longer the rule applied to its extremes, for a
   // deflection and for a moment (a different rule).
   for (const char* kind : {"deflection", "section_moment"}) {
+    std::string daf;  // the column of the first effect of the kind
     {
       bridgemc::storage::Database d(db, bridgemc::storage::Database::Mode::kReadWrite);
-      d.Exec(std::string("UPDATE sample_effects SET daf = daf * 1.0000001 WHERE sample_id = 2 AND "
-                         "effect_id = (SELECT MIN(id) FROM effects WHERE kind = '") +
-             kind + "')");
+      const auto index = d.QueryInt(
+          std::string("SELECT MIN(effect_index) FROM effects WHERE kind = '") + kind + "'");
+      REQUIRE(index);
+      daf = "daf_" + std::to_string(*index);
+      d.Exec("UPDATE sample_results SET " + daf + " = " + daf + " * 1.0000001 WHERE sample_id = 2");
     }
     INFO(kind);
     Expect(Run(Exe() + " study verify --db " + db), 3,
            "whose DAF is not the DAF rule applied to the stored extremes");
     bridgemc::storage::Database d(db, bridgemc::storage::Database::Mode::kReadWrite);
-    d.Exec(std::string("UPDATE sample_effects SET daf = daf / 1.0000001 WHERE sample_id = 2 AND "
-                       "effect_id = (SELECT MIN(id) FROM effects WHERE kind = '") +
-           kind + "')");
+    d.Exec("UPDATE sample_results SET " + daf + " = " + daf + " / 1.0000001 WHERE sample_id = 2");
   }
+  // An extreme stored as text where a number belongs: not a finite REAL.
+  {
+    bridgemc::storage::Database d(db, bridgemc::storage::Database::Mode::kReadWrite);
+    d.Exec("UPDATE sample_results SET dyn_min_4 = 'large' WHERE sample_id = 3");
+  }
+  Expect(Run(Exe() + " study verify --db " + db), 3, "1 results that are not finite numbers");
 }
 
 TEST_CASE("a file that is not a study is exit 3 in every command", "[study][cli]") {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <thread>
 
@@ -48,6 +49,20 @@ std::string CopyFixture(const testutil::TempDir& dir, const std::string& fixture
   const std::string db = dir.File("old.sqlite");
   std::filesystem::copy_file(testutil::Source(fixture), db);
   return db;
+}
+
+// A new run, by this version, of a fixture's study (its base is the repository's paper case;
+// `edit` changes the configuration first): the file an old fixture must match once resumed.
+std::string FreshRunOf(const testutil::TempDir& dir, const std::string& fixture_json,
+                       const std::function<void(json&)>& edit = {}) {
+  std::ifstream in(testutil::Source(fixture_json));
+  json j = json::parse(in);
+  j["base"] = testutil::Source("examples/paper.json");
+  if (edit) edit(j);
+  testutil::WriteJson(dir.File("fresh.json"), j);
+  const std::string fresh = dir.File("fresh.sqlite");
+  REQUIRE(Run(Exe() + " study run " + dir.File("fresh.json") + " --db " + fresh).exit_code == 0);
+  return fresh;
 }
 
 // A file's bytes: what "reading changed nothing" compares.
@@ -342,37 +357,93 @@ TEST_CASE(
   }
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
   CHECK(bytes() == before);  // reading changed nothing
-  // Resumed: the file becomes version 4 (cells.traffic '', empty parameters tables) and holds
+  // Resumed: the file becomes version 5 (cells.traffic '', empty parameters tables, the results
+  // packed) and holds
   // what a new run of the same study holds, bit for bit (0.2.0's samples and this version's).
   const auto resume = Run(Exe() + " study resume --db " + db);
   REQUIRE(resume.exit_code == 0);
   // The old file keeps its scheme (roads by cell: its configuration has no road_seeding); a new
   // study of the same configuration must ask for it, since new studies seed by sample.
-  const std::string fresh = dir.File("fresh.sqlite");
-  {
-    std::ifstream in(testutil::Source("tests/data/study_v2.json"));
-    json j = json::parse(in);
-    j["base"] = testutil::Source("examples/paper.json");
-    j["road_seeding"] = "by_cell";
-    testutil::WriteJson(dir.File("fresh.json"), j);
-  }
-  REQUIRE(Run(Exe() + " study run " + dir.File("fresh.json") + " --db " + fresh).exit_code == 0);
+  const std::string fresh =
+      FreshRunOf(dir, "tests/data/study_v2.json", [](json& j) { j["road_seeding"] = "by_cell"; });
   const auto resumed = studytest::SampleEffects(db);
   CHECK(resumed.size() == 8 * 58);
   CHECK(resumed == studytest::SampleEffects(fresh));
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->schema_version() == 4);
+  CHECK(store->schema_version() == 5);
   CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_parameters").value_or(-1) == 0);
   CHECK(store->db().QueryInt("SELECT COUNT(*) FROM daf_stats WHERE traffic = ''").value_or(0) ==
         2 * 58);
   CHECK(store->CheckInvariants().empty());
 }
 
+TEST_CASE("a schema-4 study file (bridgemc 0.5) reads as it is and resumes with packed results",
+          "[study][cli]") {
+  // tests/data/study_v4.json run by bridgemc 0.5.0 (ded3f71, schema 4: a row of sample_effects
+  // per sample and effect, 4 KiB pages), then cut back to an interrupted study (cell 1 keeps
+  // samples 0 and 1, no statistics); it draws two factors (and so the gross mass, a third
+  // parameter). Read-only it reads through
+  // a temporary sample_results over its table and changes no byte; `resume` packs its results
+  // into version 5's table and completes it to the bits of a new run of the same study.
+  testutil::TempDir dir;
+  const std::string db = CopyFixture(dir, "tests/data/study_v4.db");
+  const std::string before = FileBytes(db);
+  const auto status = Run(Exe() + " study status --db " + db);
+  CHECK(status.exit_code == 0);
+  CHECK_THAT(status.out, Catch::Contains("samples: 8 of 12"));
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
+  std::optional<bridgemc::storage::SampleRecord> old_sample;
+  {
+    auto store = bridgemc::storage::StudyStore::Open(db, true);
+    CHECK(store->schema_version() == 4);
+    CHECK(store->CheckInvariants().empty());
+    old_sample = store->LoadSample(1, 1);
+    REQUIRE(old_sample);
+    CHECK(old_sample->daf.size() == 58);
+    CHECK(old_sample->parameters.size() == 3);
+  }
+  const auto old_effects = studytest::SampleEffects(db);
+  CHECK(old_effects.size() == 8 * 58);
+  CHECK(FileBytes(db) == before);
+  const auto resume = Run(Exe() + " study resume --db " + db);
+  REQUIRE(resume.exit_code == 0);
+  const std::string fresh = FreshRunOf(dir, "tests/data/study_v4.json");
+  CHECK(studytest::SampleEffects(db) == studytest::SampleEffects(fresh));
+  CHECK(studytest::SampleEffects(fresh, "NOT (c.cell_index = 1 AND s.sample_index >= 2)") ==
+        old_effects);
+  CHECK(studytest::Identical(studytest::DafStats(db), studytest::DafStats(fresh)));
+  auto parameters = [](const std::string& file) {
+    auto store = bridgemc::storage::StudyStore::Open(file, true);
+    auto s = store->db().Prepare(
+        "SELECT cell_index, sample_index, name, value FROM sample_parameter_values ORDER BY 1, 2, "
+        "3");
+    std::vector<std::string> rows;
+    while (s.Step()) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.17g", s.Double(3));
+      rows.push_back(s.Text(0) + " " + s.Text(1) + " " + s.Text(2) + " " + value);
+    }
+    return rows;
+  };
+  CHECK(parameters(db).size() == 12 * 3);
+  CHECK(parameters(db) == parameters(fresh));
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  CHECK(store->schema_version() == 5);
+  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_results").value_or(0) == 12);
+  const auto migrated = store->LoadSample(1, 1);
+  REQUIRE(migrated);
+  CHECK(migrated->daf == old_sample->daf);
+  CHECK(migrated->sta_min == old_sample->sta_min);
+  CHECK(migrated->parameters == old_sample->parameters);
+  CHECK(store->CheckInvariants().empty());
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
+}
+
 TEST_CASE("a schema-3 study file (bridgemc 0.3) reads as it is and gains the Gumbel fit",
           "[study][cli]") {
   // tests/data/study_v3.json run by bridgemc 0.3.0 (ea79f02 built in a worktree): a complete
   // study of 2 cells of 12 samples, without the Gumbel columns. Read-only it shows them NULL and
-  // changes no byte; `resume` brings it to version 4 and recomputes its statistics, which are
+  // changes no byte; `resume` brings it to version 5 and recomputes its statistics, which are
   // then those of a new run of the same study, bit for bit (0.3.0's samples are this version's).
   testutil::TempDir dir;
   const std::string db = CopyFixture(dir, "tests/data/study_v3.db");
@@ -391,18 +462,11 @@ TEST_CASE("a schema-3 study file (bridgemc 0.3) reads as it is and gains the Gum
   }
   CHECK(FileBytes(db) == before);
   const auto resume = Run(Exe() + " study resume --db " + db);
-  CHECK_THAT(resume.out, Catch::Contains("brought from schema 3 to 4"));
-  const std::string fresh = dir.File("fresh.sqlite");
-  {
-    std::ifstream in(testutil::Source("tests/data/study_v3.json"));
-    json j = json::parse(in);
-    j["base"] = testutil::Source("examples/paper.json");
-    testutil::WriteJson(dir.File("fresh.json"), j);
-  }
-  REQUIRE(Run(Exe() + " study run " + dir.File("fresh.json") + " --db " + fresh).exit_code == 0);
+  CHECK_THAT(resume.out, Catch::Contains("brought from schema 3 to 5"));
+  const std::string fresh = FreshRunOf(dir, "tests/data/study_v3.json");
   auto stats = [](const std::string& file) {
     auto store = bridgemc::storage::StudyStore::Open(file, true);
-    CHECK(store->schema_version() == 4);
+    CHECK(store->schema_version() == 5);
     std::vector<std::vector<double>> out;
     for (const auto& c : store->CellStatistics()) {
       const auto& t = c.stats;

@@ -1,6 +1,7 @@
 // The study file: statistics against an independent computation, failed samples, the stopping
 // rule, refusing foreign files, and storage failures injected after N writes.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <map>
 
@@ -379,4 +380,145 @@ TEST_CASE("a process killed while it creates a study file leaves no file or a wh
     }
   }
   CHECK(completed);
+}
+
+TEST_CASE("a study of more effects than a results row holds stores each sample in parts",
+          "[study][unit]") {
+  // 450 effects: rows of kEffectsPerRow = 200, so parts of 200, 200 and 50 effects, the last
+  // part's columns past effect 449 NULL. Every number written comes back through the store, the
+  // view sample_effects and the statistics' reader, bit for bit; verify finds a missing effect
+  // and a number past the last one; a stopped cell's samples take their rows with them.
+  constexpr int kEffects = 450;
+  REQUIRE(storage::ResultColumns(kEffects) == storage::kEffectsPerRow);
+  REQUIRE(storage::ResultParts(kEffects) == 3);
+  CHECK(storage::ResultParts(2000) == 10);
+  CHECK(storage::ResultColumns(15) == 15);
+  CHECK(storage::ResultParts(15) == 1);
+  testutil::TempDir dir;
+  const std::string db = dir.File("parts.sqlite");
+  storage::NewStudy study;
+  study.name = "parts";
+  study.config_json = "{}";
+  study.program_version = "test";
+  storage::CellRow cell;
+  cell.road_class = "C";
+  cell.load_path = "case 1";
+  cell.samples_budget = 4;
+  study.cells.push_back(cell);
+  for (int e = 0; e < kEffects; ++e) {
+    storage::EffectRow row;
+    row.effect_index = e;
+    row.label = std::to_string(e);
+    row.label.insert(0, 1, 'E');  // (not "E" + ...: GCC 12 warns falsely of -Wrestrict there)
+    row.kind = e % 2 == 0 ? EffectKind::kDeflection : EffectKind::kMomentX;
+    row.x = 1.0 + 0.01 * e, row.y = 0.5;
+    study.effects.push_back(row);
+  }
+  // Whole numbers would be stored by SQLite as integers: these are not.
+  auto record = [&](int index, bool ok) {
+    storage::SampleRecord r;
+    r.sample_index = index;
+    r.ok = ok;
+    r.error = ok ? "" : "diverged";
+    r.A_r = 1.1e-5;
+    r.steps = 100;
+    if (!ok) return r;
+    for (int e = 0; e < kEffects; ++e) {
+      const double dyn_max = 1.0 + 1e-3 * e + 1e-5 * index, dyn_min = -0.3 - 1e-4 * e;
+      const double sta_max = 0.7 + 1e-4 * e, sta_min = -0.2 - 1e-6 * index;
+      r.dyn_max.push_back(dyn_max), r.dyn_min.push_back(dyn_min);
+      r.sta_max.push_back(sta_max), r.sta_min.push_back(sta_min);
+      // The DAF rule: magnitudes for a deflection; the static extreme of larger magnitude
+      // (sta_max here) against the dynamic extreme of its sign otherwise.
+      r.daf.push_back(e % 2 == 0 ? std::max(std::abs(dyn_max), std::abs(dyn_min)) /
+                                       std::max(std::abs(sta_max), std::abs(sta_min))
+                                 : dyn_max / sta_max);
+    }
+    return r;
+  };
+  const std::vector<storage::SampleRecord> records = {record(0, true), record(1, false),
+                                                      record(2, true), record(3, true)};
+  {
+    auto store = storage::StudyStore::Create(db, study);
+    store->CommitBatch(records, {});
+  }
+  auto store = storage::StudyStore::Open(db, false);
+  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_results").value() == 3 * 3);
+  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_effects").value() == 3 * kEffects);
+  CHECK(store->db()
+            .QueryInt("SELECT COUNT(*) FROM sample_results WHERE part = 2 AND daf_49 IS "
+                      "NOT NULL AND daf_50 IS NULL AND sta_min_199 IS NULL")
+            .value() == 3);
+  for (const auto& r : records) {
+    INFO("sample " << r.sample_index);
+    const auto back = store->LoadSample(0, r.sample_index);
+    REQUIRE(back);
+    CHECK(back->ok == r.ok);
+    CHECK(back->daf == r.daf);
+    CHECK(back->dyn_max == r.dyn_max);
+    CHECK(back->dyn_min == r.dyn_min);
+    CHECK(back->sta_max == r.sta_max);
+    CHECK(back->sta_min == r.sta_min);
+    // Through the view, by effect index.
+    auto s = store->db().Prepare(
+        "SELECT e.effect_index, se.daf, se.dyn_max, se.dyn_min, se.sta_max, se.sta_min FROM "
+        "sample_effects se JOIN effects e ON e.id = se.effect_id JOIN samples s ON s.id = "
+        "se.sample_id WHERE s.sample_index = ? ORDER BY 1");
+    s.Bind(1, r.sample_index);
+    int n = 0;
+    bool same = true;
+    while (s.Step()) {
+      const auto e = static_cast<std::size_t>(s.Int(0));
+      same = same && e == static_cast<std::size_t>(n) && s.Double(1) == r.daf[e] &&
+             s.Double(2) == r.dyn_max[e] && s.Double(3) == r.dyn_min[e] &&
+             s.Double(4) == r.sta_max[e] && s.Double(5) == r.sta_min[e];
+      ++n;
+    }
+    CHECK(n == (r.ok ? kEffects : 0));
+    CHECK(same);
+  }
+  std::vector<std::vector<double>> dafs;
+  store->ForEachCellSamples([&](int, const std::vector<storage::StudyStore::StoredSample>& c) {
+    for (const auto& s : c) dafs.push_back(s.daf);
+  });
+  REQUIRE(dafs.size() == 4);
+  CHECK(dafs[0] == records[0].daf);
+  CHECK(dafs[1].empty());
+  CHECK(dafs[3] == records[3].daf);
+  CHECK(store->CheckInvariants().empty());
+
+  // Effect 449 (part 2, j = 49) taken away: one short; a number past the last effect: refused.
+  const std::string sample2 = "(SELECT id FROM samples WHERE sample_index = 2)";
+  store->db().Exec(
+      "UPDATE sample_results SET daf_49 = NULL, dyn_max_49 = NULL, dyn_min_49 = NULL, sta_max_49 "
+      "= NULL, sta_min_49 = NULL WHERE part = 2 AND sample_id = " +
+      sample2);
+  auto problems = store->CheckInvariants();
+  REQUIRE(problems.size() == 1);
+  CHECK_THAT(problems[0], Catch::Contains("cell 0 sample 2: has 449 effects' results, not 450"));
+  CHECK_THROWS_WITH(store->ForEachCellSamples([](int, const auto&) {}),
+                    Catch::Contains("has 449 effects' results, not 450"));
+  store->db().Exec(
+      "UPDATE sample_results SET daf_49 = 1.5, dyn_max_49 = 1.0, dyn_min_49 = -1.0, "
+      "sta_max_49 = 1.0, sta_min_49 = -1.0, daf_50 = 1.0 WHERE part = 2 AND "
+      "sample_id = " +
+      sample2);
+  problems = store->CheckInvariants();
+  REQUIRE(problems.size() == 2);
+  CHECK_THAT(problems[0], Catch::Contains("1 results that are not finite numbers, or whose DAF "
+                                          "is not the DAF rule"));
+  CHECK_THAT(problems[1], Catch::Contains("numbers past its last effect"));
+  CHECK_THROWS_WITH(store->ForEachCellSamples([](int, const auto&) {}),
+                    Catch::Contains("has a result past its last effect"));
+  // A third part row twice is not possible (the primary key); a part 3 is out of place.
+  store->db().Exec("UPDATE sample_results SET daf_50 = NULL WHERE sample_id = " + sample2);
+  store->db().Exec("INSERT INTO sample_results (sample_id, part) VALUES (" + sample2 + ", 3)");
+  problems = store->CheckInvariants();
+  REQUIRE(problems.size() == 2);
+  CHECK_THAT(problems[1], Catch::Contains("1 results rows of a part it cannot have"));
+
+  // The cell stopped at 1: samples 1..3 deleted, their results rows by the cascade.
+  store->CommitBatch({}, {storage::StopDecision{0, 1}});
+  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_results").value() == 3);
+  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM samples").value() == 1);
 }
