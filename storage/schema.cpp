@@ -233,7 +233,7 @@ std::string ResultColumn(const char* quantity, int j) {
   return std::string(quantity) + "_" + std::to_string(j);
 }
 
-std::string ResultsTableSql(int effects) {
+std::string ResultsTableSql(int effects, bool temporary) {
   std::string sql = R"sql(
 -- Every successful sample's results, packed: one row per sample (per part of kEffectsPerRow
 -- effects when a study has more), effect part * K + j in the columns daf_j, dyn_max_j,
@@ -242,9 +242,12 @@ std::string ResultsTableSql(int effects) {
 -- effects"): max|dyn| / max|sta| for a deflection; for any other effect the static extreme of
 -- larger magnitude against the dynamic extreme of the same sign. The view sample_effects shows
 -- it a row per sample and effect.
-CREATE TABLE sample_results (
-  sample_id INTEGER NOT NULL REFERENCES samples(id) ON DELETE CASCADE,
-  part      INTEGER NOT NULL)sql";
+CREATE TABLE )sql";
+  // A temporary copy (an old file read) has no foreign key: its parent is in another schema.
+  sql += temporary ? "temp.sample_results (\n  sample_id INTEGER NOT NULL,"
+                   : "sample_results (\n  sample_id INTEGER NOT NULL REFERENCES samples(id) ON "
+                     "DELETE CASCADE,";
+  sql += "\n  part      INTEGER NOT NULL";
   const int k = ResultColumns(effects);
   for (int j = 0; j < k; ++j) {
     sql += ",\n ";
@@ -284,44 +287,6 @@ std::string ResultsViewSql(int effects) {
   sql += "\nFROM effects e JOIN sample_results r";
   if (parts) sql += " ON r.part = e.effect_index / " + std::to_string(k);
   return sql + ";\n";
-}
-
-std::string OldResultsViewSql(const std::string& name, int version,
-                              const std::vector<std::int64_t>& ids) {
-  const int n = static_cast<int>(ids.size());
-  const int k = ResultColumns(n), parts = ResultParts(n);
-  // Version 1 stored the magnitudes of deflections only: shown as the extremes +-|w|, for which
-  // the DAF rule gives its w_dyn_max_abs / w_sta_max_abs.
-  const bool v1 = version == 1;
-  const char* table = v1 ? "main.sample_points" : "sample_effects";
-  const char* id = v1 ? "point_id" : "effect_id";
-  const std::array<const char*, 5> v1_values = {"daf", "w_dyn_max_abs", "-w_dyn_max_abs",
-                                                "w_sta_max_abs", "-w_sta_max_abs"};
-  auto value = [&](std::size_t q, int effect) {
-    if (effect >= n) return std::string("NULL");
-    return std::string("(SELECT ") + (v1 ? v1_values[q] : ResultQuantities()[q]) + " FROM " +
-           table + " WHERE sample_id = s.id AND " + id + " = " +
-           std::to_string(ids[static_cast<std::size_t>(effect)]) + ")";
-  };
-  std::string sql = "CREATE TEMP VIEW " + name + " AS\nSELECT s.id AS sample_id, p.part AS part";
-  for (int j = 0; j < k; ++j) {
-    for (std::size_t q = 0; q < ResultQuantities().size(); ++q) {
-      std::string column;
-      if (parts == 1) {
-        column = value(q, j);
-      } else {
-        column = "CASE p.part";
-        for (int part = 0; part < parts; ++part)
-          column += " WHEN " + std::to_string(part) + " THEN " + value(q, part * k + j);
-        column += " END";
-      }
-      sql += ",\n  " + column + " AS " + ResultColumn(ResultQuantities()[q], j);
-    }
-  }
-  sql += "\nFROM main.samples s JOIN (SELECT 0 AS part";
-  for (int part = 1; part < parts; ++part) sql += " UNION ALL SELECT " + std::to_string(part);
-  sql += std::string(") p\nWHERE EXISTS (SELECT 1 FROM ") + table + " WHERE sample_id = s.id);\n";
-  return sql;
 }
 
 std::string SchemaSql(int effects) {

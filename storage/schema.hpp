@@ -16,9 +16,9 @@
 // Version 4 (bridgemc 0.5) had the table sample_effects; version 3 (bridgemc 0.3) also lacked
 // the Gumbel fit's columns of cell_effect_stats; version 2 (bridgemc 0.2) also `parameters`,
 // `sample_parameters` (no parameter was drawn) and `cells.traffic` (no grid over traffic):
-// opened for writing either gains them (MigrateSql, then the results packed by
-// OldResultsViewSql), read-only it shows them (OldVersionViewsSql, and a temporary
-// sample_results over its table). Version 1 (bridgemc 0.1) had `points`, `sample_points` and
+// opened for writing either gains them (MigrateSql, then the results packed by the store),
+// read-only it shows them (OldVersionViewsSql, and its results copied into a temporary
+// sample_results when first read). Version 1 (bridgemc 0.1) had `points`, `sample_points` and
 // `cell_point_stats` tables of deflections only: later versions keep them as views over the
 // deflection effects, so queries written for version 1 still run.
 //
@@ -62,15 +62,11 @@ std::string ResultColumn(const char* quantity, int j);
 
 // The DDL of version kSchemaVersion (tables, indexes, views) for a study of `effects` effects.
 std::string SchemaSql(int effects);
-// sample_results for a study of `effects` effects, and the view sample_effects over it.
-std::string ResultsTableSql(int effects);
+// sample_results for a study of `effects` effects (temporary: temp.sample_results, without the
+// foreign key, which a read-only connection fills from an old file), and the view
+// sample_effects over it.
+std::string ResultsTableSql(int effects, bool temporary = false);
 std::string ResultsViewSql(int effects);
-// A temporary view `name` that shows an old file's results as sample_results does (ids: the
-// effects' row ids, or version 1's points', in index order): read-only files of versions 1 to 4
-// read through it, and a migration copies it into the new table. Version 1 stored magnitudes of
-// deflections only: its extremes show as +-|w|, for which the DAF rule is its daf.
-std::string OldResultsViewSql(const std::string& name, int version,
-                              const std::vector<std::int64_t>& ids);
 // Brings a version-2, -3 or -4 file's other tables to version 5: (from 2) cells.traffic (''),
 // the p95's bounds, the parameters tables (empty); (from 2 or 3) the Gumbel fit's columns (NULL
 // until the statistics are recomputed); the views made again. The results' table is the

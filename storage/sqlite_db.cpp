@@ -34,6 +34,10 @@ Statement& Statement::Bind(int i, const std::string& v) {
         "binding");
   return *this;
 }
+Statement& Statement::Bind(int i, const sqlite3_value* v) {
+  Check(sqlite3_bind_value(stmt_, i, v), "binding");
+  return *this;
+}
 Statement& Statement::BindNull(int i) {
   Check(sqlite3_bind_null(stmt_, i), "binding");
   return *this;

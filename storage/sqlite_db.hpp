@@ -43,6 +43,8 @@ class Statement {
   Statement& Bind(int i, int v) { return Bind(i, static_cast<std::int64_t>(v)); }
   Statement& Bind(int i, const std::string& v);
   Statement& BindNull(int i);
+  // A value as another statement returned it, of whatever type (sqlite3_bind_value copies it).
+  Statement& Bind(int i, const sqlite3_value* v);
   // Steps once: true while a row is available, false when done. Throws on error.
   bool Step();
   // Runs a statement that returns no rows, then resets it (and clears its bindings) for reuse,
@@ -56,6 +58,8 @@ class Statement {
   bool IsNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
   // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL.
   int Type(int col) const { return sqlite3_column_type(stmt_, col); }
+  // The column's value, valid until the next Step or Reset (sqlite3_value_dup to keep it).
+  sqlite3_value* Value(int col) const { return sqlite3_column_value(stmt_, col); }
 
  private:
   void Check(int rc, const char* what) const;

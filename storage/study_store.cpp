@@ -42,16 +42,78 @@ std::vector<std::int64_t> EffectIds(Database& db) {
   return ids;
 }
 
-// Version 4's table of a row per sample and effect packed into version 5's sample_results (the
-// same REAL values, copied by SQLite), then made a view of the same name.
-void MigrateResults(Database& db, int version) {
+// An old file's results, a row per sample and effect (version 1: per sample and point, its
+// magnitudes as the extremes +-|w|, for which the DAF rule gives its daf), packed into
+// `schema`.sample_results as version 5 packs them: "main" when a file is migrated, "temp" when
+// one is read. One pass in the old table's key order (no sort); every value copied as stored,
+// of whatever type (a damaged value stays visible to verify); an effect the file lacks stays
+// NULL, and a row of an effect that is not there is left out (verify's foreign key check names
+// it). Memory: one sample's values.
+void CopyOldResults(Database& db, const std::string& schema, int version) {
   const std::vector<std::int64_t> ids = EffectIds(db);
-  const int n = static_cast<int>(ids.size());
+  const int n = static_cast<int>(ids.size()), k = ResultColumns(n);
+  std::map<std::int64_t, int> index_of;
+  for (int i = 0; i < n; ++i) index_of[ids[static_cast<std::size_t>(i)]] = i;
+  Statement read = db.Prepare(
+      version == 1 ? "SELECT sample_id, point_id, daf, w_dyn_max_abs, -w_dyn_max_abs, "
+                     "w_sta_max_abs, -w_sta_max_abs FROM main.sample_points ORDER BY 1, 2"
+                   : "SELECT sample_id, effect_id, daf, dyn_max, dyn_min, sta_max, sta_min FROM "
+                     "main.sample_effects ORDER BY 1, 2");
+  std::string sql = "INSERT INTO " + schema + ".sample_results VALUES (?, ?";
+  for (int i = 0; i < 5 * k; ++i) sql += ", ?";
+  Statement write = db.Prepare(sql + ")");
+  // The current sample's values, 5 an effect (null: not there), released when it is written.
+  std::vector<sqlite3_value*> values(static_cast<std::size_t>(5 * n), nullptr);
+  std::int64_t sample = 0;
+  bool any = false;
+  auto flush = [&] {
+    if (!any) return;
+    for (int part = 0; part * k < n; ++part) {
+      write.Bind(1, sample).Bind(2, part);
+      bool filled = false;
+      for (int j = 0; j < k && part * k + j < n; ++j) {
+        for (int q = 0; q < 5; ++q) {
+          sqlite3_value*& v = values[static_cast<std::size_t>(5 * (part * k + j) + q)];
+          if (!v) continue;
+          write.Bind(3 + 5 * j + q, v);
+          filled = true;
+        }
+      }
+      if (filled) {
+        write.Run();
+      } else {
+        write.Reset();
+      }
+    }
+    for (sqlite3_value*& v : values) sqlite3_value_free(v), v = nullptr;
+    any = false;
+  };
+  try {
+    while (read.Step()) {
+      if (any && read.Int(0) != sample) flush();
+      sample = read.Int(0);
+      const auto e = index_of.find(read.Int(1));
+      if (e == index_of.end()) continue;
+      any = true;
+      for (int q = 0; q < 5; ++q) {
+        sqlite3_value*& v = values[static_cast<std::size_t>(5 * e->second + q)];
+        sqlite3_value_free(v);
+        v = sqlite3_value_dup(read.Value(2 + q));
+      }
+    }
+    flush();
+  } catch (...) {
+    for (sqlite3_value*& v : values) sqlite3_value_free(v);
+    throw;
+  }
+}
+
+// Version 4's table packed into version 5's sample_results, then made a view of its name.
+void MigrateResults(Database& db, int version) {
+  const int n = static_cast<int>(EffectIds(db).size());
   db.Exec(ResultsTableSql(n));
-  db.Exec(OldResultsViewSql("old_results", version, ids));
-  db.Exec(
-      "INSERT INTO main.sample_results SELECT * FROM temp.old_results; DROP VIEW "
-      "temp.old_results; DROP TABLE main.sample_effects;");
+  CopyOldResults(db, "main", version);
+  db.Exec("DROP TABLE main.sample_effects;");
   db.Exec(ResultsViewSql(n));
 }
 
@@ -372,12 +434,9 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
 }
 
 void StudyStore::CheckResultsTable(std::vector<std::string>* problems) {
-  const std::vector<std::int64_t> ids = EffectIds(*db_);
-  const int n = static_cast<int>(ids.size()), k = ResultColumns(n);
-  if (version_ < kSchemaVersion && !results_view_) {
-    db_->Exec(OldResultsViewSql("sample_results", version_, ids));
-    results_view_ = true;
-  }
+  // An old file's table was checked with the other tables; its packed copy is made when read.
+  if (version_ < kSchemaVersion) return;
+  const int n = static_cast<int>(EffectIds(*db_).size()), k = ResultColumns(n);
   std::string sql = "SELECT sample_id, part";
   for (int j = 0; j < k; ++j)
     for (const char* q : ResultQuantities()) sql += ", " + ResultColumn(q, j);
@@ -388,12 +447,26 @@ void StudyStore::CheckResultsTable(std::vector<std::string>* problems) {
                         e.what() + ")");
     return;
   }
-  if (version_ < kSchemaVersion) return;
   const auto columns =
       db_->QueryInt("SELECT COUNT(*) FROM pragma_table_info('sample_results')").value_or(0);
   if (columns != 2 + 5 * k)
     problems->push_back("sample_results has " + std::to_string(columns) + " columns, not the " +
                         std::to_string(2 + 5 * k) + " of " + std::to_string(n) + " effects");
+}
+
+void StudyStore::EnsureResults() {
+  if (version_ == kSchemaVersion || old_results_copied_) return;
+  // A read-only connection writes its temporary schema only: a deferred transaction.
+  db_->Exec(ResultsTableSql(static_cast<int>(effect_id_.size()), /*temporary=*/true));
+  db_->Exec("BEGIN");
+  try {
+    CopyOldResults(*db_, "temp", version_);
+    db_->Exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_->handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  old_results_copied_ = true;
 }
 
 int StudyStore::CellBudget(int cell_index) const {
@@ -553,6 +626,7 @@ std::optional<SampleRecord> StudyStore::LoadSample(int cell_index, int sample_in
   r.w_max_abs_deck = s.Double(6);
   r.steps = s.Int(7);
   r.wall_s = s.Double(8);
+  EnsureResults();
   Statement e = db_->Prepare("SELECT r.part" + ResultColumnList(true) +
                              " FROM sample_results r WHERE r.sample_id = ? ORDER BY r.part");
   e.Bind(1, id);
@@ -609,6 +683,7 @@ void StudyStore::ForEachCellSamples(
   // comes back as a single row. Every row is checked: an edited file must be refused here, not
   // crash the runner later. One cell's samples are held at a time, handed over when the next
   // cell begins.
+  EnsureResults();
   Statement s = db_->Prepare(
       "SELECT c.cell_index, s.sample_index, s.status, r.part" + ResultColumnList(false) +
       " FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_results r ON "
@@ -877,6 +952,7 @@ std::vector<std::string> StudyStore::CheckInvariants() {
   // max(|dyn_max|, |dyn_min|) / max(|sta_max|, |sta_min|), > 0; for any other effect the static
   // extreme of larger magnitude, against the dynamic extreme of its sign. (A version-1 file's
   // magnitudes show as +-|w|: its daf = w_dyn_max_abs / w_sta_max_abs.)
+  EnsureResults();
   const std::size_t np = effect_id_.size(), k = static_cast<std::size_t>(result_columns_);
   auto rule_holds = [&](std::size_t e, const double* v) {
     const double daf = v[0], dyn_max = v[1], dyn_min = v[2], sta_max = v[3], sta_min = v[4];

@@ -201,9 +201,11 @@ class StudyStore {
   void LoadIds();
   // The structure and the cheap invariants; problems are appended to *problems.
   void CheckStructure(std::vector<std::string>* problems);
-  // sample_results with the columns of the study's effects (for an old file: its temporary view
-  // over the old table, made here).
+  // sample_results with the columns of the study's effects (version 5).
   void CheckResultsTable(std::vector<std::string>* problems);
+  // For a file of an older version read here: its results copied into temp.sample_results
+  // (once a connection, when first read: `status` reads none), so every reader reads one layout.
+  void EnsureResults();
   // The columns of sample_results a reader selects after its own: ", r.daf_0" (all: every
   // quantity of every effect of a part; else the DAF alone).
   std::string ResultColumnList(bool all) const;
@@ -224,10 +226,10 @@ class StudyStore {
   int version_ = kSchemaVersion;
   int migrated_from_ = 0;
   std::int64_t samples_done_ =
-      -1;                      // the study's stored samples after this connection's last commit
-  bool v1_views_ = false;      // Version1ViewsSql() made on this connection
-  bool old_views_ = false;     // OldVersionViewsSql() made on it
-  bool results_view_ = false;  // an old file's temporary sample_results made on it
+      -1;                   // the study's stored samples after this connection's last commit
+  bool v1_views_ = false;   // Version1ViewsSql() made on this connection
+  bool old_views_ = false;  // OldVersionViewsSql() made on it
+  bool old_results_copied_ = false;            // an old file's results in temp.sample_results
   unsigned long long device_ = 0, inode_ = 0;  // the file opened
   std::unique_ptr<WriterStatements> writer_;   // finalized before db_ closes
 };
