@@ -456,7 +456,9 @@ void StudyStore::CheckResultsTable(std::vector<std::string>* problems) {
 
 void StudyStore::EnsureResults() {
   if (version_ == kSchemaVersion || old_results_copied_) return;
-  // A read-only connection writes its temporary schema only: a deferred transaction.
+  // A read-only connection writes its temporary schema only: a deferred transaction. (A copy
+  // that failed part way, and was thrown, is begun again.)
+  db_->Exec("DROP TABLE IF EXISTS temp.sample_results");
   db_->Exec(ResultsTableSql(static_cast<int>(effect_id_.size()), /*temporary=*/true));
   db_->Exec("BEGIN");
   try {
