@@ -233,6 +233,24 @@ std::string ResultColumn(const char* quantity, int j) {
   return std::string(quantity) + "_" + std::to_string(j);
 }
 
+std::string ResultColumnList(int effects, const std::string& prefix, bool daf_only) {
+  std::string list;
+  for (int j = 0; j < ResultColumns(effects); ++j) {
+    for (const char* q : ResultQuantities()) {
+      list += ", " + prefix;
+      list += ResultColumn(q, j);
+      if (daf_only) break;  // "daf" is the first quantity
+    }
+  }
+  return list;
+}
+
+std::string ResultsInsertSql(const std::string& table, int effects) {
+  std::string sql = "INSERT INTO " + table + " VALUES (?, ?";
+  for (int i = 0; i < 5 * ResultColumns(effects); ++i) sql += ", ?";
+  return sql + ")";
+}
+
 std::string ResultsTableSql(int effects, bool temporary) {
   std::string sql = R"sql(
 -- Every successful sample's results, packed: one row per sample (per part of kEffectsPerRow

@@ -59,6 +59,12 @@ int ResultParts(int effects);
 const std::array<const char*, 5>& ResultQuantities();
 // The column of quantity `quantity` of the j-th effect of a part: "daf_3".
 std::string ResultColumn(const char* quantity, int j);
+// The columns of a sample_results row of a study of `effects` effects after a reader's own, each
+// as ", " + prefix + column: every quantity of every effect of a part, or (daf_only) the DAFs.
+std::string ResultColumnList(int effects, const std::string& prefix, bool daf_only = false);
+// The insert of one sample_results row into `table` ("sample_results", "temp.sample_results"):
+// sample_id, part, then 5 K values.
+std::string ResultsInsertSql(const std::string& table, int effects);
 
 // The DDL of version kSchemaVersion (tables, indexes, views) for a study of `effects` effects.
 std::string SchemaSql(int effects);

@@ -59,53 +59,46 @@ void CopyOldResults(Database& db, const std::string& schema, int version) {
                      "w_sta_max_abs, -w_sta_max_abs FROM main.sample_points ORDER BY 1, 2"
                    : "SELECT sample_id, effect_id, daf, dyn_max, dyn_min, sta_max, sta_min FROM "
                      "main.sample_effects ORDER BY 1, 2");
-  std::string sql = "INSERT INTO " + schema + ".sample_results VALUES (?, ?";
-  for (int i = 0; i < 5 * k; ++i) sql += ", ?";
-  Statement write = db.Prepare(sql + ")");
-  // The current sample's values, 5 an effect (null: not there), released when it is written.
-  std::vector<sqlite3_value*> values(static_cast<std::size_t>(5 * n), nullptr);
+  Statement write = db.Prepare(ResultsInsertSql(schema + ".sample_results", n));
+  // The current sample's values, 5 an effect (empty: not there), released when it is written.
+  struct Free {
+    void operator()(sqlite3_value* v) const { sqlite3_value_free(v); }
+  };
+  std::vector<std::unique_ptr<sqlite3_value, Free>> values(static_cast<std::size_t>(5 * n));
   std::int64_t sample = 0;
   bool any = false;
   auto flush = [&] {
     if (!any) return;
     for (int part = 0; part * k < n; ++part) {
-      write.Bind(1, sample).Bind(2, part);
       bool filled = false;
       for (int j = 0; j < k && part * k + j < n; ++j) {
         for (int q = 0; q < 5; ++q) {
-          sqlite3_value*& v = values[static_cast<std::size_t>(5 * (part * k + j) + q)];
+          const auto& v = values[static_cast<std::size_t>(5 * (part * k + j) + q)];
           if (!v) continue;
-          write.Bind(3 + 5 * j + q, v);
+          write.Bind(3 + 5 * j + q, v.get());
           filled = true;
         }
       }
       if (filled) {
-        write.Run();
+        write.Bind(1, sample).Bind(2, part).Run();
       } else {
         write.Reset();
       }
     }
-    for (sqlite3_value*& v : values) sqlite3_value_free(v), v = nullptr;
+    for (auto& v : values) v.reset();
     any = false;
   };
-  try {
-    while (read.Step()) {
-      if (any && read.Int(0) != sample) flush();
-      sample = read.Int(0);
-      const auto e = index_of.find(read.Int(1));
-      if (e == index_of.end()) continue;
-      any = true;
-      for (int q = 0; q < 5; ++q) {
-        sqlite3_value*& v = values[static_cast<std::size_t>(5 * e->second + q)];
-        sqlite3_value_free(v);
-        v = sqlite3_value_dup(read.Value(2 + q));
-      }
-    }
-    flush();
-  } catch (...) {
-    for (sqlite3_value*& v : values) sqlite3_value_free(v);
-    throw;
+  while (read.Step()) {
+    if (any && read.Int(0) != sample) flush();
+    sample = read.Int(0);
+    const auto e = index_of.find(read.Int(1));
+    if (e == index_of.end()) continue;
+    any = true;
+    for (int q = 0; q < 5; ++q)
+      values[static_cast<std::size_t>(5 * e->second + q)].reset(
+          sqlite3_value_dup(read.Value(2 + q)));
   }
+  flush();
 }
 
 // Version 4's table packed into version 5's sample_results, then made a view of its name.
@@ -437,11 +430,9 @@ void StudyStore::CheckResultsTable(std::vector<std::string>* problems) {
   // An old file's table was checked with the other tables; its packed copy is made when read.
   if (version_ < kSchemaVersion) return;
   const int n = static_cast<int>(EffectIds(*db_).size()), k = ResultColumns(n);
-  std::string sql = "SELECT sample_id, part";
-  for (int j = 0; j < k; ++j)
-    for (const char* q : ResultQuantities()) sql += ", " + ResultColumn(q, j);
   try {
-    db_->Prepare(sql + " FROM sample_results LIMIT 0");
+    db_->Prepare("SELECT sample_id, part" + ResultColumnList(n, "") +
+                 " FROM sample_results LIMIT 0");
   } catch (const SqliteError& e) {
     problems->push_back("sample_results lacks the columns of " + std::to_string(n) + " effects (" +
                         e.what() + ")");
@@ -459,7 +450,7 @@ void StudyStore::EnsureResults() {
   // A read-only connection writes its temporary schema only: a deferred transaction. (A copy
   // that failed part way, and was thrown, is begun again.)
   db_->Exec("DROP TABLE IF EXISTS temp.sample_results");
-  db_->Exec(ResultsTableSql(static_cast<int>(effect_id_.size()), /*temporary=*/true));
+  db_->Exec(ResultsTableSql(effect_count(), /*temporary=*/true));
   db_->Exec("BEGIN");
   try {
     CopyOldResults(*db_, "temp", version_);
@@ -493,9 +484,6 @@ void StudyStore::LoadIds() {
     effect_id_.push_back(e.id);
     effect_kind_.push_back(e.kind);
   }
-  const int n = static_cast<int>(effect_id_.size());
-  result_columns_ = ResultColumns(n);
-  result_parts_ = ResultParts(n);
 }
 
 StudyRow StudyStore::Study() {
@@ -629,10 +617,11 @@ std::optional<SampleRecord> StudyStore::LoadSample(int cell_index, int sample_in
   r.steps = s.Int(7);
   r.wall_s = s.Double(8);
   EnsureResults();
-  Statement e = db_->Prepare("SELECT r.part" + ResultColumnList(true) +
+  Statement e = db_->Prepare("SELECT r.part" + ResultColumnList(effect_count(), "r.") +
                              " FROM sample_results r WHERE r.sample_id = ? ORDER BY r.part");
   e.Bind(1, id);
-  const std::size_t ne = effect_id_.size(), k = static_cast<std::size_t>(result_columns_);
+  const std::size_t ne = effect_id_.size(),
+                    k = static_cast<std::size_t>(ResultColumns(effect_count()));
   // Parts in order; a part missing or out of place ends the results (the record is then short,
   // which every user of it checks).
   for (std::size_t part = 0; e.Step() && e.Int(0) == static_cast<std::int64_t>(part); ++part) {
@@ -687,12 +676,14 @@ void StudyStore::ForEachCellSamples(
   // cell begins.
   EnsureResults();
   Statement s = db_->Prepare(
-      "SELECT c.cell_index, s.sample_index, s.status, r.part" + ResultColumnList(false) +
+      "SELECT c.cell_index, s.sample_index, s.status, r.part" +
+      ResultColumnList(effect_count(), "r.", /*daf_only=*/true) +
       " FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_results r ON "
       "r.sample_id = s.id WHERE c.study_id = ? ORDER BY c.cell_index, s.sample_index, r.part");
   s.Bind(1, study_id_);
   std::vector<StoredSample> cell;  // the current cell's samples
-  const std::size_t np = effect_id_.size(), k = static_cast<std::size_t>(result_columns_);
+  const std::size_t np = effect_id_.size(),
+                    k = static_cast<std::size_t>(ResultColumns(effect_count()));
   std::size_t seen = 0;        // effects with a result in the current sample
   std::int64_t next_part = 0;  // its parts come in order, each once
   auto bad = [&](const std::string& what) {
@@ -733,7 +724,7 @@ void StudyStore::ForEachCellSamples(
     StoredSample& sample = cell.back();
     const std::string at = "sample " + std::to_string(index);
     if (!sample.ok) bad("failed " + at + " has effects' results");
-    if (s.Int(3) != next_part || next_part >= result_parts_)
+    if (s.Int(3) != next_part || next_part >= ResultParts(effect_count()))
       bad(at + " has a results part " + std::to_string(s.Int(3)) + " out of place");
     for (std::size_t j = 0; j < k; ++j) {
       const std::size_t p = static_cast<std::size_t>(next_part) * k + j;
@@ -775,27 +766,13 @@ struct StudyStore::WriterStatements {
 StudyStore::StudyStore(std::unique_ptr<Database> db) : db_(std::move(db)) {}
 StudyStore::~StudyStore() = default;
 
-std::string StudyStore::ResultColumnList(bool all) const {
-  std::string list;
-  for (int j = 0; j < result_columns_; ++j) {
-    if (!all) {
-      list += ", r." + ResultColumn("daf", j);
-      continue;
-    }
-    for (const char* q : ResultQuantities()) list += ", r." + ResultColumn(q, j);
-  }
-  return list;
-}
-
 StudyStore::WriterStatements& StudyStore::Writer() {
   if (!writer_) {
-    std::string results = "INSERT INTO sample_results VALUES (?, ?";
-    for (int i = 0; i < 5 * result_columns_; ++i) results += ", ?";
     writer_ = std::make_unique<WriterStatements>(WriterStatements{
         db_->Prepare("INSERT INTO samples (cell_id, sample_index, A_r, status, error, "
                      "lift_off_steps, max_contact_N, w_max_abs_deck, steps, wall_s) VALUES (?, ?, "
                      "?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (cell_id, sample_index) DO NOTHING"),
-        db_->Prepare(results + ")"),
+        db_->Prepare(ResultsInsertSql("sample_results", effect_count())),
         db_->Prepare(
             "INSERT INTO sample_parameters (sample_id, parameter_id, value) VALUES (?, ?, ?)")});
   }
@@ -808,7 +785,7 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
   WriterStatements& w = Writer();
   Statement &ins = w.sample, &res = w.results, &par = w.parameter;
   const std::size_t ne = effect_id_.size(), npar = parameter_id_.size();
-  const std::size_t k = static_cast<std::size_t>(result_columns_);
+  const std::size_t k = static_cast<std::size_t>(ResultColumns(effect_count()));
   const std::int64_t done_before = samples_done_ >= 0 ? samples_done_ : SamplesDone();
   std::int64_t inserted = 0, deleted = 0;
   for (const SampleRecord& r : samples) {
@@ -955,7 +932,8 @@ std::vector<std::string> StudyStore::CheckInvariants() {
   // extreme of larger magnitude, against the dynamic extreme of its sign. (A version-1 file's
   // magnitudes show as +-|w|: its daf = w_dyn_max_abs / w_sta_max_abs.)
   EnsureResults();
-  const std::size_t np = effect_id_.size(), k = static_cast<std::size_t>(result_columns_);
+  const std::size_t np = effect_id_.size(),
+                    k = static_cast<std::size_t>(ResultColumns(effect_count()));
   auto rule_holds = [&](std::size_t e, const double* v) {
     const double daf = v[0], dyn_max = v[1], dyn_min = v[2], sta_max = v[3], sta_min = v[4];
     if (effect_kind_[e] == EffectKind::kDeflection)
@@ -967,7 +945,7 @@ std::vector<std::string> StudyStore::CheckInvariants() {
   };
   Statement s = db_->Prepare(
       "SELECT c.cell_index, s.sample_index, s.status, s.error, s.steps, typeof(s.A_r), r.part" +
-      ResultColumnList(true) +
+      ResultColumnList(effect_count(), "r.") +
       " FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_results r ON "
       "r.sample_id = s.id ORDER BY c.cell_index, s.sample_index, r.part");
   long bad = 0;
@@ -1013,11 +991,12 @@ std::vector<std::string> StudyStore::CheckInvariants() {
       cur = Sample{};
       cur.cell = cell, cur.index = index;
       cur.status = s.Text(2), cur.error = s.Text(3), cur.steps = s.Int(4), cur.a_r_type = s.Text(5);
-      cur.part_seen.assign(static_cast<std::size_t>(result_parts_), false);
+      cur.part_seen.assign(static_cast<std::size_t>(ResultParts(effect_count())), false);
     }
     if (s.IsNull(6)) continue;
     const std::int64_t part = s.Int(6);
-    if (part < 0 || part >= result_parts_ || cur.part_seen[static_cast<std::size_t>(part)]) {
+    if (part < 0 || part >= ResultParts(effect_count()) ||
+        cur.part_seen[static_cast<std::size_t>(part)]) {
       ++cur.misplaced;
       continue;
     }

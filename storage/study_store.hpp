@@ -206,9 +206,7 @@ class StudyStore {
   // For a file of an older version read here: its results copied into temp.sample_results
   // (once a connection, when first read: `status` reads none), so every reader reads one layout.
   void EnsureResults();
-  // The columns of sample_results a reader selects after its own: ", r.daf_0" (all: every
-  // quantity of every effect of a part; else the DAF alone).
-  std::string ResultColumnList(bool all) const;
+  int effect_count() const { return static_cast<int>(effect_id_.size()); }
   // The writer's statements, prepared once (the results' insert has 2 + 5 K parameters).
   struct WriterStatements;
   WriterStatements& Writer();
@@ -217,12 +215,11 @@ class StudyStore {
   EffectKind KindOf(const std::string& text, const std::string& label) const;
   std::unique_ptr<Database> db_;
   std::int64_t study_id_ = 0;
-  std::map<int, std::int64_t> cell_id_;        // cell index -> row id
-  std::vector<int> cell_budget_;               // cell index -> samples budget
-  std::vector<std::int64_t> effect_id_;        // effect index -> row id
-  std::vector<EffectKind> effect_kind_;        // effect index -> kind
-  std::vector<std::int64_t> parameter_id_;     // parameter index -> row id
-  int result_columns_ = 1, result_parts_ = 1;  // K and rows of sample_results a sample
+  std::map<int, std::int64_t> cell_id_;     // cell index -> row id
+  std::vector<int> cell_budget_;            // cell index -> samples budget
+  std::vector<std::int64_t> effect_id_;     // effect index -> row id
+  std::vector<EffectKind> effect_kind_;     // effect index -> kind
+  std::vector<std::int64_t> parameter_id_;  // parameter index -> row id
   int version_ = kSchemaVersion;
   int migrated_from_ = 0;
   std::int64_t samples_done_ =
