@@ -7,6 +7,7 @@ add_library(bridgemc_engine STATIC
   deck_config.cpp
   deck_modes.cpp
   effects.cpp
+  fixed_blocking.cpp
   json_reader.cpp
   road_config.cpp
   measured_profile.cpp

@@ -4,9 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fixed_blocking.hpp"
+
 namespace bridgemc {
 
 BeamBasis::BeamBasis(const std::vector<double>& spans, int elements_per_span, int count) {
+  PinEigenBlocking();
   if (spans.empty() || elements_per_span < 1 || count < 1) {
     throw std::invalid_argument("BeamBasis: empty spans or non-positive sizes");
   }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "fixed_blocking.hpp"
+
 namespace bridgemc {
 
 void GaussLegendre(int n, Eigen::VectorXd* nodes, Eigen::VectorXd* weights) {
@@ -32,6 +34,7 @@ void GaussLegendre(int n, Eigen::VectorXd* nodes, Eigen::VectorXd* weights) {
 }
 
 TransverseBasis::TransverseBasis(double width, int count) : width_(width), count_(count) {
+  PinEigenBlocking();
   if (width <= 0 || count < 1) throw std::invalid_argument("TransverseBasis: bad arguments");
   Eigen::VectorXd eta, w;
   GaussLegendre(count + 1, &eta, &w);

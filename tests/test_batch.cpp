@@ -7,9 +7,11 @@
 
 #include "engine_cases.hpp"
 #include "fault_vfs.hpp"
+#include "fixed_blocking.hpp"
 #include "lane_ops.hpp"
 #include "small_solve.hpp"
 #include "study_helpers.hpp"
+#include "study_verify.hpp"
 
 using namespace bridgemc;
 using nlohmann::json;
@@ -251,5 +253,31 @@ TEST_CASE("lane kernels: products, LU solves and road reads are per lane, whatev
       CHECK(Same(r8[l], r1));
       CHECK(Same(d8[l], d1));
     }
+  }
+}
+
+TEST_CASE("a sample's bits do not depend on the CPU's cache sizes", "[unit]") {
+  // Eigen blocks its products by the cache sizes it reads from the CPU (fixed_blocking.hpp).
+  // tests/data/study_v4.db was computed on a CPU with a 48 KiB L1; here Eigen is told first of a
+  // 32 KiB L1 (this test runs as its own process, so nothing has pinned the sizes yet) and of
+  // other sizes after, and a stored sample replays to its stored bits each time. Without the pin
+  // the 32 KiB case differs by up to 3.5e-9 (measured).
+  auto store = storage::StudyStore::Open(testutil::Source("tests/data/study_v4.db"), true);
+  const study::StudyConfig config = study::StoredStudyConfig(*store);
+  const std::optional<storage::SampleRecord> stored = store->LoadSample(0, 0);
+  REQUIRE(stored);
+  for (long l1 : {32 * 1024L, 64 * 1024L, 16 * 1024L}) {
+    Eigen::setCpuCacheSizes(l1, 8 * l1, 512 * l1);
+    const study::StudyPlan plan(config);  // the modes and static basis made again
+    const study::ReplayedSample r = study::ReplaySample(config, plan, plan.cells()[0], 0);
+    REQUIRE(r.record.ok);
+    REQUIRE(r.record.daf.size() == stored->daf.size());
+    for (std::size_t e = 0; e < stored->daf.size(); ++e) {
+      INFO("L1 " << l1 << ", effect " << e);
+      CHECK(Same(r.record.daf[e], stored->daf[e]));
+      CHECK(Same(r.record.dyn_max[e], stored->dyn_max[e]));
+      CHECK(Same(r.record.sta_min[e], stored->sta_min[e]));
+    }
+    CHECK(Eigen::l1CacheSize() == kEigenL1Bytes);
   }
 }
