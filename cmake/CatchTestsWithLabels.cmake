@@ -45,6 +45,8 @@ foreach(name IN LISTS all)
   set(test_labels "${labels_${key}}")
   # --warn NoTests: a spec that matches no test case fails instead of passing quietly.
   string(APPEND script "add_test([==[${name}]==] [==[${TEST_EXECUTABLE}]==] [==[${spec}]==] --warn NoTests)\n")
-  string(APPEND script "set_tests_properties([==[${name}]==] PROPERTIES TIMEOUT ${TEST_TIMEOUT} LABELS [==[${test_labels}]==])\n")
+  # Exit code 77 (testutil::Skip): the test cannot run here (a mount namespace it needs, say),
+  # and ctest reports it skipped, not passed.
+  string(APPEND script "set_tests_properties([==[${name}]==] PROPERTIES TIMEOUT ${TEST_TIMEOUT} LABELS [==[${test_labels}]==] SKIP_RETURN_CODE 77)\n")
 endforeach()
 file(WRITE "${CTEST_FILE}" "${script}")

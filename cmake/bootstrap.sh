@@ -3,12 +3,13 @@
 # Does nothing (and needs no network or root) when every package is already installed.
 set -eu
 
-# libfftw3-dev: the road grid's FFT (road_batch.hpp).
+# libfftw3-dev: the road grid's FFT (road_batch.hpp). libxxhash-dev: the study file's digest and
+# checksums (storage/sample_checksum.hpp).
 # clang, libclang-rt-14-dev (libFuzzer and the sanitizers' runtimes) and libomp-dev (Clang's
 # OpenMP) serve the fuzz build that cmake/test.sh runs after the suite.
 PACKAGES="cmake g++ make pkg-config libeigen3-dev libboost-program-options-dev libboost-math-dev \
 nlohmann-json3-dev libsqlite3-dev sqlite3 catch2 librandom123-dev python3 python3-matplotlib \
-clang libclang-rt-14-dev libomp-dev libfftw3-dev libopenmpi-dev openmpi-bin"
+clang libclang-rt-14-dev libomp-dev libfftw3-dev libopenmpi-dev openmpi-bin libxxhash-dev"
 
 missing=""
 for p in $PACKAGES; do

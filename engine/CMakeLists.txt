@@ -8,6 +8,7 @@ add_library(bridgemc_engine STATIC
   deck_modes.cpp
   effects.cpp
   fixed_blocking.cpp
+  input_file.cpp
   json_reader.cpp
   road_config.cpp
   measured_profile.cpp

@@ -1,11 +1,13 @@
 #include "case_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <unordered_set>
 
 #include "config_error.hpp"
+#include "input_file.hpp"
 #include "limits.hpp"
 #include "motion.hpp"
 #include "validation.hpp"
@@ -65,6 +67,10 @@ SuspensionConfig ReadSuspension(ObjectReader r) {
 MeasuredProfile ReadProfile(ObjectReader r) {
   MeasuredProfile p;
   p.x = r.Numbers("x");
+  // Fewer than 2 stations would make the road no profile at all (measured() false): a smooth
+  // road the user did not ask for.
+  if (p.x.size() < 2)
+    throw ConfigError(r.Path("x"), "needs at least 2 stations, got " + std::to_string(p.x.size()));
   p.left = r.Numbers("left");
   if (r.Has("right")) p.right = r.Numbers("right");
   r.Optional("source", &p.source);
@@ -232,6 +238,7 @@ std::vector<LoadPath> ReadLoadPaths(const Json& j, const std::string& path) {
     LoadPath p;
     p.name = "case " + std::to_string(i + 1);
     r.Optional("name", &p.name);
+    if (std::string why; !NameIsValid(p.name, r.Path("name"), &why)) throw ConfigError(why);
     p.y = r.Number("y");
     r.Finish();
     paths.push_back(p);
@@ -354,6 +361,11 @@ bool RunSizeIsValid(const CaseConfig& c, double speed_kmh, const std::string& fi
                            " m, before it has left the deck (" + Num(distance) +
                            " m: approach, deck and its own length)");
   }
+  try {
+    t.RequireOrder(v, approach, c.deck.length());
+  } catch (const ConfigError& e) {
+    return Fail(error, field + ": " + e.what());
+  }
   const double steps = t.Steps(v, approach, c.deck.length(), c.solver.dt, c.solver.tail);
   if (!(steps <= lim::kMaxSteps))
     return Fail(error, field + ": " + Num(speed_kmh) +
@@ -443,7 +455,9 @@ bool CaseConfig::IsValid(std::string* error) const {
     return Fail(error, "points: " + std::to_string(points.size()) +
                            " points, must be <= " + std::to_string(lim::kMaxPoints));
   std::unordered_set<std::string> labels;
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  // Points derived from the deflection effects given are checked as those effects, by their
+  // own paths (effects[i]), below.
+  for (std::size_t i = 0; i < points.size() && !effects_given; ++i) {
     const std::string f = "points[" + std::to_string(i) + "]";
     const EvalPoint& p = points[i];
     if (p.label.empty()) return Fail(error, f + ".label: must not be empty");
@@ -483,18 +497,6 @@ bool CaseConfig::IsValid(std::string* error) const {
   if (run.load_case > static_cast<int>(load_paths.size()))
     return Fail(error, "run.load_case: there are only " + std::to_string(load_paths.size()) +
                            " load paths");
-  return true;
-}
-
-bool LabelIsValid(const std::string& label, const std::string& field, std::string* error) {
-  if (label.size() > limits::kMaxLabel)
-    return Fail(error,
-                field + ": must be at most " + std::to_string(limits::kMaxLabel) + " characters");
-  for (unsigned char ch : label) {
-    // Labels name CSV columns and SQL values: no control characters, commas or quotes.
-    if (ch < 0x20 || ch == 0x7f || ch == ',' || ch == '"')
-      return Fail(error, field + ": must not hold control characters, commas or quotes");
-  }
   return true;
 }
 
@@ -624,21 +626,43 @@ VehicleConfig ReadVehicleConfig(const Json& json, const std::string& path) {
 }
 
 Json ResolveVehicleJson(const Json& value, const std::string& base_dir, const std::string& path) {
-  if (!value.is_string()) return value;
-  const std::string ref = value.get<std::string>();
-  if (const char* text = LibraryVehicleJson(ref)) return ParseJsonText(text, "vehicle " + ref);
-  const bool is_path = ref.find('/') != std::string::npos ||
-                       (ref.size() > 5 && ref.compare(ref.size() - 5, 5, ".json") == 0);
-  if (!is_path)
-    throw ConfigError(path, "\"" + ref + "\" is not a library vehicle (" + LibraryVehicleNames() +
-                                ") nor the path of a .json file");
-  std::filesystem::path p(ref);
-  if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-  try {
-    return ReadJsonFile(p.string());
-  } catch (const ConfigError& e) {
-    throw ConfigError(path + ": " + e.what());
+  // A vehicle file may hold another reference (a string): followed from that file's folder, at
+  // most kMaxVehicleReferences deep, and never to a file already on the way (a file that names
+  // itself, or two that name each other, would loop for ever).
+  Json current = value;
+  std::string dir = base_dir;
+  std::vector<FileIdentity> seen;
+  for (int depth = 0; current.is_string(); ++depth) {
+    const std::string ref = current.get<std::string>();
+    if (depth == limits::kMaxVehicleReferences)
+      throw ConfigError(
+          path, "a chain of " + std::to_string(depth) + " vehicle references, must be <= " +
+                    std::to_string(limits::kMaxVehicleReferences) + " (at \"" + ref + "\")");
+    if (const char* text = LibraryVehicleJson(ref)) return ParseJsonText(text, "vehicle " + ref);
+    const bool is_path = ref.find('/') != std::string::npos ||
+                         (ref.size() > 5 && ref.compare(ref.size() - 5, 5, ".json") == 0);
+    if (!is_path)
+      throw ConfigError(path, "\"" + ref + "\" is not a library vehicle (" + LibraryVehicleNames() +
+                                  ") nor the path of a .json file");
+    std::filesystem::path p(ref);
+    if (p.is_relative()) p = std::filesystem::path(dir) / p;
+    FileIdentity id;
+    if (IdentityOf(p.string(), &id)) {
+      if (std::find(seen.begin(), seen.end(), id) != seen.end())
+        throw ConfigError(path, "\"" + p.string() +
+                                    "\" is reached again through its own references (a "
+                                    "vehicle file that names itself, or a cycle)");
+      seen.push_back(id);
+    }
+    try {
+      current = ReadJsonFile(p.string());
+    } catch (const ConfigError& e) {
+      throw ConfigError(path + ": " + e.what());
+    }
+    const std::string parent = p.parent_path().string();
+    dir = parent.empty() ? "." : parent;
   }
+  return current;
 }
 
 Json ResolveCaseJson(const Json& json, const std::string& base_dir) {

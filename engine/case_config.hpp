@@ -85,7 +85,6 @@ double PlannedSteps(const CaseConfig& c, const VehicleConfig& vehicle, double sp
 bool RunSizeIsValid(const CaseConfig& c, double speed_kmh, const std::string& field,
                     std::string* error);
 // A label of a point (or effect): printable, no commas or quotes, at most kMaxLabel long.
-bool LabelIsValid(const std::string& label, const std::string& field, std::string* error);
 
 // Reading: every error is a ConfigError naming the field.
 DeckConfig ReadDeckConfig(const Json& json, const std::string& path = "deck");

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "limits.hpp"
 #include "motion.hpp"
@@ -46,6 +47,7 @@ CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const DeckModes
   config_.ApplyDefaults();  // effects derived from the points follow them
   RequireValid(config_);
   ResolveShearSides();
+  CheckMomentResolution();
   const double cover = RoadCover(config_);
   terms_ = config_.road.EffectiveTerms(config_.deck.length(), cover);
   period_ = config_.road.EffectivePeriod(config_.deck.length(), cover);
@@ -60,45 +62,152 @@ CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const DeckModes
   CheckPeriod(modes_->frequencies_hz()(modes_->count() - 1), dt, "the highest kept deck mode",
               &warnings_);
   for (auto& w : CheckVehicle(config_.vehicle, "vehicle")) warnings_.push_back(std::move(w));
+  // Rigidities far apart make the Ritz stiffness ill-conditioned: the eigen-solver and the
+  // static solves lose digits in proportion (measured on the paper's deck with nu_xy 0: a
+  // reaction moved 3e-6 relative at a condition of 9e11 and 4e-5 at 9e12, against 1e-9 or less
+  // up to 9e10).
+  if (const double c = modes_->stiffness_condition(); c > limits::kWarnStiffnessCondition)
+    warnings_.push_back("deck: the rigidities D_x = " + Num(config_.deck.D_x) +
+                        ", D_y = " + Num(config_.deck.D_y) + ", D_xy = " + Num(config_.deck.D_xy) +
+                        " N m make the Ritz stiffness's largest eigenvalue " + Num(c) +
+                        " times its smallest: rounding may move results by about " +
+                        Num(c * 2.2e-16) +
+                        " relative (a D_y of 1e4 D_x already makes the deck rigid across)");
+}
+
+std::vector<std::vector<double>> CaseRunner::QuasiStaticPeaks(
+    const std::vector<EffectConfig>& effects, const std::vector<double>& paths_y,
+    double step) const {
+  // The quasi-static value of an effect under a unit load is an influence line u . f(x, y) +
+  // lambda(x, y) with u the static response to the effect's functional (Maxwell-Betti): one
+  // solve per effect; the case's vehicle (its static wheel loads) is moved along each path.
+  const StaticBasis& st = modes_->statics();
+  const VehicleModel vehicle = BuildVehicle(config_.vehicle);
+  const double end = config_.deck.length() + vehicle.length();
+  const EffectFunctionals f = CompileEffects(st, config_.deck, effects);
+  const Eigen::MatrixXd u = st.Solve(f.G);
+  const int n = static_cast<int>(effects.size()), terms = st.terms();
+  std::vector<std::vector<double>> peaks;
+  for (const double path_y : paths_y) {
+    // Each contact's transverse terms at its track (u . Value(x, y) touches the 4 DOFs of x's
+    // element times the terms: not the whole basis).
+    std::vector<std::vector<double>> across;
+    for (const VehicleContact& c : vehicle.contacts) {
+      across.emplace_back(static_cast<std::size_t>(terms));
+      st.transverse().Evaluate(path_y + c.y_offset, across.back().data(), nullptr, nullptr);
+    }
+    std::vector<double> peak(effects.size(), 0.0), v(effects.size()), load(4 * terms);
+    for (double front = 0; front <= end; front += step) {
+      std::fill(v.begin(), v.end(), 0.0);
+      for (std::size_t ci = 0; ci < vehicle.contacts.size(); ++ci) {
+        const VehicleContact& c = vehicle.contacts[ci];
+        const double x = front - c.behind_front, y = path_y + c.y_offset;
+        if (!(x > 0 && x < config_.deck.length())) continue;
+        const MeshPoint m = st.mesh().At(x);
+        // The load's functional on the element's DOFs (Index(2 e + a, k) = first + a terms + k).
+        for (int a = 0; a < 4; ++a)
+          for (int k = 0; k < terms; ++k)
+            load[static_cast<std::size_t>(a * terms + k)] =
+                m.n[a] * across[ci][static_cast<std::size_t>(k)];
+        const int first = st.Index(2 * m.element, 0);
+        for (int i = 0; i < n; ++i) {
+          // Downward wheel load W: the response is -W u . f, the element's own load +W lambda.
+          const double* ui = u.col(i).data() + first;
+          double uf = 0;
+          for (int j = 0; j < 4 * terms; ++j) uf += load[static_cast<std::size_t>(j)] * ui[j];
+          double value = -c.static_load * uf;
+          for (const auto& t : f.loads) {
+            if (t.effect == i && t.element == m.element)
+              value += c.static_load * t.sign * m.n[t.local] * st.Transverse(t.psi, y);
+          }
+          v[static_cast<std::size_t>(i)] += value;
+        }
+      }
+      for (int i = 0; i < n; ++i)
+        peak[static_cast<std::size_t>(i)] =
+            std::max(peak[static_cast<std::size_t>(i)], std::abs(v[static_cast<std::size_t>(i)]));
+    }
+    peaks.push_back(std::move(peak));
+  }
+  return peaks;
 }
 
 void CaseRunner::ResolveShearSides() {
   // A section shear beside an inner support with side "auto" is taken on the span side where its
-  // quasi-static extreme under the case's vehicle (its static wheel loads) on its load path is
-  // larger: V(x) of a unit load is an influence line u . f(x, y) + lambda(x, y) with u the
-  // static response to the shear's functional (Maxwell-Betti), so one solve per side.
-  const StaticBasis& st = modes_->statics();
-  const VehicleModel vehicle = BuildVehicle(config_.vehicle);
+  // quasi-static extreme under the case's vehicle on its load path is larger.
   const double path_y = config_.load_paths[config_.run.load_case - 1].y;
-  const double end = config_.deck.length() + vehicle.length();
   for (EffectConfig& e : config_.effects) {
     if (e.kind != EffectKind::kSectionShear || e.side != ShearSide::kAuto) continue;
     std::vector<EffectConfig> sides(2, e);
     sides[0].side = ShearSide::kLeft;
     sides[1].side = ShearSide::kRight;
-    const EffectFunctionals f = CompileEffects(st, config_.deck, sides);
-    const Eigen::MatrixXd u = st.Solve(f.G);
-    double extreme[2] = {0, 0};
-    for (double front = 0; front <= end; front += config_.solver.static_step) {
-      double v[2] = {0, 0};
-      for (const VehicleContact& c : vehicle.contacts) {
-        const double x = front - c.behind_front, y = path_y + c.y_offset;
-        if (!(x > 0 && x < config_.deck.length())) continue;
-        const Eigen::VectorXd load = st.Value(x, y);
-        const MeshPoint m = st.mesh().At(x);
-        for (int i = 0; i < 2; ++i) {
-          // Downward wheel load W: the response is -W u . f, the element's own load +W lambda.
-          double value = -c.static_load * u.col(i).dot(load);
-          for (const auto& t : f.loads) {
-            if (t.effect == i && t.element == m.element)
-              value += c.static_load * t.sign * m.n[t.local] * st.Transverse(t.psi, y);
-          }
-          v[i] += value;
-        }
-      }
-      for (int i = 0; i < 2; ++i) extreme[i] = std::max(extreme[i], std::abs(v[i]));
-    }
+    const std::vector<double> extreme =
+        QuasiStaticPeaks(sides, {path_y}, config_.solver.static_step)[0];
     e.side = extreme[0] > extreme[1] ? ShearSide::kLeft : ShearSide::kRight;
+  }
+}
+
+void CaseRunner::CheckMomentResolution() {
+  // A moment per unit width vanishes on some lines by the boundary conditions: M_y on the free
+  // longitudinal edges (y = 0 and y = width), M_x on the simply supported ends (x = 0 and x =
+  // L). What the static basis gives there is its truncation error alone, so the same kind of
+  // effect at the effect's other coordinate on those lines measures the basis's resolution of
+  // it. An effect on such a line is refused (its DAF would be the ratio of two errors); one whose
+  // quasi-static peak is within 3 times that resolution, on any load path, is warned about with
+  // the numbers. One solve and one pass per load path for every such effect at once.
+  const double width = config_.deck.width, length = config_.deck.length();
+  std::vector<std::size_t> which;
+  std::vector<EffectConfig> probes;  // per effect: itself, then on both lines
+  for (std::size_t i = 0; i < config_.effects.size(); ++i) {
+    const EffectConfig& e = config_.effects[i];
+    const bool my = e.kind == EffectKind::kMomentY;
+    if (!my && e.kind != EffectKind::kMomentX) continue;
+    which.push_back(i);
+    for (int k = 0; k < 3; ++k) {
+      probes.push_back(e);
+      if (k > 0) (my ? probes.back().y : probes.back().x) = k == 1 ? 0.0 : (my ? width : length);
+    }
+  }
+  if (which.empty()) return;
+  std::vector<double> paths;
+  for (const LoadPath& path : config_.load_paths) paths.push_back(path.y);
+  // Peaks for a warning: a 0.1 m step (or the case's, if finer) resolves them to a few 0.1 %.
+  const std::vector<std::vector<double>> peaks =
+      QuasiStaticPeaks(probes, paths, std::max(config_.solver.static_step, 0.1));
+  for (std::size_t w = 0; w < which.size(); ++w) {
+    const std::size_t i = which[w];
+    const EffectConfig& e = config_.effects[i];
+    const bool my = e.kind == EffectKind::kMomentY;
+    const double along = my ? e.y : e.x, extent = my ? width : length;
+    const char* line = my ? "a free edge, where moment_y is zero"
+                          : "a simply supported end, where moment_x is zero";
+    double worst = -1, peak_at_worst = 0, error_at_worst = 0;
+    std::string path_at_worst;
+    for (std::size_t p = 0; p < paths.size(); ++p) {
+      const double peak = peaks[p][3 * w],
+                   error = std::max(peaks[p][3 * w + 1], peaks[p][3 * w + 2]);
+      const double ratio = peak > 0 ? error / peak : std::numeric_limits<double>::infinity();
+      if (ratio > worst)
+        worst = ratio, peak_at_worst = peak, error_at_worst = error,
+        path_at_worst = config_.load_paths[p].name;
+    }
+    const std::string what = Info(e.kind).name + std::string(" \"") + e.label + "\" at (" +
+                             Num(e.x) + ", " + Num(e.y) + ") m";
+    const std::string unit = Info(e.kind).unit;
+    if (std::abs(along) <= 1e-9 * extent || std::abs(along - extent) <= 1e-9 * extent)
+      throw ConfigError("effects[" + std::to_string(i) + "]",
+                        what + " lies on " + line +
+                            " by the boundary condition; what the static basis gives there (" +
+                            Num(peak_at_worst) + " " + unit + " on load path \"" + path_at_worst +
+                            "\") is its truncation error, so its DAF would be noise");
+    if (worst * 3 > 1)
+      warnings_.push_back("effects[" + std::to_string(i) + "]: " + what +
+                          ": its quasi-static peak on load path \"" + path_at_worst + "\" is " +
+                          Num(peak_at_worst) + " " + unit +
+                          ", within 3 times what the static basis gives on " + line + " (" +
+                          Num(error_at_worst) + " " + unit +
+                          ", its truncation error there): its DAF is uncertain by as much (raise "
+                          "deck.basis.static_transverse_terms, or place it away from the line)");
   }
 }
 

@@ -82,13 +82,21 @@ class CaseRunner {
   void RunBatch(const Crossing& crossing, double speed_kmh, const RoadSample* roads, int count,
                 RunWorkspace* ws, RunSummary* out,
                 const VehicleVariant* const* variants = nullptr) const;
+  // The tracks of `width` lanes for `crossing`, built from roads[0..count) (flat beyond): the
+  // pointers RunBatch takes. (A measured road's from its series: the same in every run.)
+  std::vector<const RoadBatch*> BuildRoads(const Crossing& crossing, const RoadSample* roads,
+                                           int count, int width, RunWorkspace* ws) const;
 
  private:
   void ResolveShearSides();
-  // The tracks of `width` lanes for `crossing`, built from roads[0..count) (flat beyond): the
-  // pointers RunBatch takes.
-  std::vector<const RoadBatch*> BuildRoads(const Crossing& crossing, const RoadSample* roads,
-                                           int count, int width, RunWorkspace* ws) const;
+  // Refuses a moment per width where the boundary conditions make it zero, warns of one within
+  // 3 times the static basis's error there (case_runner.cpp).
+  void CheckMomentResolution();
+  // The largest |quasi-static value| of each effect under the case's vehicle along each path
+  // (m), the vehicle moved by `step` (m): [path][effect].
+  std::vector<std::vector<double>> QuasiStaticPeaks(const std::vector<EffectConfig>& effects,
+                                                    const std::vector<double>& paths_y,
+                                                    double step) const;
   CaseConfig config_;
   std::shared_ptr<const DeckModes> modes_;
   int terms_;

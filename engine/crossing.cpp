@@ -41,6 +41,10 @@ Crossing::Crossing(std::shared_ptr<const DeckModes> deck, Traffic traffic,
   }
   contact_width_ = nc_ <= 8 ? 8 : nc_ <= 16 ? 16 : nc_;
   length_ = deck_->length();
+  // Vehicles of one lane keep their order (a traffic placed for one speed: its design speed).
+  if (traffic_.speed_dependent())
+    traffic_.RequireOrder(traffic_.design_speed(),
+                          traffic_.Approach(traffic_.design_speed(), solver_), length_);
   const double b = deck_->width();
 
   // Newmark constants (general gamma, beta; the defaults give the average acceleration rule).

@@ -107,6 +107,12 @@ class DeckModes {
   Eigen::VectorXd frequencies_hz() const;
   // Every Ritz frequency (Hz), not only the kept modes: for convergence studies.
   const Eigen::VectorXd& all_frequencies_hz() const { return all_hz_; }
+  // The Ritz stiffness's largest eigenvalue over its smallest: the solver loses about
+  // log10(condition x 2.2e-16) of the lowest modes' digits (CaseRunner warns of a deck whose
+  // rigidities make it large).
+  double stiffness_condition() const {
+    return all_hz_(all_hz_.size() - 1) * all_hz_(all_hz_.size() - 1) / (all_hz_(0) * all_hz_(0));
+  }
 
   // phi_n(x, y), dphi_n/dx and, if asked, dphi_n/dy for every kept mode.
   void Evaluate(double x, double y, double* phi, double* dphidx, double* dphidy = nullptr) const;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "input_file.hpp"
 #include "limits.hpp"
 #include "validation.hpp"
 
@@ -249,14 +250,9 @@ Json ParseJsonText(const std::string& text, const std::string& source) {
 }
 
 Json ReadJsonFile(const std::string& filename) {
-  std::ifstream in(filename, std::ios::binary);
-  if (!in) throw ConfigError(filename, "cannot open file");
-  // Read at most one byte past the limit: /dev/zero or a log file must not fill the memory.
-  std::string text(limits::kMaxJsonBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw ConfigError(filename, "cannot read file");
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  return ParseJsonText(text, filename);
+  // A regular file of at most the limit (input_file.hpp): /dev/zero, a FIFO or a log file never
+  // fills the memory or waits.
+  return ParseJsonText(ReadInputFile(filename, "", limits::kMaxJsonBytes), filename);
 }
 
 }  // namespace bridgemc

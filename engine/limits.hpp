@@ -40,13 +40,19 @@ constexpr int kMaxRitzSize = 1500;
 constexpr int kMaxElementsPerSpan = 400;
 constexpr int kMaxElements = 1200;
 constexpr int kMaxModes = 500;
+// The Ritz stiffness's condition (largest over smallest eigenvalue) above which results lose
+// measurable digits to rounding (engine/case_runner.cpp): warned about.
+constexpr double kWarnStiffnessCondition = 1e11;
 constexpr double kMaxFmaxHz = 1000.0;  // a deck's audio range is not a load effect
 
 // --- vehicle ---------------------------------------------------------------------------------
 constexpr int kMaxAxles = 20;
-constexpr int kMaxLoads = 100;              // moving forces of one vehicle
-constexpr int kMaxTrailers = 4;             // bodies towed by one tractor (a road train)
-constexpr int kMaxTrafficVehicles = 8;      // vehicles in one crossing
+constexpr int kMaxLoads = 100;          // moving forces of one vehicle
+constexpr int kMaxTrailers = 4;         // bodies towed by one tractor (a road train)
+constexpr int kMaxTrafficVehicles = 8;  // vehicles in one crossing
+// A vehicle file may name another (a reference, followed from its folder): a chain of 8 is
+// more than any vehicle library needs; a longer one is a mistake or a cycle.
+constexpr int kMaxVehicleReferences = 8;
 constexpr double kMaxTrafficOffset = 1000;  // m behind the leader, or gap to the one ahead
 constexpr double kMaxTrafficGapS = 60;      // s of time gap
 // A drawn factor (vehicle_parameters) beyond this is no longer the configured vehicle.
@@ -84,6 +90,12 @@ constexpr double kMaxDefectHeight = 0.2, kMinDefectLength = 0.01, kMaxDefectLeng
 // The data must reach 5 m beyond where any wheel goes: the series' ends are smoothed there.
 constexpr double kMaxProfileSpacing = 0.5;  // m
 constexpr int kMaxProfilePoints = 4000000;
+// A measured elevation: within 10 km of the datum (beyond, a unit or a column is wrong), and no
+// steeper between two stations than 1 m per m (45 degrees; a 0.2 m kerb over 0.25 m is 0.8).
+constexpr double kMaxProfileElevation = 1.0e4;  // m
+constexpr double kMaxProfileSlope = 1.0;        // m/m
+// A profile's CSV file: 4e6 lines of three numbers fit in 256 MiB with room for comments.
+constexpr std::size_t kMaxProfileBytes = 256u << 20;
 constexpr int kMaxProfileGrid = 4194304;  // 2^22
 constexpr double kProfileMargin = 5.0;    // m
 
@@ -110,6 +122,7 @@ constexpr int kMaxPoints = 1000;
 constexpr int kMaxEffects = 2000;  // each costs a static solve at setup and a row per step
 constexpr int kMaxLoadPaths = 100;
 constexpr std::size_t kMaxLabel = 64;
+constexpr std::size_t kMaxName = 256;  // a name printed in a report (a study's, a load path's)
 
 // --- studies ---------------------------------------------------------------------------------
 constexpr int kMaxCells = 100000;
@@ -119,6 +132,9 @@ constexpr int kMaxGridValues = 1000;  // entries of one grid axis
 constexpr int kMaxWriterBatch = 100000;
 constexpr double kMaxWriterSeconds = 3600.0;
 constexpr int kMaxThreads = 1024;
+// And at most 4 per core this process may run on (its CPU affinity): more run no faster and
+// only take memory and the machine (warned above one per core).
+constexpr int kMaxThreadsPerCore = 4;
 
 // --- memory ---------------------------------------------------------------------------------
 // What one process may plan to hold for a run (the basis, tracks, road grids of every thread,

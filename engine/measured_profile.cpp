@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "config_error.hpp"
+#include "input_file.hpp"
 #include "limits.hpp"
 #include "road_batch.hpp"
 #include "road_config.hpp"
@@ -46,8 +47,18 @@ bool MeasuredProfile::IsValid(std::string* error) const {
     for (const auto* track : {&left, &right}) {
       if (track->empty()) continue;
       const std::string name = track == &left ? ".left" : ".right";
-      if (!std::isfinite((*track)[i]))
-        return Fail(error, f + name + at + ": must be a finite number (m)");
+      const double z = (*track)[i];
+      if (!std::isfinite(z)) return Fail(error, f + name + at + ": must be a finite number (m)");
+      if (!InMagnitude(error, f + name + at, z, lim::kMaxProfileElevation, "m",
+                       "an elevation above or below any road"))
+        return false;
+      if (i > 0) {
+        const double slope = (z - (*track)[i - 1]) / (x[i] - x[i - 1]);
+        if (!InMagnitude(error, f + name + at, slope, lim::kMaxProfileSlope,
+                         "rise per m from the station before",
+                         "steeper than 45 degrees: no road; elevations in m?"))
+          return false;
+      }
     }
   }
   return true;
@@ -64,8 +75,8 @@ double MedianSpacing(const std::vector<double>& x) {
 }
 
 MeasuredProfile ReadProfileCsv(const std::string& filename, const std::string& field) {
-  std::ifstream in(filename);
-  if (!in) throw ConfigError(field, "cannot read \"" + filename + "\"");
+  // A regular file of bounded size (input_file.hpp): /dev/zero or a FIFO is refused at once.
+  std::istringstream in(ReadInputFile(filename, field, limits::kMaxProfileBytes));
   MeasuredProfile p;
   p.source = filename;
   std::string line;
@@ -122,6 +133,9 @@ MeasuredProfile ReadProfileCsv(const std::string& filename, const std::string& f
       throw ConfigError(at, "more than " + std::to_string(limits::kMaxProfilePoints) + " stations");
   }
   if (cx < 0) throw ConfigError(field, "\"" + filename + "\" has no header (x,left[,right])");
+  if (p.x.size() < 2)
+    throw ConfigError(field, "\"" + filename + "\" holds " + std::to_string(p.x.size()) +
+                                 " stations below its header; a profile needs at least 2");
   return p;
 }
 

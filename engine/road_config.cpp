@@ -107,18 +107,50 @@ bool RoadConfig::IsValid(std::string* error) const {
     const RoadDefect& d = defects[i];
     const std::string f = "road.defects[" + std::to_string(i) + "]";
     if (!std::isfinite(d.x)) return Fail(error, f + ".x: must be a finite number");
-    if (!AtMost(error, f + ".x", std::abs(d.x), lim::kMaxApproach + 1000.0, "m",
-                "|x|, on the deck or its approach"))
+    if (!InMagnitude(error, f + ".x", d.x, lim::kMaxApproach + 1000.0, "m",
+                     "on the deck or its approach"))
       return false;
     if (!std::isfinite(d.height) || d.height == 0)
       return Fail(error, f + ".height: must be a non-zero number (m)");
-    if (!AtMost(error, f + ".height", std::abs(d.height), lim::kMaxDefectHeight, "m",
-                "|height|: a kerb, not a road defect"))
+    if (!InMagnitude(error, f + ".height", d.height, lim::kMaxDefectHeight, "m",
+                     "a kerb, not a road defect"))
       return false;
     if (!(std::isfinite(d.length) && d.length >= lim::kMinDefectLength))
       return Fail(error, f + ".length: must be >= " + Num(lim::kMinDefectLength) +
                              " m (a step needs a length: a wheel cannot follow a jump)");
     if (!AtMost(error, f + ".length", d.length, lim::kMaxDefectLength, "m")) return false;
+  }
+  // What they add up to: defects overlap and steps accumulate (20 steps of 0.2 m are a 4 m
+  // cliff), so the road they make together obeys one defect's bounds: its height within
+  // kMaxDefectHeight and its slope within the steepest one defect may have. Sampled finely over
+  // every defect's extent (the sum is smooth between the ends of the defects).
+  if (defects.size() > 1) {
+    double worst_h = 0, at_h = 0, worst_s = 0, at_s = 0;
+    for (const RoadDefect& d : defects) {
+      constexpr int kSamples = 256;
+      for (int i = 0; i <= kSamples; ++i) {
+        const double x = d.x + d.length * i / kSamples;
+        double h = 0, slope = 0;
+        for (const RoadDefect& e : defects) {
+          double r = 0, drdx = 0;
+          e.At(x, &r, &drdx);
+          h += r, slope += drdx;
+        }
+        if (std::abs(h) > worst_h) worst_h = std::abs(h), at_h = x;
+        if (std::abs(slope) > worst_s) worst_s = std::abs(slope), at_s = x;
+      }
+    }
+    const double max_slope = std::numbers::pi * lim::kMaxDefectHeight / lim::kMinDefectLength;
+    if (worst_h > lim::kMaxDefectHeight * (1 + 1e-12))
+      return Fail(error, "road.defects: together they rise to " + Num(worst_h) + " m (at x = " +
+                             Num(at_h) + " m), must be within " + Num(lim::kMaxDefectHeight) +
+                             " m: defects that overlap add up, and steps accumulate");
+    if (worst_s > max_slope * (1 + 1e-12))
+      return Fail(error, "road.defects: together they are " + Num(worst_s) +
+                             " m per m steep (at x = " + Num(at_s) + " m), must be within " +
+                             Num(max_slope) + " (one defect's steepest: pi x " +
+                             Num(lim::kMaxDefectHeight) + " m over " + Num(lim::kMinDefectLength) +
+                             " m)");
   }
   if (measured()) {
     if (!profile.IsValid(error)) return false;

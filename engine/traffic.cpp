@@ -143,6 +143,61 @@ bool Traffic::Leaves(double run_speed, double approach, double L, int* which) co
   return true;
 }
 
+bool Traffic::Overtakes(double run_speed, double approach, double L, int* follower, int* ahead,
+                        double* when, double* where) const {
+  if (common_motion_) return false;
+  const int n = static_cast<int>(vehicles_.size());
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) {
+      const PlacedVehicle &f = vehicles_[i], &a = vehicles_[k];
+      if (i == k || f.lane != a.lane || !(f.offset > a.offset)) continue;
+      // The gap from the follower's front to the leader's rear, piecewise quadratic in t (each
+      // motion is quadratic until it stops): its least value over [0, T], T when the follower
+      // has left the deck, is at an end, at a stop or where the speeds are equal.
+      const Motion mf = MotionOf(i, run_speed), ma = MotionOf(k, run_speed);
+      const double T = mf.TimeTo(approach + f.offset + L + f.model.length());
+      if (!std::isfinite(T)) continue;  // it stops on the deck: Leaves refuses that
+      auto gap = [&](double t) {
+        return (f.offset - a.offset - a.model.length()) + ma.Distance(t) - mf.Distance(t);
+      };
+      std::vector<double> ts = {0.0, T};
+      if (mf.a < 0) ts.push_back(mf.v0 / -mf.a);
+      if (ma.a < 0) ts.push_back(ma.v0 / -ma.a);
+      if (ma.a != mf.a) ts.push_back((mf.v0 - ma.v0) / (ma.a - mf.a));
+      for (double t : ts) {
+        if (!(t >= 0 && t <= T)) continue;
+        if (gap(t) < 0) {
+          // The first time it closes: bisect between 0 (a positive gap) and t.
+          double lo = 0, hi = t;
+          for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (gap(mid) < 0 ? hi : lo) = mid;
+          }
+          *follower = i, *ahead = k, *when = hi;
+          *where = -approach - f.offset + mf.Distance(hi);
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+void Traffic::RequireOrder(double run_speed, double approach, double L) const {
+  int f = 0, a = 0;
+  double t = 0, x = 0;
+  if (!Overtakes(run_speed, approach, L, &f, &a, &t, &x)) return;
+  const Motion mf = MotionOf(f, run_speed), ma = MotionOf(a, run_speed);
+  throw ConfigError(
+      "traffic[" + std::to_string(f) + "]",
+      "at " + Num(mf.v0 * 3.6) + " km/h it reaches traffic[" + std::to_string(a) + "] (" +
+          Num(ma.v0 * 3.6) + " km/h) ahead of it in its lane " + Num(t) +
+          " s into the run, its front at x = " + Num(x) +
+          " m, before it has left the deck: vehicles of one lane keep their order (one would "
+          "drive through the other); give it the speed of the one ahead, a larger gap, or "
+          "another lane");
+}
+
 double Traffic::SpanBehindLeader() const {
   double s = 0;
   for (const auto& p : vehicles_) s = std::max(s, p.offset + p.model.length());

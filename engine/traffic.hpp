@@ -84,6 +84,15 @@ class Traffic {
   // Whether every vehicle leaves the deck before it stops; if not, *which is the first that
   // does not.
   bool Leaves(double run_speed, double approach, double L, int* which) const;
+  // Vehicles of one lane keep their order: whether one reaches the vehicle ahead of it in its
+  // lane (its foremost contact at the other's rearmost) before it has left a deck of length L.
+  // If so, which (*follower behind *ahead), when (*t, s into the run) and where (*x, the
+  // follower's front, m). A traffic that keeps its places (one speed and acceleration) never
+  // does.
+  bool Overtakes(double run_speed, double approach, double L, int* follower, int* ahead, double* t,
+                 double* x) const;
+  // Throws ConfigError naming the follower's traffic entry when Overtakes.
+  void RequireOrder(double run_speed, double approach, double L) const;
   // The leader's front positions (m) the quasi-static reference is taken over: from where the
   // first vehicle reaches the deck to where the last has left it.
   void LeaderRange(double run_speed, double approach, double L, double* start, double* end) const;

@@ -52,7 +52,7 @@ bool BodyConfig::IsValid(std::string* error) const {
 
 bool AxleConfig::IsValid(std::string* error) const {
   if (!std::isfinite(x)) return Fail(error, "x: must be finite");
-  if (!AtMost(error, "x", std::abs(x), lim::kMaxVehicleExtent, "m from the centre of gravity"))
+  if (!InMagnitude(error, "x", x, lim::kMaxVehicleExtent, "m from the centre of gravity"))
     return false;
   if (!Positive(track)) return Fail(error, "track: must be > 0");
   if (!AtMost(error, "track", track, lim::kMaxTrack, "m")) return false;
@@ -71,7 +71,7 @@ bool AxleConfig::IsValid(std::string* error) const {
 
 bool SuspensionConfig::IsValid(std::string* error) const {
   if (!std::isfinite(x)) return Fail(error, "x: must be finite");
-  if (!AtMost(error, "x", std::abs(x), lim::kMaxVehicleExtent, "m from the centre of gravity"))
+  if (!InMagnitude(error, "x", x, lim::kMaxVehicleExtent, "m from the centre of gravity"))
     return false;
   if (!Positive(k)) return Fail(error, "k: must be > 0");
   if (!AtLeast(error, "k", k, lim::kMinStiffness, "N/m") ||
@@ -94,11 +94,11 @@ bool TrailerConfig::IsValid(std::string* error) const {
   std::string sub;
   if (!body.IsValid(&sub)) return Fail(error, "body." + sub);
   if (!std::isfinite(x)) return Fail(error, "x: must be finite");
-  if (!AtMost(error, "x", std::abs(x), lim::kMaxVehicleExtent, "m from the centre of gravity"))
+  if (!InMagnitude(error, "x", x, lim::kMaxVehicleExtent, "m from the centre of gravity"))
     return false;
   if (!std::isfinite(hitch_x)) return Fail(error, "hitch_x: must be finite");
-  if (!AtMost(error, "hitch_x", std::abs(hitch_x), lim::kMaxVehicleExtent,
-              "m from the centre of gravity"))
+  if (!InMagnitude(error, "hitch_x", hitch_x, lim::kMaxVehicleExtent,
+                   "m from the centre of gravity"))
     return false;
   if (!NonNegative(hitch_stiffness))
     return Fail(error, "hitch_stiffness: must be >= 0 (0: a rigid hitch)");
@@ -118,15 +118,15 @@ bool SprungMassConfig::IsValid(std::string* error) const {
   if (!NonNegative(c)) return Fail(error, "c: must be >= 0");
   if (!AtMost(error, "c", c, lim::kMaxDamping, "N s/m")) return false;
   if (!std::isfinite(y)) return Fail(error, "y: must be finite");
-  if (!AtMost(error, "y", std::abs(y), lim::kMaxLateralOffset, "m")) return false;
+  if (!InMagnitude(error, "y", y, lim::kMaxLateralOffset, "m")) return false;
   return true;
 }
 
 bool PointLoadConfig::IsValid(std::string* error) const {
   if (!std::isfinite(x)) return Fail(error, "x: must be finite");
-  if (!AtMost(error, "x", std::abs(x), lim::kMaxVehicleExtent, "m")) return false;
+  if (!InMagnitude(error, "x", x, lim::kMaxVehicleExtent, "m")) return false;
   if (!std::isfinite(y)) return Fail(error, "y: must be finite");
-  if (!AtMost(error, "y", std::abs(y), lim::kMaxLateralOffset, "m")) return false;
+  if (!InMagnitude(error, "y", y, lim::kMaxLateralOffset, "m")) return false;
   if (!Positive(force)) return Fail(error, "force: must be > 0");
   if (!AtLeast(error, "force", force, lim::kMinForce, "N") ||
       !AtMost(error, "force", force, lim::kMaxForce, "N"))
@@ -136,14 +136,15 @@ bool PointLoadConfig::IsValid(std::string* error) const {
 
 bool VehicleConfig::IsValid(std::string* error) const {
   std::string sub;
+  if (!NameIsValid(name, "vehicle.name", error)) return false;
   if (!Positive(gravity)) return Fail(error, "vehicle.gravity: must be > 0");
   if (!AtLeast(error, "vehicle.gravity", gravity, lim::kMinGravity, "m/s^2") ||
       !AtMost(error, "vehicle.gravity", gravity, lim::kMaxGravity, "m/s^2"))
     return false;
   if (!std::isfinite(acceleration))
     return Fail(error, "vehicle.acceleration_mps2: must be a finite number");
-  if (!AtMost(error, "vehicle.acceleration_mps2", std::abs(acceleration), lim::kMaxAcceleration,
-              "m/s^2 in magnitude", "about 1 g: beyond any tyre's grip"))
+  if (!InMagnitude(error, "vehicle.acceleration_mps2", acceleration, lim::kMaxAcceleration, "m/s^2",
+                   "about 1 g: beyond any tyre's grip"))
     return false;
   switch (type) {
     case VehicleType::kRigidChassis:

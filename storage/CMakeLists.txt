@@ -1,10 +1,15 @@
 # The study file: SQLite schema, connection and the study's reads and writes.
 add_library(bridgemc_storage STATIC
+  sample_checksum.cpp
   schema.cpp
+  schema_objects.cpp
   sqlite_db.cpp
+  study_file.cpp
   study_store.cpp
 )
 # effect_kind.hpp (header-only, no engine types) is the one table of effect kinds.
 target_include_directories(bridgemc_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(bridgemc_storage PUBLIC SQLite::SQLite3)
+# xxHash (Debian's libxxhash-dev): the configuration's digest and the samples' checksums.
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+target_link_libraries(bridgemc_storage PUBLIC SQLite::SQLite3 PRIVATE PkgConfig::XXHASH)

@@ -50,7 +50,8 @@ CREATE TABLE studies (
   finished_at     TEXT,
   runner_pid      INTEGER,
   runner_host     TEXT,
-  last_error      TEXT
+  last_error      TEXT,
+  config_digest   TEXT NOT NULL             -- ConfigDigest(config_json) (invariant 10)
 );
 
 CREATE TABLE cells (
@@ -101,6 +102,7 @@ CREATE TABLE samples (
   w_max_abs_deck REAL,
   steps          INTEGER NOT NULL,
   wall_s         REAL NOT NULL,
+  checksum       INTEGER NOT NULL,          -- SampleChecksum of the sample as stored (inv. 10)
   UNIQUE (cell_id, sample_index)
 );
 
@@ -138,11 +140,14 @@ CREATE INDEX commits_by_study ON commits (study_id, at_unix);
   return sql;
 }
 
-// Every view of version 5 but sample_effects (ResultsViewSql()): derived, so a migration drops
-// the old ones and makes these.
-const std::string& ViewsSql() {
-  static const std::string sql = R"sql(
-CREATE VIEW daf_stats AS
+}  // namespace
+
+// Every view of the current version but sample_effects (ResultsViewSql()), by name: derived,
+// so a migration drops the old ones and makes these, and a reader of a file it does not trust
+// makes them as temporary views of the same names (invariant 9).
+const std::vector<ViewDefinition>& ViewList() {
+  static const std::vector<ViewDefinition> views = {
+      {"daf_stats", R"sql(CREATE VIEW daf_stats AS
 SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg,
        CASE WHEN e.kind = 'deflection' THEN e.label END AS point,
        s.n, s.mean, s.std, s.ci95_low, s.ci95_high, s.p50, s.p90, s.p95, s.p99, s.max,
@@ -151,9 +156,8 @@ SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg,
        s.gumbel_loc, s.gumbel_scale, s.gumbel_ad, s.gumbel_p999
 FROM cell_effect_stats s
 JOIN cells c ON c.id = s.cell_id
-JOIN effects e ON e.id = s.effect_id;
-
-CREATE VIEW daf_envelope AS
+JOIN effects e ON e.id = s.effect_id)sql"},
+      {"daf_envelope", R"sql(CREATE VIEW daf_envelope AS
 WITH ranked AS (
   SELECT *,
     ROW_NUMBER() OVER (PARTITION BY study_id, road_class, effect ORDER BY mean DESC, speed_kmh) AS r_mean,
@@ -169,30 +173,26 @@ SELECT m.study_id, m.road_class, m.point,
 FROM ranked m
 JOIN ranked q ON q.study_id = m.study_id AND q.road_class = m.road_class AND q.effect = m.effect AND q.r_p95 = 1
 JOIN ranked x ON x.study_id = m.study_id AND x.road_class = m.road_class AND x.effect = m.effect AND x.r_max = 1
-WHERE m.r_mean = 1;
-
--- Schema 1's tables, as views over the deflection effects: queries written for version 1 keep
--- working (point_index counts the deflections in effect order).
-CREATE VIEW points AS
+WHERE m.r_mean = 1)sql"},
+      // Schema 1's tables, as views over the deflection effects: queries written for version 1 keep
+      // working (point_index counts the deflections in effect order).
+      {"points", R"sql(CREATE VIEW points AS
 SELECT id, study_id,
        ROW_NUMBER() OVER (PARTITION BY study_id ORDER BY effect_index) - 1 AS point_index,
        label, x, y
-FROM effects WHERE kind = 'deflection';
-
-CREATE VIEW sample_points AS
+FROM effects WHERE kind = 'deflection')sql"},
+      {"sample_points", R"sql(CREATE VIEW sample_points AS
 SELECT se.sample_id, se.effect_id AS point_id, se.daf,
        MAX(se.dyn_max, -se.dyn_min) AS w_dyn_max_abs,
        MAX(se.sta_max, -se.sta_min) AS w_sta_max_abs
 FROM sample_effects se JOIN effects e ON e.id = se.effect_id
-WHERE e.kind = 'deflection';
-
-CREATE VIEW cell_point_stats AS
+WHERE e.kind = 'deflection')sql"},
+      {"cell_point_stats", R"sql(CREATE VIEW cell_point_stats AS
 SELECT s.cell_id, s.effect_id AS point_id, s.n, s.mean, s.std, s.ci95_low, s.ci95_high,
        s.p50, s.p90, s.p95, s.p99, s.max
 FROM cell_effect_stats s JOIN effects e ON e.id = s.effect_id
-WHERE e.kind = 'deflection';
-
-CREATE VIEW cell_summary AS
+WHERE e.kind = 'deflection')sql"},
+      {"cell_summary", R"sql(CREATE VIEW cell_summary AS
 SELECT c.study_id, c.cell_index, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg, c.state,
        c.samples_budget, c.traffic,
        COUNT(s.id) AS samples_done,
@@ -201,20 +201,17 @@ SELECT c.study_id, c.cell_index, c.road_class, c.speed_kmh, c.load_path, c.vehic
        AVG(s.lift_off_steps > 0) AS lift_off_share,
        AVG(s.max_contact_N) AS mean_max_contact_N
 FROM cells c LEFT JOIN samples s ON s.cell_id = c.id
-GROUP BY c.id;
-
-CREATE VIEW sample_parameter_values AS
+GROUP BY c.id)sql"},
+      {"sample_parameter_values", R"sql(CREATE VIEW sample_parameter_values AS
 SELECT c.study_id, c.cell_index, s.sample_index, s.id AS sample_id, s.status, p.name, p.unit,
        sp.value
 FROM sample_parameters sp
 JOIN samples s ON s.id = sp.sample_id
 JOIN cells c ON c.id = s.cell_id
-JOIN parameters p ON p.id = sp.parameter_id;
-)sql";
-  return sql;
+JOIN parameters p ON p.id = sp.parameter_id)sql"},
+  };
+  return views;
 }
-
-}  // namespace
 
 int ResultColumns(int effects) { return std::clamp(effects, 1, kEffectsPerRow); }
 
@@ -293,18 +290,49 @@ std::string PickColumn(const char* q, const std::string& local, int lo, int hi) 
 
 }  // namespace
 
-std::string ResultsViewSql(int effects) {
+std::string ResultsViewStatement(int effects) {
   const int k = ResultColumns(effects);
   const bool parts = ResultParts(effects) > 1;
   const std::string local = parts ? "e.effect_index % " + std::to_string(k) : "e.effect_index";
-  std::string sql =
-      "\n-- Version 4's table sample_effects, a row per successful sample and effect, as a view "
-      "over\n-- sample_results.\nCREATE VIEW sample_effects AS\nSELECT r.sample_id, e.id AS "
-      "effect_id";
+  std::string sql = "CREATE VIEW sample_effects AS\nSELECT r.sample_id, e.id AS effect_id";
   for (const char* q : ResultQuantities()) sql += ",\n  " + PickColumn(q, local, 0, k) + " AS " + q;
   sql += "\nFROM effects e JOIN sample_results r";
   if (parts) sql += " ON r.part = e.effect_index / " + std::to_string(k);
-  return sql + ";\n";
+  return sql;
+}
+
+std::string ResultsViewSql(int effects) {
+  return "\n-- Version 4's table sample_effects, a row per successful sample and effect, as a view "
+         "over\n-- sample_results.\n" +
+         ResultsViewStatement(effects) + ";\n";
+}
+
+std::string ViewsSql() {
+  std::string sql;
+  for (const ViewDefinition& v : ViewList()) {
+    sql += '\n';  // (piece by piece: GCC 12 warns falsely of -Wrestrict on "\n" + std::string)
+    sql += v.sql;
+    sql += ";\n";
+  }
+  return sql;
+}
+
+std::string TemporaryViewsSql(int effects, const std::vector<std::string>& skip) {
+  auto skipped = [&](const char* name) {
+    return std::find(skip.begin(), skip.end(), name) != skip.end();
+  };
+  auto temporary = [](const std::string& statement) {
+    // "CREATE VIEW name AS ..." -> "DROP VIEW IF EXISTS temp.name; CREATE TEMP VIEW name AS ..."
+    const std::size_t name_at = std::string("CREATE VIEW ").size();
+    const std::string name = statement.substr(name_at, statement.find(' ', name_at) - name_at);
+    return "DROP VIEW IF EXISTS temp." + name + ";\nCREATE TEMP VIEW " + statement.substr(name_at) +
+           ";\n";
+  };
+  std::string sql;
+  if (!skipped("sample_effects")) sql += temporary(ResultsViewStatement(effects));
+  for (const ViewDefinition& v : ViewList())
+    if (!skipped(v.name)) sql += temporary(v.sql);
+  return sql;
 }
 
 std::string SchemaSql(int effects) {
@@ -313,7 +341,8 @@ std::string SchemaSql(int effects) {
 
 const std::string& MigrateSql(int version) {
   // Version 3 added cells.traffic, the p95's bounds and the parameters tables; version 4 the
-  // Gumbel fit's columns.
+  // Gumbel fit's columns; version 6 the digest and the checksums (NULL here: the store computes
+  // them, invariant 10).
   static const std::string v3 = R"sql(
 ALTER TABLE cells ADD COLUMN traffic TEXT NOT NULL DEFAULT '';
 ALTER TABLE cell_effect_stats ADD COLUMN p95_ci_low REAL;
@@ -326,17 +355,19 @@ ALTER TABLE cell_effect_stats ADD COLUMN gumbel_scale REAL;
 ALTER TABLE cell_effect_stats ADD COLUMN gumbel_ad REAL;
 ALTER TABLE cell_effect_stats ADD COLUMN gumbel_p999 REAL;
 )sql";
-  static const std::string views = R"sql(
-DROP VIEW IF EXISTS daf_stats;
-DROP VIEW IF EXISTS daf_envelope;
-DROP VIEW IF EXISTS points;
-DROP VIEW IF EXISTS sample_points;
-DROP VIEW IF EXISTS cell_point_stats;
-DROP VIEW IF EXISTS cell_summary;
-DROP VIEW IF EXISTS sample_parameter_values;
-)sql" + ViewsSql();
-  static const std::string from2 = v3 + v4 + views, from3 = v4 + views;
-  return version == 2 ? from2 : version == 3 ? from3 : views;
+  static const std::string v6 = R"sql(
+ALTER TABLE studies ADD COLUMN config_digest TEXT;
+ALTER TABLE samples ADD COLUMN checksum INTEGER;
+)sql";
+  static const std::string views = [] {
+    std::string sql;
+    for (const ViewDefinition& v : ViewList())
+      sql += "DROP VIEW IF EXISTS " + std::string(v.name) + ";\n";
+    return sql + ViewsSql();
+  }();
+  static const std::string from2 = v3 + v4 + v6 + views, from3 = v4 + v6 + views,
+                           from4 = v6 + views, from5 = v6;
+  return version == 2 ? from2 : version == 3 ? from3 : version == 4 ? from4 : from5;
 }
 
 const std::string& OldVersionViewsSql(int version) {
@@ -346,9 +377,6 @@ CREATE TEMP VIEW parameters AS
 SELECT NULL AS id, NULL AS study_id, NULL AS parameter_index, NULL AS name, NULL AS unit WHERE 0;
 CREATE TEMP VIEW sample_parameters AS
 SELECT NULL AS sample_id, NULL AS parameter_id, NULL AS value WHERE 0;
-CREATE TEMP VIEW sample_parameter_values AS
-SELECT NULL AS study_id, NULL AS cell_index, NULL AS sample_index, NULL AS sample_id,
-       NULL AS status, NULL AS name, NULL AS unit, NULL AS value WHERE 0;
 )sql";
   // Version 1's cell_effect_stats is Version1ViewsSql's, with the columns already.
   static const std::string v2 = common + R"sql(
@@ -384,14 +412,6 @@ SELECT cell_id, point_id AS effect_id, n, mean, std, ci95_low, ci95_high, p50, p
        NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95, NULL AS gumbel_loc,
        NULL AS gumbel_scale, NULL AS gumbel_ad, NULL AS gumbel_p999
 FROM main.cell_point_stats;
-
-CREATE TEMP VIEW daf_stats AS
-SELECT d.*, d.point AS effect, 'deflection' AS kind, 'm' AS unit, p.point_index AS effect_index
-FROM main.daf_stats d JOIN main.points p ON p.study_id = d.study_id AND p.label = d.point;
-
-CREATE TEMP VIEW daf_envelope AS
-SELECT d.*, d.point AS effect, 'deflection' AS kind, 'm' AS unit, p.point_index AS effect_index
-FROM main.daf_envelope d JOIN main.points p ON p.study_id = d.study_id AND p.label = d.point;
 )sql";
   return sql;
 }

@@ -22,19 +22,36 @@
 // `cell_point_stats` tables of deflections only: later versions keep them as views over the
 // deflection effects, so queries written for version 1 still run.
 //
-// Invariants:
-//  - application_id = 'BRMC' and user_version = kSchemaVersion; any other file is refused;
-//  - WAL journal, foreign keys on, synchronous FULL: a committed sample survives a crash;
-//  - a successful sample has ResultParts(effects) sample_results rows, every effect's five
-//    numbers in them and NULL past the last effect; a failed sample has status 'failed', its
-//    error text, and no sample_results rows; one transaction writes a sample and its rows;
-//  - in a study that draws parameters every sample, failed or not, has one sample_parameters row
-//    per parameter (written in the same transaction); in one that draws none, there are none;
-//  - a stored daf is the DAF rule applied to the stored extremes, bit for bit;
-//  - (cell, sample_index) is unique: no sample is stored twice, whatever resumes happened;
-//  - a cell stopped by the stopping rule at n_used holds samples 0..n_used-1 only;
-//  - cell_effect_stats is a pure function of the samples it summarises (taken in sample order),
-//    so it is bit-identical however the samples were produced.
+// Version 6 (bridgemc 0.7) ties every sample to what it was computed from: the study's
+// config_digest (of its config_json) and each sample's checksum (of the digest and every value
+// the file holds of the sample); version 5 (0.6) lacked both. A file of version 2 to 5 opened
+// for writing gains them, computed from the file as it is then (after `study verify`'s checks
+// passed: study_service.cpp).
+//
+// Invariants (cited by number in the code that keeps them and in the tests that check them):
+//  1. application_id = 'BRMC' and user_version = kSchemaVersion (1 to 5 read as older versions);
+//     any other file is refused;
+//  2. WAL journal, foreign keys on, synchronous FULL: a committed sample survives a crash;
+//  3. a successful sample has ResultParts(effects) sample_results rows, every effect's five
+//     numbers in them and NULL past the last effect; a failed sample has status 'failed', its
+//     error text, and no sample_results rows; a successful one has no error text; one
+//     transaction writes a sample and its rows;
+//  4. in a study that draws parameters every sample, failed or not, has one sample_parameters row
+//     per parameter (written in the same transaction); in one that draws none, there are none;
+//  5. a stored daf is the DAF rule applied to the stored extremes, bit for bit;
+//  6. (cell, sample_index) is unique: no sample is stored twice, whatever resumes happened;
+//  7. a cell is stopped exactly where the study's stopping rule stops it on the cell's stored
+//     samples (never without a rule), at n_used, and then holds samples 0..n_used-1 only; a
+//     complete study holds every sample its cells need (0..n_used-1, or its whole budget);
+//  8. cell_effect_stats is a pure function of the samples it summarises (taken in sample order),
+//     so it is bit-identical however the samples were produced;
+//  9. the file holds the schema objects bridgemc made and no other: no trigger, no table, index
+//     or view of another name, every view's SQL and every index's the schema's, every table's
+//     columns the schema's (schema_objects.hpp); a file that breaks this is never written, and
+//     read only through bridgemc's own temporary views;
+// 10. studies.config_digest is ConfigDigest(config_json) and every sample's checksum is
+//     SampleChecksum(config_digest, the sample as stored) (sample_checksum.hpp): an edit of the
+//     configuration, of a sample or of a result, down to one bit, is found by `study verify`.
 #pragma once
 
 #include <array>
@@ -44,7 +61,9 @@
 
 namespace bridgemc::storage {
 
-constexpr int kSchemaVersion = 5;
+constexpr int kSchemaVersion = 6;
+// The first version that packs a sample's results in sample_results rows.
+constexpr int kPackedResultsVersion = 5;
 constexpr int kApplicationId = 0x42524D43;  // "BRMC"
 // The page size of a new file: 16 KiB holds 5 result rows of 60 effects (2.7 KB each).
 constexpr int kPageSize = 16384;
@@ -73,16 +92,33 @@ std::string SchemaSql(int effects);
 // sample_effects over it.
 std::string ResultsTableSql(int effects, bool temporary = false);
 std::string ResultsViewSql(int effects);
-// Brings a version-2, -3 or -4 file's other tables to version 5: (from 2) cells.traffic (''),
+// The view sample_effects as the one statement SQLite keeps of it (sqlite_master.sql).
+std::string ResultsViewStatement(int effects);
+
+// A view of the schema but sample_effects: its name and its statement as sqlite_master keeps it.
+struct ViewDefinition {
+  const char* name;
+  const char* sql;
+};
+const std::vector<ViewDefinition>& ViewList();
+// Every view of ViewList(), as SQL that makes them.
+std::string ViewsSql();
+// Every view of the schema (sample_effects and ViewList()) as a temporary view of the same name,
+// which shadows the file's own for this connection (invariant 9), but those named in `skip` (an
+// old file's tables of those names, or its shims'). Drops a temporary view of the name first.
+std::string TemporaryViewsSql(int effects, const std::vector<std::string>& skip);
+// Brings a version-2 to -5 file's other tables to version 6: (from 2) cells.traffic (''),
 // the p95's bounds, the parameters tables (empty); (from 2 or 3) the Gumbel fit's columns (NULL
-// until the statistics are recomputed); the views made again. The results' table is the
-// store's to migrate (it needs the effects).
+// until the statistics are recomputed); (from 2 to 4) the views made again; (all) the columns of
+// the digest and the checksums, NULL. The results' table and the checksums are the store's to
+// migrate (they need the effects and every sample).
 const std::string& MigrateSql(int version);
 // Temporary views that show what later versions added for a read-only file of version 1, 2 or 3:
 // cells with traffic '', the parameters tables empty, the p95's bounds and the Gumbel fit NULL.
+// (TemporaryViewsSql makes the schema's views over them.)
 const std::string& OldVersionViewsSql(int version);
 // Temporary views that show a version-1 file as version 2 to this connection (effects,
-// sample_effects, cell_effect_stats, and daf_stats / daf_envelope with their effect columns).
+// sample_effects, cell_effect_stats).
 const std::string& Version1ViewsSql();
 
 }  // namespace bridgemc::storage

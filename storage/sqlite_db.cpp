@@ -1,5 +1,7 @@
 #include "sqlite_db.hpp"
 
+#include <cstdio>
+
 namespace bridgemc::storage {
 
 namespace {
@@ -86,8 +88,26 @@ Database::Database(const std::string& path, Mode mode, const char* vfs) : path_(
     case Mode::kReadOnly:
       flags |= SQLITE_OPEN_READONLY;
       break;
+    case Mode::kImmutable:
+      break;
   }
-  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, vfs);
+  std::string name = path;
+  if (mode == Mode::kImmutable) {
+    flags |= SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+    // A URI: '%', '?' and '#' of the path percent-encoded.
+    name = "file:";
+    for (char c : path) {
+      if (c == '%' || c == '?' || c == '#') {
+        char hex[4];
+        std::snprintf(hex, sizeof hex, "%%%02X", static_cast<unsigned char>(c));
+        name += hex;
+      } else {
+        name += c;
+      }
+    }
+    name += "?immutable=1";
+  }
+  const int rc = sqlite3_open_v2(name.c_str(), &db_, flags, vfs);
   if (rc != SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
     const int code = db_ ? sqlite3_extended_errcode(db_) : rc;

@@ -70,7 +70,9 @@ class Statement {
 
 class Database {
  public:
-  enum class Mode { kReadWriteCreate, kReadWrite, kReadOnly };
+  // kImmutable: read-only media with no journal beside the file (study_file.hpp): opened with
+  // SQLite's immutable flag, so that nothing (no -shm) is made beside it and nothing is locked.
+  enum class Mode { kReadWriteCreate, kReadWrite, kReadOnly, kImmutable };
   // vfs: the name of a registered SQLite VFS (tests inject faults through one), or null.
   Database(const std::string& path, Mode mode, const char* vfs = nullptr);
   ~Database();
@@ -83,6 +85,7 @@ class Database {
   std::optional<std::int64_t> QueryInt(const std::string& sql);
   std::int64_t LastInsertId() const { return sqlite3_last_insert_rowid(db_); }
   sqlite3* handle() const { return db_; }
+  bool read_only() const { return sqlite3_db_readonly(db_, "main") == 1; }
   const std::string& path() const { return path_; }
 
  private:

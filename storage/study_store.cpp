@@ -10,7 +10,10 @@
 #include <ctime>
 #include <filesystem>
 
+#include "sample_checksum.hpp"
 #include "schema.hpp"
+#include "schema_objects.hpp"
+#include "study_file.hpp"
 
 namespace bridgemc::storage {
 
@@ -119,10 +122,13 @@ void RemoveStudyFiles(const std::string& path) {
 }  // namespace
 
 std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const NewStudy& study,
-                                               const char* vfs) {
+                                               const char* vfs,
+                                               const std::function<void()>& before_open) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0)
     throw SqliteError(SQLITE_CANTOPEN, path + ": exists already");
+  // study_file.hpp, invariant 3: a removed study's journal never becomes this one's.
+  const std::vector<std::string> leftovers = RemoveLeftovers(path);
   // Built under a temporary name and renamed into place when complete: rename() is atomic, so a
   // process killed at any moment leaves either no study file or a whole one, never a half-made
   // file that neither resume nor run --replace would touch. (Only the runner holding the run
@@ -143,13 +149,14 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
       for (const auto& c : study.cells) budget += c.samples_budget;
       db.Prepare(
             "INSERT INTO studies (name, config_json, master_seed, program_version, state, "
-            "samples_budget, created_at) VALUES (?, ?, ?, ?, 'pending', ?, ?)")
+            "samples_budget, created_at, config_digest) VALUES (?, ?, ?, ?, 'pending', ?, ?, ?)")
           .Bind(1, study.name)
           .Bind(2, study.config_json)
           .Bind(3, study.master_seed)
           .Bind(4, study.program_version)
           .Bind(5, static_cast<std::int64_t>(budget))
           .Bind(6, UtcNow())
+          .Bind(7, ConfigDigest(study.config_json))  // invariant 10
           .Run();
       const std::int64_t id = db.LastInsertId();
       Statement cell = db.Prepare(
@@ -204,7 +211,10 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
     RemoveStudyFiles(building);
     throw;
   }
-  return Open(path, false, vfs);
+  if (before_open) before_open();
+  auto store = Open(path, false, vfs);
+  store->leftovers_ = leftovers;
+  return store;
 }
 
 std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_only,
@@ -212,10 +222,26 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw SqliteError(SQLITE_CANTOPEN, path + ": no such file");
-  auto db = std::make_unique<Database>(
-      path, read_only ? Database::Mode::kReadOnly : Database::Mode::kReadWrite, vfs);
+  Database::Mode mode = read_only ? Database::Mode::kReadOnly : Database::Mode::kReadWrite;
+  if (read_only && !vfs) {
+    // study_file.hpp, invariant 4: read-only media.
+    switch (ReadOnlyAccessOf(path)) {
+      case ReadOnlyAccess::kNormal:
+        break;
+      case ReadOnlyAccess::kImmutable:
+        mode = Database::Mode::kImmutable;
+        break;
+      case ReadOnlyAccess::kBlocked:
+        throw SqliteError(SQLITE_CANTOPEN,
+                          path +
+                              ": its folder cannot be written (read-only media?) and its -wal "
+                              "holds commits that are not in the file yet, which SQLite can "
+                              "read only with the -shm it would make there; copy the study "
+                              "with its -wal to a folder that can be written");
+    }
+  }
+  auto db = std::make_unique<Database>(path, mode, vfs);
   std::int64_t app = 0, version = 0;
-  int migrated_from = 0;
   try {
     app = db->QueryInt("PRAGMA application_id").value_or(0);
     version = db->QueryInt("PRAGMA user_version").value_or(0);
@@ -241,33 +267,50 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
     throw SqliteError(SQLITE_NOTADB, path + ": study file of schema version " +
                                          std::to_string(version) + ", this bridgemc reads 1 to " +
                                          std::to_string(kSchemaVersion));
+  // Invariant 9, before anything is written: a trigger would run on the first write (the
+  // migration's included), so a file with objects bridgemc did not make is never written.
+  std::vector<std::string> foreign = CheckSchemaObjects(*db, static_cast<int>(version));
+  if (!read_only && !foreign.empty())
+    throw SqliteError(SQLITE_CORRUPT, path +
+                                          ": a damaged or edited study file: " + foreign.front() +
+                                          "; bridgemc does not write it (see bridgemc study "
+                                          "verify)");
   if (!read_only) ConfigureConnection(*db);
-  if (version >= 2 && version < kSchemaVersion && !read_only) {
-    // Version 3 added cells.traffic and the parameters tables: a version-2 study (which has
-    // neither a traffic grid nor drawn parameters) gains them, '' and empty; version 4 the Gumbel
-    // columns, NULL until the statistics are recomputed; version 5 packs the results. The views
-    // are made again, and the file is a version-5 file from then on (its pages keep their size).
-    Transaction tx(*db);
-    migrated_from = static_cast<int>(version);
-    db->Exec(MigrateSql(static_cast<int>(version)));
-    MigrateResults(*db, static_cast<int>(version));
-    db->Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
-    tx.Commit();
-    version = kSchemaVersion;
-  }
   std::unique_ptr<StudyStore> store(new StudyStore(std::move(db)));
   store->version_ = static_cast<int>(version);
-  store->migrated_from_ = migrated_from;
+  store->foreign_ = std::move(foreign);
   std::vector<std::string> problems;
-  store->CheckStructure(&problems);
-  if (!check && !problems.empty()) return store;  // CheckInvariants() will list them
-  if (!problems.empty()) {
+  auto refuse = [&] {
     std::string what = path + ": a damaged or edited study file: " + problems.front();
     if (problems.size() > 1)
       what += " (and " + std::to_string(problems.size() - 1) + " more; see bridgemc study verify)";
     throw SqliteError(SQLITE_CORRUPT, what);
+  };
+  if (version >= 2 && version < kSchemaVersion && !read_only) {
+    // Version 3 added cells.traffic and the parameters tables: a version-2 study (which has
+    // neither a traffic grid nor drawn parameters) gains them, '' and empty; version 4 the Gumbel
+    // columns, NULL until the statistics are recomputed; version 5 packs the results; version 6
+    // the digest and the checksums (invariant 10), of the file as it is (the service verified
+    // it first). The views are made again, and the file is a version-6 file from then on (its
+    // pages keep their size). One transaction: a file that fails its checks is left as it was.
+    Database& d = *store->db_;
+    Transaction tx(d);
+    d.Exec(MigrateSql(static_cast<int>(version)));
+    if (version < kPackedResultsVersion) MigrateResults(d, static_cast<int>(version));
+    d.Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+    store->version_ = kSchemaVersion;
+    store->migrated_from_ = static_cast<int>(version);
+    store->CheckStructure(&problems);
+    if (!problems.empty()) refuse();
+    store->LoadIds();
+    store->AddChecksums();
+    tx.Commit();
+  } else {
+    store->CheckStructure(&problems);
+    if (!check && !problems.empty()) return store;  // CheckInvariants() will list them
+    if (!problems.empty()) refuse();
+    store->LoadIds();
   }
-  store->LoadIds();
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0) {
     store->device_ = static_cast<unsigned long long>(st.st_dev);
@@ -335,10 +378,34 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
       return;
     }
   }
-  if (version_ < kSchemaVersion && !old_views_) {
+  if (version_ < kPackedResultsVersion && !old_views_) {
     db_->Exec(OldVersionViewsSql(version_));
     old_views_ = true;
   }
+  // Invariant 9: a reader reads through the schema's own views, never the file's (which may have
+  // been replaced: readers take the file as they find it), but for the names that are tables in
+  // an old file (and version 1's sample_effects, a shim of Version1ViewsSql).
+  if (db_->read_only() && !own_views_) {
+    std::vector<std::string> skip = TableNames(*db_);
+    if (version_ == 1) skip.push_back("sample_effects");
+    try {
+      const auto effects = db_->QueryInt("SELECT COUNT(*) FROM effects").value_or(0);
+      db_->Exec(
+          TemporaryViewsSql(static_cast<int>(std::min<std::int64_t>(effects, 1000000)), skip));
+      own_views_ = true;
+    } catch (const SqliteError& e) {
+      problems->push_back(std::string("its views cannot be made over its tables (") + e.what() +
+                          ")");
+      return;
+    }
+  }
+  // The packed results' columns first: the views over them read them.
+  try {
+    CheckResultsTable(problems);
+  } catch (const SqliteError&) {
+    // no effects table: said below
+  }
+  if (!problems->empty()) return;
   for (const char* sql : kRequiredColumns) {
     try {
       db_->Prepare(std::string(sql) + " LIMIT 0");
@@ -386,8 +453,6 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
     if (s.Int(4) != 0) problems->push_back(std::string(t.table) + " of another study");
   }
   if (!problems->empty()) return;
-  CheckResultsTable(problems);
-  if (!problems->empty()) return;
   // Per cell: its budget, its stop, and the range of its sample indices (by the index on
   // (cell_id, sample_index): cheap however many samples there are).
   Statement c = db_->Prepare(
@@ -428,7 +493,7 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
 
 void StudyStore::CheckResultsTable(std::vector<std::string>* problems) {
   // An old file's table was checked with the other tables; its packed copy is made when read.
-  if (version_ < kSchemaVersion) return;
+  if (version_ < kPackedResultsVersion) return;
   const int n = static_cast<int>(EffectIds(*db_).size()), k = ResultColumns(n);
   try {
     db_->Prepare("SELECT sample_id, part" + ResultColumnList(n, "") +
@@ -446,7 +511,7 @@ void StudyStore::CheckResultsTable(std::vector<std::string>* problems) {
 }
 
 void StudyStore::EnsureResults() {
-  if (version_ == kSchemaVersion || old_results_copied_) return;
+  if (version_ >= kPackedResultsVersion || old_results_copied_) return;
   // A read-only connection writes its temporary schema only: a deferred transaction. (A copy
   // that failed part way, and was thrown, is begun again.)
   db_->Exec("DROP TABLE IF EXISTS temp.sample_results");
@@ -480,6 +545,8 @@ void StudyStore::LoadIds() {
     cell_budget_.push_back(static_cast<int>(c.Int(2)));
   }
   for (const ParameterRow& p : Parameters()) parameter_id_.push_back(p.id);
+  if (version_ >= kSchemaVersion)
+    digest_ = Study().config_digest;  // NULL (a migration's, until AddChecksums): ""
   for (const EffectRow& e : Effects()) {
     effect_id_.push_back(e.id);
     effect_kind_.push_back(e.kind);
@@ -490,7 +557,9 @@ StudyRow StudyStore::Study() {
   Statement s = db_->Prepare(
       "SELECT id, name, config_json, master_seed, program_version, state, samples_budget, "
       "created_at, "
-      "started_at, finished_at, runner_pid, runner_host, last_error FROM studies WHERE id = ?");
+      "started_at, finished_at, runner_pid, runner_host, last_error" +
+      std::string(version_ >= kSchemaVersion ? ", config_digest" : "") +
+      " FROM studies WHERE id = ?");
   s.Bind(1, study_id_);
   s.Step();
   StudyRow r;
@@ -511,6 +580,7 @@ StudyRow StudyStore::Study() {
   r.runner_pid = s.Int(10);
   r.runner_host = s.Text(11);
   r.last_error = s.Text(12);
+  if (version_ >= kSchemaVersion) r.config_digest = s.Text(13);
   return r;
 }
 
@@ -770,8 +840,9 @@ StudyStore::WriterStatements& StudyStore::Writer() {
   if (!writer_) {
     writer_ = std::make_unique<WriterStatements>(WriterStatements{
         db_->Prepare("INSERT INTO samples (cell_id, sample_index, A_r, status, error, "
-                     "lift_off_steps, max_contact_N, w_max_abs_deck, steps, wall_s) VALUES (?, ?, "
-                     "?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (cell_id, sample_index) DO NOTHING"),
+                     "lift_off_steps, max_contact_N, w_max_abs_deck, steps, wall_s, checksum) "
+                     "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (cell_id, "
+                     "sample_index) DO NOTHING"),
         db_->Prepare(ResultsInsertSql("sample_results", effect_count())),
         db_->Prepare(
             "INSERT INTO sample_parameters (sample_id, parameter_id, value) VALUES (?, ?, ?)")});
@@ -792,6 +863,7 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
     const auto cell = cell_id_.find(r.cell_index);
     if (cell == cell_id_.end() || r.sample_index < 0 ||
         r.sample_index >= CellBudget(r.cell_index) || r.parameters.size() != npar ||
+        (r.ok && !r.error.empty()) || (!r.ok && r.error.empty()) ||
         (r.ok && (r.daf.size() != ne || r.dyn_max.size() != ne || r.dyn_min.size() != ne ||
                   r.sta_max.size() != ne || r.sta_min.size() != ne)))
       throw SqliteError(SQLITE_MISUSE, db_->path() + ": refusing a malformed sample record (cell " +
@@ -810,6 +882,7 @@ void StudyStore::CommitBatch(const std::vector<SampleRecord>& samples,
         .Bind(7, r.max_contact_N)
         .Bind(8, r.w_max_abs_deck);
     ins.Bind(9, static_cast<std::int64_t>(r.steps)).Bind(10, r.wall_s);
+    ins.Bind(11, SampleChecksum(digest_, r));  // invariant 10
     ins.Run();
     if (sqlite3_changes(db_->handle()) == 0) continue;  // already stored
     ++inserted;
@@ -904,8 +977,111 @@ std::vector<StatsRow> StudyStore::LoadStatistics() {
   return rows;
 }
 
+void StudyStore::ForEachStoredSample(const std::function<void(const StoredRows&)>& visit) {
+  // One ordered pass over samples LEFT JOIN sample_results (a row per sample and part, a failed
+  // sample's single row with NULLs), merged with one over sample_parameters in the same order.
+  EnsureResults();
+  const int ne = effect_count(), k = ResultColumns(ne), parts = ResultParts(ne);
+  const bool has_checksum = version_ >= kSchemaVersion;
+  Statement s = db_->Prepare(
+      "SELECT s.id, c.cell_index, s.sample_index, s.status, s.error, s.steps, typeof(s.A_r), "
+      "s.A_r, s.lift_off_steps, s.max_contact_N, s.w_max_abs_deck, s.wall_s, " +
+      std::string(has_checksum ? "s.checksum" : "NULL") + ", r.part" + ResultColumnList(ne, "r.") +
+      " FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_results r ON "
+      "r.sample_id = s.id ORDER BY c.cell_index, s.sample_index, r.part");
+  Statement p = db_->Prepare(
+      "SELECT sp.sample_id, sp.value FROM sample_parameters sp JOIN samples s ON s.id = "
+      "sp.sample_id JOIN cells c ON c.id = s.cell_id JOIN parameters p ON p.id = sp.parameter_id "
+      "ORDER BY c.cell_index, s.sample_index, p.parameter_index");
+  bool p_row = p.Step();
+  auto value = [&](int col) { return s.IsNull(col) ? std::nan("") : s.Double(col); };
+  StoredRows cur;
+  auto finish = [&] {
+    if (cur.id < 0) return;
+    // Its parameters: the rows of the other pass with its id (they come in the same order).
+    while (p_row && p.Int(0) == cur.id) {
+      cur.record.parameters.push_back(p.IsNull(1) ? std::nan("") : p.Double(1));
+      p_row = p.Step();
+    }
+    visit(cur);
+  };
+  while (s.Step()) {
+    const std::int64_t id = s.Int(0);
+    if (id != cur.id) {
+      finish();
+      cur = StoredRows{};
+      cur.id = id;
+      SampleRecord& r = cur.record;
+      r.cell_index = static_cast<int>(s.Int(1));
+      r.sample_index = static_cast<int>(s.Int(2));
+      cur.status = s.Text(3);
+      r.ok = cur.status == "ok";
+      r.error = s.Text(4);
+      r.steps = s.Int(5);
+      cur.a_r_type = s.Text(6);
+      r.A_r = value(7);
+      r.lift_off_steps = s.Int(8);
+      r.max_contact_N = value(9);
+      r.w_max_abs_deck = value(10);
+      r.wall_s = value(11);
+      if (!s.IsNull(12)) cur.checksum = s.Int(12);
+      if (r.ok) {
+        for (auto* v : {&r.daf, &r.dyn_max, &r.dyn_min, &r.sta_max, &r.sta_min})
+          v->assign(static_cast<std::size_t>(ne), std::nan(""));
+      }
+      cur.present.assign(static_cast<std::size_t>(ne), 0);
+      cur.part_seen.assign(static_cast<std::size_t>(parts), false);
+    }
+    if (s.IsNull(13)) continue;
+    const std::int64_t part = s.Int(13);
+    if (part < 0 || part >= parts || cur.part_seen[static_cast<std::size_t>(part)]) {
+      ++cur.misplaced;
+      continue;
+    }
+    cur.part_seen[static_cast<std::size_t>(part)] = true;
+    SampleRecord& r = cur.record;
+    for (int j = 0; j < k; ++j) {
+      const int e = static_cast<int>(part) * k + j;
+      const int col = 14 + 5 * j;
+      int nulls = 0, reals = 0;
+      for (int q = 0; q < 5; ++q) {
+        nulls += s.Type(col + q) == SQLITE_NULL;
+        reals += s.Type(col + q) == SQLITE_FLOAT && std::isfinite(s.Double(col + q));
+      }
+      if (e >= ne) {
+        if (nulls != 5) ++cur.misplaced;
+        continue;
+      }
+      if (nulls == 5) continue;  // not there: counted short
+      ++cur.results;
+      cur.present[static_cast<std::size_t>(e)] = reals == 5 ? 1 : 2;
+      if (reals != 5) ++cur.wrong;
+      if (!r.ok) continue;  // a failed sample's results: judged by the caller
+      const std::size_t u = static_cast<std::size_t>(e);
+      r.daf[u] = s.Double(col), r.dyn_max[u] = s.Double(col + 1), r.dyn_min[u] = s.Double(col + 2);
+      r.sta_max[u] = s.Double(col + 3), r.sta_min[u] = s.Double(col + 4);
+    }
+  }
+  finish();
+}
+
+void StudyStore::AddChecksums() {
+  // A migrated file's digest and checksums (invariant 10), of the file as it is.
+  digest_ = ConfigDigest(Study().config_json);
+  db_->Prepare("UPDATE studies SET config_digest = ? WHERE id = ?")
+      .Bind(1, digest_)
+      .Bind(2, study_id_)
+      .Run();
+  Statement update = db_->Prepare("UPDATE samples SET checksum = ? WHERE id = ?");
+  std::vector<std::pair<std::int64_t, std::int64_t>> sums;  // written after the read
+  ForEachStoredSample([&](const StoredRows& row) {
+    sums.emplace_back(row.id, SampleChecksum(digest_, row.record));
+  });
+  for (const auto& [id, sum] : sums) update.Bind(1, sum).Bind(2, id).Run();
+}
+
 std::vector<std::string> StudyStore::CheckInvariants() {
-  std::vector<std::string> problems;
+  std::vector<std::string> problems = foreign_;  // invariant 9
   {
     Statement s = db_->Prepare("PRAGMA integrity_check");
     while (s.Step()) {
@@ -925,17 +1101,28 @@ std::vector<std::string> StudyStore::CheckInvariants() {
   }
   CheckStructure(&problems);
   if (!problems.empty()) return problems;
+  // Invariant 10: the configuration's digest (a file of version 6; older ones have none).
+  const bool checksums = version_ >= kSchemaVersion;
+  if (checksums) {
+    Statement d = db_->Prepare("SELECT config_digest, config_json FROM studies WHERE id = ?");
+    d.Bind(1, study_id_);
+    d.Step();
+    if (d.IsNull(0) || d.Text(0) != ConfigDigest(d.Text(1)))
+      problems.push_back(
+          "studies.config_json is not the configuration its samples were computed from (its "
+          "digest is not config_digest): the configuration, or the digest, was edited");
+  }
   // Every sample: its status, its error, its results' rows, and every number a finite REAL, with
   // the DAF exactly the rule applied to the stored extremes (a flipped bit shows here), written
   // out here as the README states it, not taken from the engine: for a deflection
   // max(|dyn_max|, |dyn_min|) / max(|sta_max|, |sta_min|), > 0; for any other effect the static
-  // extreme of larger magnitude, against the dynamic extreme of its sign. (A version-1 file's
-  // magnitudes show as +-|w|: its daf = w_dyn_max_abs / w_sta_max_abs.)
-  EnsureResults();
-  const std::size_t np = effect_id_.size(),
-                    k = static_cast<std::size_t>(ResultColumns(effect_count()));
-  auto rule_holds = [&](std::size_t e, const double* v) {
-    const double daf = v[0], dyn_max = v[1], dyn_min = v[2], sta_max = v[3], sta_min = v[4];
+  // extreme of larger magnitude, against the dynamic extreme of its sign (invariant 5). (A
+  // version-1 file's magnitudes show as +-|w|: its daf = w_dyn_max_abs / w_sta_max_abs.) And,
+  // in a file of version 6, its checksum (invariant 10).
+  const std::size_t np = effect_id_.size();
+  auto rule_holds = [&](std::size_t e, const SampleRecord& r) {
+    const double daf = r.daf[e], dyn_max = r.dyn_max[e], dyn_min = r.dyn_min[e],
+                 sta_max = r.sta_max[e], sta_min = r.sta_min[e];
     if (effect_kind_[e] == EffectKind::kDeflection)
       return daf == std::max(std::abs(dyn_max), std::abs(dyn_min)) /
                         std::max(std::abs(sta_max), std::abs(sta_min)) &&
@@ -943,39 +1130,31 @@ std::vector<std::string> StudyStore::CheckInvariants() {
     const double sta = std::abs(sta_max) >= std::abs(sta_min) ? sta_max : sta_min;
     return daf == (sta > 0 ? dyn_max : dyn_min) / sta;
   };
-  Statement s = db_->Prepare(
-      "SELECT c.cell_index, s.sample_index, s.status, s.error, s.steps, typeof(s.A_r), r.part" +
-      ResultColumnList(effect_count(), "r.") +
-      " FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_results r ON "
-      "r.sample_id = s.id ORDER BY c.cell_index, s.sample_index, r.part");
   long bad = 0;
   auto report = [&](const std::string& what) {
     if (bad++ < 20) problems.push_back(what);
   };
-  // One sample's rows, gathered: then judged whole.
-  struct Sample {
-    std::int64_t cell = -1, index = -1;
-    std::string status, error, a_r_type;
-    std::int64_t steps = 0;
-    long results = 0, wrong = 0, misplaced = 0;
-    std::vector<bool> part_seen;
-  } cur;
-  auto judge = [&](const Sample& x) {
-    if (x.cell < 0) return;
+  const std::size_t nparameters = parameter_id_.size();
+  ForEachStoredSample([&](const StoredRows& x) {
+    const SampleRecord& r = x.record;
     const std::string at =
-        "cell " + std::to_string(x.cell) + " sample " + std::to_string(x.index) + ": ";
+        "cell " + std::to_string(r.cell_index) + " sample " + std::to_string(r.sample_index) + ": ";
     if (x.status == "ok") {
       if (x.results != static_cast<long>(np))
         report(at + "has " + std::to_string(x.results) + " effects' results, not " +
                std::to_string(np));
-      if (x.wrong > 0)
-        report(at + std::to_string(x.wrong) +
+      long wrong = x.wrong;
+      for (std::size_t e = 0; e < np; ++e)
+        if (x.present[e] == 1 && !rule_holds(e, r)) ++wrong;
+      if (wrong > 0)
+        report(at + std::to_string(wrong) +
                " results that are not finite numbers, or whose DAF is not the DAF rule applied "
                "to the stored extremes");
-      if (x.steps < 1) report(at + "ok with no time step");
+      if (r.steps < 1) report(at + "ok with no time step");
+      if (!r.error.empty()) report(at + "ok, yet it has an error text (\"" + r.error + "\")");
     } else if (x.status == "failed") {
       if (x.results != 0) report(at + "failed, yet it has effects' results");
-      if (x.error.empty()) report(at + "failed without its reason");
+      if (r.error.empty()) report(at + "failed without its reason");
     } else {
       report(at + "status \"" + x.status + "\"");
     }
@@ -983,72 +1162,48 @@ std::vector<std::string> StudyStore::CheckInvariants() {
       report(at + std::to_string(x.misplaced) +
              " results rows of a part it cannot have, or twice, or numbers past its last effect");
     if (x.a_r_type != "real" && x.a_r_type != "integer") report(at + "A_r is not a number");
-  };
-  while (s.Step()) {
-    const std::int64_t cell = s.Int(0), index = s.Int(1);
-    if (cell != cur.cell || index != cur.index) {
-      judge(cur);
-      cur = Sample{};
-      cur.cell = cell, cur.index = index;
-      cur.status = s.Text(2), cur.error = s.Text(3), cur.steps = s.Int(4), cur.a_r_type = s.Text(5);
-      cur.part_seen.assign(static_cast<std::size_t>(ResultParts(effect_count())), false);
-    }
-    if (s.IsNull(6)) continue;
-    const std::int64_t part = s.Int(6);
-    if (part < 0 || part >= ResultParts(effect_count()) ||
-        cur.part_seen[static_cast<std::size_t>(part)]) {
-      ++cur.misplaced;
-      continue;
-    }
-    cur.part_seen[static_cast<std::size_t>(part)] = true;
-    for (std::size_t j = 0; j < k; ++j) {
-      const std::size_t e = static_cast<std::size_t>(part) * k + j;
-      const int col = 7 + 5 * static_cast<int>(j);
-      int nulls = 0, reals = 0;
-      double v[5];
-      for (int q = 0; q < 5; ++q) {
-        nulls += s.Type(col + q) == SQLITE_NULL;
-        reals += s.Type(col + q) == SQLITE_FLOAT && std::isfinite(s.Double(col + q));
-        v[q] = s.Double(col + q);
-      }
-      if (e >= np) {
-        if (nulls != 5) ++cur.misplaced;
-        continue;
-      }
-      if (nulls == 5) continue;  // not there: counted short above
-      ++cur.results;
-      if (reals != 5 || !rule_holds(e, v)) ++cur.wrong;
-    }
-  }
-  judge(cur);
+    // Invariant 4, counted here; the parameters' values are checked below.
+    if (r.parameters.size() != nparameters)
+      report(at + std::to_string(r.parameters.size()) + " drawn parameters, not " +
+             std::to_string(nparameters));
+    if (checksums && (!x.checksum || *x.checksum != SampleChecksum(digest_, r)))
+      report(at +
+             "its numbers are not those it was stored with (its checksum differs): a value "
+             "of it, its place, or the configuration was edited");
+  });
   if (bad > 20) problems.push_back(std::to_string(bad - 20) + " more problems with samples");
-  // Every sample has every drawn parameter, a finite number, or none when none is drawn.
+  // Every drawn parameter a finite number.
   {
     const char* const finite = " BETWEEN -1.7976931348623157e308 AND 1.7976931348623157e308";
-    const std::string bad_value =
-        "SUM(sp.parameter_id IS NOT NULL AND NOT (typeof(sp.value) IN "
-        "('real', 'integer') AND sp.value" +
-        std::string(finite) + "))";
-    Statement p =
-        db_->Prepare("SELECT c.cell_index, s.sample_index, COUNT(sp.parameter_id), " + bad_value +
-                     " FROM samples s JOIN cells c ON c.id = s.cell_id "
-                     "LEFT JOIN sample_parameters sp ON sp.sample_id = s.id GROUP BY "
-                     "s.id HAVING COUNT(sp.parameter_id) <> ? OR " +
-                     bad_value + " > 0 ORDER BY c.cell_index, s.sample_index LIMIT 20");
-    const auto npar = db_->QueryInt("SELECT COUNT(*) FROM parameters WHERE study_id = " +
-                                    std::to_string(study_id_))
-                          .value_or(0);
-    p.Bind(1, npar);
+    Statement p = db_->Prepare(
+        "SELECT c.cell_index, s.sample_index FROM sample_parameters sp JOIN samples s ON s.id = "
+        "sp.sample_id JOIN cells c ON c.id = s.cell_id WHERE NOT (typeof(sp.value) IN ('real', "
+        "'integer') AND sp.value" +
+        std::string(finite) + ") ORDER BY c.cell_index, s.sample_index LIMIT 20");
     while (p.Step())
       problems.push_back("cell " + std::to_string(p.Int(0)) + " sample " +
-                         std::to_string(p.Int(1)) + ": " + std::to_string(p.Int(2)) +
-                         " drawn parameters, not " + std::to_string(npar) +
-                         ", or one that is not a finite number");
+                         std::to_string(p.Int(1)) +
+                         ": a drawn parameter that is not a finite "
+                         "number");
   }
   const auto orphans =
       db_->QueryInt("SELECT COUNT(*) FROM samples WHERE cell_id NOT IN (SELECT id FROM cells)")
           .value_or(0);
   if (orphans) problems.push_back(std::to_string(orphans) + " samples of cells that are not there");
+  // Invariant 7: a complete study holds every sample its cells need.
+  if (Study().state == StudyState::kComplete) {
+    Statement c = db_->Prepare(
+        "SELECT c.cell_index, COALESCE(c.n_used, c.samples_budget), (SELECT COUNT(*) FROM samples "
+        "WHERE cell_id = c.id AND sample_index < COALESCE(c.n_used, c.samples_budget)) FROM "
+        "cells c WHERE c.study_id = ? ORDER BY c.cell_index");
+    c.Bind(1, study_id_);
+    while (c.Step()) {
+      if (c.Int(2) != c.Int(1))
+        problems.push_back("cell " + std::to_string(c.Int(0)) + ": " + std::to_string(c.Int(2)) +
+                           " of its " + std::to_string(c.Int(1)) +
+                           " samples in a study marked complete (samples were deleted)");
+    }
+  }
   return problems;
 }
 

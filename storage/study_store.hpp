@@ -31,6 +31,7 @@ struct StudyRow {
   std::string name, config_json, program_version;
   std::int64_t master_seed = 0, samples_budget = 0;
   std::string created_at, started_at, finished_at, runner_host, last_error;
+  std::string config_digest;  // ConfigDigest(config_json) (invariant 10); "" before version 6
   std::int64_t runner_pid = 0;
 };
 
@@ -124,14 +125,21 @@ class StudyStore {
  public:
   // Creates a study file at `path`, which must not exist or be empty, atomically: it is built as
   // `path`.creating and renamed into place when complete. vfs: see Database.
+  // A removed study's -wal, -shm and -journal at `path` are removed first (study_file.hpp,
+  // invariant 3: leftovers_removed() names them). `before_open` runs once the file is in place,
+  // before it is opened (the run lock takes the new file's own lock there).
   static std::unique_ptr<StudyStore> Create(const std::string& path, const NewStudy& study,
-                                            const char* vfs = nullptr);
+                                            const char* vfs = nullptr,
+                                            const std::function<void()>& before_open = {});
   // Opens an existing study file; refuses a file that is not a bridgemc study, and (check = true)
   // one whose structure or cheap invariants are broken. `study verify` opens unchecked and lists
   // every problem with CheckInvariants(). A file of schema version 1 (bridgemc 0.1: deflections
   // only) opens read-only, through temporary views that show it as version 2 (its points as
   // deflection effects); opened for writing it is refused with SQLITE_READONLY and a message that
-  // says why and what to do.
+  // says why and what to do. A file that holds schema objects bridgemc did not make (schema.hpp,
+  // invariant 9) is refused for writing (SQLITE_CORRUPT) before anything is written; read-only,
+  // it is read through bridgemc's own temporary views, and foreign_objects() says what is there.
+  // On read-only media a file is opened without writing anything beside it (study_file.hpp).
   static std::unique_ptr<StudyStore> Open(const std::string& path, bool read_only,
                                           const char* vfs = nullptr, bool check = true);
 
@@ -145,6 +153,10 @@ class StudyStore {
   // The version this connection migrated the file from when it opened it (0: none): its
   // statistics then lack what the newer version adds until they are recomputed.
   int migrated_from() const { return migrated_from_; }
+  // The schema objects of the file that bridgemc did not make (invariant 9), one line each.
+  const std::vector<std::string>& foreign_objects() const { return foreign_; }
+  // The leftovers of a removed study that Create removed (study_file.hpp, invariant 3).
+  const std::vector<std::string>& leftovers_removed() const { return leftovers_; }
 
   // Lifecycle writes (see study/lifecycle.hpp for the state machine).
   void MarkRunning(long pid, const std::string& host);
@@ -193,6 +205,23 @@ class StudyStore {
   // Whether `path` still names the file this store opened (not removed or replaced since).
   bool IsAt(const std::string& path) const;
 
+  // A stored sample as its rows give it, for the checks: its record (NaN for a value stored as
+  // NULL or absent), and what is odd about its rows.
+  struct StoredRows {
+    std::int64_t id = -1;
+    SampleRecord record;
+    std::string status, a_r_type;
+    std::optional<std::int64_t> checksum;  // NULL, or a file of version < 6: none
+    long results = 0;                      // effects with a result
+    long wrong = 0;                        // of them, with a value that is not a finite REAL
+    long misplaced = 0;                    // result rows or values where it has none
+    std::vector<char> present;  // per effect: 0 no result, 1 five finite REALs, 2 other values
+    std::vector<bool> part_seen;
+  };
+  // Every stored sample in (cell_index, sample_index) order, with its parameters: one ordered
+  // pass over samples and their results, merged with one over their parameters.
+  void ForEachStoredSample(const std::function<void(const StoredRows&)>& visit);
+
   Database& db() { return *db_; }
   ~StudyStore();
 
@@ -203,6 +232,8 @@ class StudyStore {
   void CheckStructure(std::vector<std::string>* problems);
   // sample_results with the columns of the study's effects (version 5).
   void CheckResultsTable(std::vector<std::string>* problems);
+  // A migrated file's config_digest and every sample's checksum (invariant 10).
+  void AddChecksums();
   // For a file of an older version read here: its results copied into temp.sample_results
   // (once a connection, when first read: `status` reads none), so every reader reads one layout.
   void EnsureResults();
@@ -227,6 +258,10 @@ class StudyStore {
   bool v1_views_ = false;   // Version1ViewsSql() made on this connection
   bool old_views_ = false;  // OldVersionViewsSql() made on it
   bool old_results_copied_ = false;            // an old file's results in temp.sample_results
+  bool own_views_ = false;                     // TemporaryViewsSql() made on it (read-only)
+  std::vector<std::string> foreign_;           // invariant 9's problems of the file
+  std::vector<std::string> leftovers_;         // removed by Create
+  std::string digest_;                         // studies.config_digest (version 6)
   unsigned long long device_ = 0, inode_ = 0;  // the file opened
   std::unique_ptr<WriterStatements> writer_;   // finalized before db_ closes
 };

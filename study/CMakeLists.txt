@@ -11,6 +11,7 @@ add_library(bridgemc_study STATIC
   study_config.cpp
   vehicle_parameters.cpp
   interrupt.cpp
+  output_file.cpp
   record_gate.cpp
   sample_worker.cpp
   wire_format.cpp

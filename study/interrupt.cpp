@@ -9,6 +9,8 @@ namespace bridgemc::study {
 namespace {
 
 std::atomic<int> g_signal{0};
+int g_guards =
+    0;  // SignalGuards alive: the outermost installs the handlers (one thread makes them)
 
 extern "C" void OnSignal(int sig) {
   if (g_signal.exchange(sig) != 0) _exit(128 + sig);  // a second signal: leave now
@@ -17,6 +19,7 @@ extern "C" void OnSignal(int sig) {
 }  // namespace
 
 SignalGuard::SignalGuard() {
+  if (g_guards++ > 0) return;  // within an outer guard: its flag, which may be set already
   g_signal = 0;
   struct sigaction sa {};
   sa.sa_handler = OnSignal;
@@ -26,6 +29,7 @@ SignalGuard::SignalGuard() {
 }
 
 SignalGuard::~SignalGuard() {
+  if (--g_guards > 0) return;
   sigaction(SIGINT, &old_int_, nullptr);
   sigaction(SIGTERM, &old_term_, nullptr);
 }

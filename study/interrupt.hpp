@@ -8,7 +8,9 @@
 
 namespace bridgemc::study {
 
-// Installs the handlers for its lifetime (and clears the flag); restores the old ones after.
+// Installs the handlers for its lifetime (and clears the flag); restores the old ones after. A
+// guard made while another lives (a run inside the service's guard, which covers validation
+// and planning too) changes nothing: a signal that came before the run began is still seen.
 class SignalGuard {
  public:
   SignalGuard();

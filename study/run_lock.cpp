@@ -7,38 +7,29 @@
 
 #include <cerrno>
 #include <cstring>
-#include <filesystem>
-
-#include "sqlite_db.hpp"
 
 namespace bridgemc::study {
 
-namespace fs = std::filesystem;
+namespace {
+
+// Opens the study file itself for its lock: read-only (flock needs no more), never a link.
+int OpenStudyFile(const std::string& db_path) {
+  return ::open(db_path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY);
+}
+
+bool SameFile(int fd, const std::string& path) {
+  struct stat a {
+  }, b{};
+  return fd >= 0 && fstat(fd, &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev &&
+         a.st_ino == b.st_ino;
+}
+
+}  // namespace
 
 std::string HostName() {
   char buf[256] = {};
   if (gethostname(buf, sizeof buf - 1) != 0) return "unknown host";
   return buf;
-}
-
-std::string ResolveStudyPath(const std::string& path) {
-  std::error_code ec;
-  fs::path p = fs::absolute(fs::path(path), ec);
-  if (ec) throw storage::SqliteError(SQLITE_CANTOPEN, path + ": " + ec.message());
-  // Follow a symbolic link by hand, so that one to a file not made yet (the study's first run)
-  // leads to where the file will be; a loop of links is refused.
-  for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
-    if (hops == 40)
-      throw storage::SqliteError(SQLITE_CANTOPEN, path + ": too many levels of symbolic links");
-    fs::path target = fs::read_symlink(p, ec);
-    if (ec) throw storage::SqliteError(SQLITE_CANTOPEN, path + ": " + ec.message());
-    p = target.is_absolute() ? target : p.parent_path() / target;
-  }
-  p = fs::weakly_canonical(p, ec);
-  if (ec) throw storage::SqliteError(SQLITE_CANTOPEN, path + ": " + ec.message());
-  if (fs::is_directory(p, ec))
-    throw storage::SqliteError(SQLITE_CANTOPEN, path + ": is a folder, not a study file");
-  return p.string();
 }
 
 RunLock::Attempt RunLock::TryAcquire(const std::string& db_path) {
@@ -72,25 +63,62 @@ RunLock::Attempt RunLock::TryAcquire(const std::string& db_path) {
     a.message = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "another process";
     return a;
   }
+  RunLock lock(fd);
+  // Invariant 1: the study file's own lock, if there is a file. Held: another process runs it
+  // through another path (a hard link) or after its .lock was removed.
+  if (::access(db_path.c_str(), F_OK) == 0) {
+    const std::string error = lock.LockStudyFile(db_path);
+    if (!error.empty()) {
+      a.outcome = error == "held" ? Outcome::kHeld : Outcome::kError;
+      a.message = error == "held"
+                      ? "another process, which reached the same file through another path "
+                        "(a hard link) or whose lock file was removed"
+                      : error;
+      return a;
+    }
+  }
   // Ours now: the description is only for messages, the lock itself is what counts.
   const std::string me = "pid " + std::to_string(getpid()) + " on " + HostName();
   if (ftruncate(fd, 0) == 0 && pwrite(fd, me.data(), me.size(), 0) < 0) {
   }
   a.outcome = Outcome::kAcquired;
-  a.lock.emplace(RunLock(fd));
+  a.lock.emplace(std::move(lock));
   return a;
 }
 
+std::string RunLock::LockStudyFile(const std::string& db_path) {
+  const int fd = OpenStudyFile(db_path);
+  if (fd < 0) return db_path + ": cannot open it to lock it: " + std::strerror(errno);
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return err == EWOULDBLOCK ? "held" : db_path + ": cannot lock: " + std::strerror(err);
+  }
+  // A study replaced under this lock (run --replace): the old file's lock goes with it.
+  if (file_fd_ >= 0) ::close(file_fd_);
+  file_fd_ = fd;
+  return "";
+}
+
+bool RunLock::Holds(const std::string& db_path) const { return SameFile(file_fd_, db_path); }
+
 bool RunLock::IsHeld(const std::string& db_path) {
-  const int fd = ::open((db_path + ".lock").c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
-  if (fd < 0) return false;
-  const bool held = flock(fd, LOCK_SH | LOCK_NB) != 0;
-  ::close(fd);
-  return held;
+  for (const std::string& path : {db_path + ".lock", db_path}) {
+    const int fd = path == db_path ? OpenStudyFile(path)
+                                   : ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+    if (fd < 0) continue;
+    const bool held = flock(fd, LOCK_SH | LOCK_NB) != 0;
+    ::close(fd);
+    if (held) return true;
+  }
+  return false;
 }
 
 RunLock::~RunLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
+  // Closing releases the flocks. The study file's descriptor last: SQLite's connection to it
+  // is closed by then (the header's note).
+  if (fd_ >= 0) ::close(fd_);
+  if (file_fd_ >= 0) ::close(file_fd_);
 }
 
 }  // namespace bridgemc::study

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "daf_statistics.hpp"
 #include "enum_names.hpp"
 #include "limits.hpp"
 #include "validation.hpp"
@@ -50,6 +51,7 @@ bool StudyConfig::IsValid(std::string* error) const {
   namespace lim = limits;
   std::string sub;
   if (name.empty()) return Fail(error, "name: must not be empty");
+  if (!NameIsValid(name, "name", error)) return false;
   if (!base.IsValid(&sub)) return Fail(error, "base." + sub);
   if (roads.empty()) return Fail(error, "grid: needs at least one road (road_classes or A_r)");
   for (std::size_t i = 0; i < roads.size(); ++i) {
@@ -108,6 +110,7 @@ bool StudyConfig::IsValid(std::string* error) const {
   for (std::size_t t = 0; t < traffics.size(); ++t) {
     const std::string f = "grid.traffic[" + std::to_string(t) + "]";
     if (traffics[t].label.empty()) return Fail(error, f + ".label: must not be empty");
+    if (!NameIsValid(traffics[t].label, f + ".label", error)) return false;
     for (std::size_t u = 0; u < t; ++u)
       if (traffics[u].label == traffics[t].label)
         return Fail(error, f + ".label: \"" + traffics[t].label + "\" is given twice");
@@ -158,8 +161,24 @@ bool StudyConfig::IsValid(std::string* error) const {
   if (!stopping.IsValid(error)) return false;
   if (stopping.enabled() && stopping.min_samples > samples_per_cell)
     return Fail(error, "stopping.min_samples: must not exceed samples_per_cell");
+  if (stopping.p95_ci_width > 0 && samples_per_cell < MinSamplesForP95Interval())
+    return Fail(error, "stopping.p95_ci_width: the p95's two-sided 95 % interval exists from " +
+                           std::to_string(MinSamplesForP95Interval()) +
+                           " samples on; with samples_per_cell " +
+                           std::to_string(samples_per_cell) + " it can never be met");
   if (!writer.IsValid(error)) return false;
   return true;
+}
+
+int MinSamplesForP95Interval() {
+  static const int n = [] {
+    for (long m = 1;; ++m) {
+      long low = 0, high = 0, upper = 0;
+      OrderStatisticBounds(m, 0.95, 0.95, &low, &high, &upper);
+      if (low >= 0 && high >= 0) return static_cast<int>(m);
+    }
+  }();
+  return n;
 }
 
 int StudyConfig::cell_count() const {
@@ -417,6 +436,14 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
       throw ConfigError(s.path(), "needs ci95_half_width, p95_ci_width or both");
     s.Optional("ci95_half_width", &c.stopping.ci95_half_width);
     s.Optional("p95_ci_width", &c.stopping.p95_ci_width);
+    // A width given is watched: 0 (which would mean "not watched", silently) is refused.
+    for (const auto& [key, value] :
+         {std::pair<const char*, double>{"ci95_half_width", c.stopping.ci95_half_width},
+          {"p95_ci_width", c.stopping.p95_ci_width}}) {
+      if (s.Has(key) && !(value > 0))
+        throw ConfigError(s.Path(key),
+                          "must be > 0 (leave the key out not to watch it), got " + Num(value));
+    }
     s.Optional("min_samples", &c.stopping.min_samples);
     s.Optional("check_every", &c.stopping.check_every);
     s.Finish();

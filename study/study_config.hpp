@@ -47,6 +47,9 @@ struct StoppingRule {
   bool IsValid(std::string* error) const;
 };
 
+// The fewest samples for which the p95's two-sided 95 % order-statistic interval exists (72).
+int MinSamplesForP95Interval();
+
 // Samples of one cell that run in lockstep (a batch): 16, the fastest width measured (README,
 // "Performance": 1190 sims/s on one core against 950 at 8 and 180 at 1).
 constexpr int kDefaultBatch = 16;

@@ -3,8 +3,11 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <optional>
 
 #include "config_error.hpp"
+#include "input_file.hpp"
+#include "interrupt.hpp"
 #include "lifecycle.hpp"
 #include "run_lock.hpp"
 #include "study_verify.hpp"
@@ -67,10 +70,37 @@ ServiceResult Locked(const RunLock::Attempt& a, const std::string& db) {
   return Result(Outcome::kFileError, a.message);
 }
 
+// A signal before the study started (during validation, planning or the checks of the file):
+// exit 130, the file as it was.
+bool Interrupted(ServiceResult* r) {
+  if (PendingSignal() == 0) return false;
+  *r = Result(Outcome::kInterrupted,
+              SignalReason(PendingSignal()) + " before the study started; nothing was written");
+  return true;
+}
+
+// The study file's own lock against the file opened (run_lock.hpp, invariant 3).
+std::optional<ServiceResult> Replaced(const RunLock& lock, const StudyStore& store,
+                                      const std::string& db) {
+  if (lock.Holds(db) && store.IsAt(db)) return std::nullopt;
+  return Result(Outcome::kFileError,
+                db + ": the study file was replaced while it was being opened; not writing it");
+}
+
+// study_service.hpp: resume refuses a file that verify rejects.
+std::optional<ServiceResult> Damaged(StudyStore& store, const std::string& db) {
+  const VerifyReport v = VerifyStudy(store);
+  if (v.problems.empty()) return std::nullopt;
+  std::string what = db + ": a damaged or edited study file: " + v.problems.front();
+  if (v.problems.size() > 1) what += " (and " + std::to_string(v.problems.size() - 1) + " more)";
+  return Result(Outcome::kFileError, what + "; see bridgemc study verify --db " + db);
+}
+
 }  // namespace
 
 ServiceResult RunNewStudy(const std::string& study_file, const std::string& db_arg, bool replace,
                           const ServiceOptions& options) {
+  SignalGuard signals;  // from here on a signal ends the command with exit 130
   std::string db;
   try {
     db = ResolveStudyPath(db_arg);
@@ -80,9 +110,22 @@ ServiceResult RunNewStudy(const std::string& study_file, const std::string& db_a
   // Everything is checked before the file is touched: an invalid study writes nothing.
   Json resolved;
   const StudyConfig config = LoadStudyConfig(study_file, &resolved);
+  // The study is written neither over one of its inputs nor over a companion of another file
+  // (storage/study_file.hpp, invariant 2); a study there already is handled below.
+  if (FileIdentity id; IdentityOf(db, &id)) {
+    std::string input;
+    if (IsInputFile(id, &input))
+      throw ConfigError("--db", "\"" + db_arg + "\" is \"" + input +
+                                    "\", an input of this study; a study is never written over "
+                                    "its inputs");
+  }
+  if (const std::string conflict = storage::OutputConflict(db, /*database_allowed=*/true);
+      !conflict.empty())
+    throw ConfigError("--db", conflict);
   const StudyPlan plan(config);
   RequireMemory(PlannedMemoryBytes(config.base, options.threads, 0), "--threads");
   if (options.on_warnings) options.on_warnings(plan.warnings());
+  if (ServiceResult r; Interrupted(&r)) return r;
 
   RunLock::Attempt lock = RunLock::TryAcquire(db);
   if (!lock.lock) return Locked(lock, db);
@@ -101,10 +144,23 @@ ServiceResult RunNewStudy(const std::string& study_file, const std::string& db_a
                       db + " holds study \"" + name +
                           "\" already; resume it with bridgemc study resume --db " + db +
                           ", or pass --replace to start afresh");
-      for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db + suffix, ec);
+      std::filesystem::remove(db, ec);
+      for (const char* suffix : storage::kJournalSuffixes) std::filesystem::remove(db + suffix, ec);
     }
+    if (ServiceResult r; Interrupted(&r)) return r;
+    std::string lock_error;
     auto store = StudyStore::Create(
-        db, DescribeNewStudy(config, plan.runner().config().effects, resolved.dump()));
+        db, DescribeNewStudy(config, plan.runner().config().effects, resolved.dump()), nullptr,
+        [&] { lock_error = lock.lock->LockStudyFile(db); });
+    if (!lock_error.empty()) return Result(Outcome::kFileError, lock_error);
+    if (auto r = Replaced(*lock.lock, *store, db)) return *r;
+    if (options.on_warnings && !store->leftovers_removed().empty()) {
+      std::vector<std::string> w;
+      for (const std::string& f : store->leftovers_removed())
+        w.push_back(f + ": removed, left by a study that was removed from " + db +
+                    " (SQLite would have read it as the new study's journal)");
+      options.on_warnings(w);
+    }
     return Execute(*store, config, plan, db, options);
   } catch (const SqliteError& e) {
     return Result(Outcome::kFileError, e.what());
@@ -112,6 +168,7 @@ ServiceResult RunNewStudy(const std::string& study_file, const std::string& db_a
 }
 
 ServiceResult ResumeStudy(const std::string& db_arg, const ServiceOptions& options) {
+  SignalGuard signals;  // from here on a signal ends the command with exit 130
   std::string db;
   try {
     db = ResolveStudyPath(db_arg);
@@ -121,7 +178,22 @@ ServiceResult ResumeStudy(const std::string& db_arg, const ServiceOptions& optio
   RunLock::Attempt lock = RunLock::TryAcquire(db);
   if (!lock.lock) return Locked(lock, db);
   try {
+    // A file that `study verify` rejects is not resumed, complete or not. A file of an older
+    // version is verified as it is, before it is migrated (its samples then gain checksums of
+    // what they hold: schema.hpp, invariant 10).
+    {
+      auto as_is = StudyStore::Open(db, true);
+      if (as_is->schema_version() < storage::kSchemaVersion) {
+        if (auto r = Damaged(*as_is, db)) return *r;
+      }
+    }
+    if (ServiceResult r; Interrupted(&r)) return r;
     auto store = StudyStore::Open(db, false);
+    if (auto r = Replaced(*lock.lock, *store, db)) return *r;
+    if (store->migrated_from() == 0) {
+      if (auto r = Damaged(*store, db)) return *r;
+    }
+    if (ServiceResult r; Interrupted(&r)) return r;
     const storage::StudyRow row = store->Study();
     if (row.state == StudyState::kComplete) {
       // A complete study of an older schema, just migrated: its statistics gain the new columns.
@@ -139,10 +211,6 @@ ServiceResult ResumeStudy(const std::string& db_arg, const ServiceOptions& optio
                     "study \"" + row.name + "\" is complete already; nothing to resume");
     }
     const StudyConfig config = StoredStudyConfig(*store);
-    const auto mismatch = CompareWithConfig(*store, config);
-    if (!mismatch.empty())
-      return Result(Outcome::kFileError, db + ": a damaged or edited study file: " +
-                                             mismatch.front() + " (see bridgemc study verify)");
     std::unique_ptr<StudyPlan> plan;
     try {
       plan = std::make_unique<StudyPlan>(config);
@@ -151,6 +219,7 @@ ServiceResult ResumeStudy(const std::string& db_arg, const ServiceOptions& optio
                     db + ": its stored configuration cannot be run: " + e.what());
     }
     if (options.on_warnings) options.on_warnings(plan->warnings());
+    if (ServiceResult r; Interrupted(&r)) return r;
     return Execute(*store, config, *plan, db, options);
   } catch (const SqliteError& e) {
     return Result(Outcome::kFileError, e.what());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "cell_stopper.hpp"
 #include "config_error.hpp"
 #include "study_runner.hpp"
 #include "validation.hpp"
@@ -34,6 +35,23 @@ StudyConfig StoredStudyConfig(storage::StudyStore& store) {
 
 std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const StudyConfig& config) {
   std::vector<std::string> problems;
+  const storage::StudyRow study = store.Study();
+  if (study.name != config.name)
+    problems.push_back("studies.name \"" + study.name + "\" is not its configuration's \"" +
+                       config.name + "\"");
+  if (study.master_seed != static_cast<std::int64_t>(config.master_seed))
+    problems.push_back("studies.master_seed " + std::to_string(study.master_seed) +
+                       " is not its configuration's " + std::to_string(config.master_seed));
+  // The drawn parameters' names and units, in order.
+  const auto names = StoredParameters(config.vehicle_parameters, config.TrafficVehicleCount());
+  const auto parameters = store.Parameters();
+  bool same = names.size() == parameters.size();
+  for (std::size_t i = 0; same && i < names.size(); ++i)
+    same = names[i].name == parameters[i].name && names[i].unit == parameters[i].unit;
+  if (!same && store.schema_version() >= 3)
+    problems.push_back("the file's drawn parameters are not its configuration's (" +
+                       std::to_string(parameters.size()) + " against " +
+                       std::to_string(names.size()) + ")");
   const std::vector<Cell> cells = EnumerateCells(config);
   const std::vector<storage::CellRow> rows = store.Cells();
   if (rows.size() != cells.size()) {
@@ -78,30 +96,77 @@ std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const Stu
   return problems;
 }
 
+std::vector<std::string> CompareStops(storage::StudyStore& store, const StudyConfig& config) {
+  // schema.hpp, invariant 7: the rule replayed on each cell's stored samples, in index order
+  // (as a resume replays it), stops where the file says, or nowhere.
+  std::vector<std::string> problems;
+  const std::vector<storage::CellRow> rows = store.Cells();
+  const int np = static_cast<int>(store.Effects().size());
+  std::vector<CellStopper> stoppers;
+  for (const storage::CellRow& r : rows)
+    stoppers.emplace_back(config.stopping, r.samples_budget, np);
+  store.ForEachCellSamples(
+      [&](int cell, const std::vector<storage::StudyStore::StoredSample>& samples) {
+        if (cell < 0 || cell >= static_cast<int>(stoppers.size())) return;
+        for (const auto& s : samples) stoppers[cell].Add(s.index, s.ok, s.daf);
+      });
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const CellStopper& replay = stoppers[i];
+    const int n_used = rows[i].n_used;
+    if ((n_used >= 0) == replay.stopped() && (n_used < 0 || n_used == replay.n_used())) continue;
+    const std::string cell = "cell " + std::to_string(rows[i].cell_index);
+    if (n_used >= 0)
+      problems.push_back(
+          cell + " is marked stopped at " + std::to_string(n_used) + " samples, where " +
+          (!config.stopping.enabled() ? std::string("the study has no stopping rule")
+           : replay.stopped() ? "the stopping rule stops it at " + std::to_string(replay.n_used())
+                              : std::string("the stopping rule does not stop it")));
+    else
+      problems.push_back(cell + " is open, where the stopping rule stops it at " +
+                         std::to_string(replay.n_used()) + " samples");
+  }
+  return problems;
+}
+
 VerifyReport VerifyStudy(storage::StudyStore& store) {
   VerifyReport report;
   report.problems = store.CheckInvariants();
-  if (!report.problems.empty()) return report;
-  report.notes.push_back("integrity check, foreign keys and every sample row: sound");
+  // A configuration that cannot be read is the first thing to say (its digest differs too).
   StudyConfig config;
   try {
     config = StoredStudyConfig(store);
   } catch (const storage::SqliteError& e) {
-    report.problems.push_back(e.what());
-    return report;
+    report.problems.insert(report.problems.begin(), e.what());
   }
+  if (!report.problems.empty()) return report;
+  report.notes.push_back("integrity check, foreign keys and every sample row: sound");
   for (auto& p : CompareWithConfig(store, config)) report.problems.push_back(std::move(p));
   if (!report.problems.empty()) return report;
   report.notes.push_back("the stored configuration describes the file's cells and effects");
+  for (auto& p : CompareStops(store, config)) report.problems.push_back(std::move(p));
+  if (!report.problems.empty()) return report;
+  report.notes.push_back(config.stopping.enabled()
+                             ? "every cell stopped where the stopping rule stops it on its samples"
+                             : "no cell stopped (the study has no stopping rule)");
   const storage::StudyRow row = store.Study();
-  if (row.state != storage::StudyState::kComplete) {
-    report.notes.push_back(std::string("statistics not compared: the study is ") +
-                           storage::StateName(row.state) +
-                           "; they are recomputed when it completes");
-    return report;
-  }
   const auto computed = ComputeStatistics(store);
   const auto stored = store.LoadStatistics();
+  // An unfinished study's statistics are those of its last run's end: compared when they are
+  // of the samples now in the file (every row's n), else from before its last commits (a run
+  // that was killed) and recomputed when it next ends.
+  if (row.state != storage::StudyState::kComplete) {
+    bool current = computed.size() == stored.size();
+    for (std::size_t i = 0; current && i < computed.size(); ++i)
+      current = computed[i].cell_index == stored[i].cell_index &&
+                computed[i].effect_index == stored[i].effect_index && computed[i].n == stored[i].n;
+    if (!current) {
+      report.notes.push_back(std::string("statistics not compared: the study is ") +
+                             storage::StateName(row.state) +
+                             " and they are from before its last commits; they are recomputed "
+                             "when it next ends");
+      return report;
+    }
+  }
   if (computed.size() != stored.size()) {
     report.problems.push_back("cell_effect_stats has " + std::to_string(stored.size()) +
                               " rows, the samples give " + std::to_string(computed.size()));

@@ -21,6 +21,10 @@ bool SameBits(double a, double b);
 // Problems (one line each) of a file whose cells and points are not those of `config`.
 std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const StudyConfig& config);
 
+// Problems of a file whose cells are not stopped where its stopping rule stops them on their
+// stored samples (schema.hpp, invariant 7).
+std::vector<std::string> CompareStops(storage::StudyStore& store, const StudyConfig& config);
+
 struct VerifyReport {
   std::vector<std::string> problems;  // empty: the file is sound
   std::vector<std::string> notes;     // what was checked, or not and why

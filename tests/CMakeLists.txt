@@ -28,6 +28,7 @@ add_executable(bridgemc_tests
   test_study_cli.cpp
   test_paper_findings.cpp
   test_hostile.cpp
+  test_hostile_files.cpp
   test_batch.cpp
   test_effects.cpp
   test_wire.cpp
@@ -35,8 +36,16 @@ add_executable(bridgemc_tests
   fault_vfs.cpp
 )
 target_link_libraries(bridgemc_tests PRIVATE bridgemc_study Catch2::Catch2)
+# The program the command-line tests run: this build's, or (to show that a test fails without
+# a fix) another build's, e.g. -DBRIDGEMC_TEST_PROGRAM=/path/to/old/build/bridgemc.
+set(BRIDGEMC_TEST_PROGRAM "" CACHE FILEPATH "the bridgemc the tests run (empty: this build's)")
+if(BRIDGEMC_TEST_PROGRAM)
+  set(test_program "${BRIDGEMC_TEST_PROGRAM}")
+else()
+  set(test_program "$<TARGET_FILE:bridgemc>")
+endif()
 target_compile_definitions(bridgemc_tests PRIVATE
-  BRIDGEMC_EXE="$<TARGET_FILE:bridgemc>"
+  BRIDGEMC_EXE="${test_program}"
   BRIDGEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bridgemc_tests bridgemc)
 # The MPI tests (test_mpi.cpp, label "mpi") run mpirun, with a misbehaving worker of their own.

@@ -262,7 +262,9 @@ TEST_CASE("a sample's bits do not depend on the CPU's cache sizes", "[unit]") {
   // 32 KiB L1 (this test runs as its own process, so nothing has pinned the sizes yet) and of
   // other sizes after, and a stored sample replays to its stored bits each time. Without the pin
   // the 32 KiB case differs by up to 3.5e-9 (measured).
-  auto store = storage::StudyStore::Open(testutil::Source("tests/data/study_v4.db"), true);
+  testutil::TempDir dir;  // a copy: a reader in WAL mode makes a -shm beside the file
+  std::filesystem::copy_file(testutil::Source("tests/data/study_v4.db"), dir.File("v4.db"));
+  auto store = storage::StudyStore::Open(dir.File("v4.db"), true);
   const study::StudyConfig config = study::StoredStudyConfig(*store);
   const std::optional<storage::SampleRecord> stored = store->LoadSample(0, 0);
   REQUIRE(stored);

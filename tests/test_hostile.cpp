@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "case_runner.hpp"
+#include "hostile_helpers.hpp"
 #include "limits.hpp"
 #include "run_lock.hpp"
 #include "study_helpers.hpp"
@@ -22,47 +23,17 @@ using testutil::Run;
 
 namespace {
 
-const std::string& Paper() {
-  static const std::string p = testutil::Source("examples/paper.json");
-  return p;
-}
-
-// Writes the paper case with `edit` applied and returns the command line to simulate it.
-std::string Case(const testutil::TempDir& dir, const std::function<void(json&)>& edit,
-                 const std::string& name = "case.json") {
-  json j = testutil::PaperJson();
-  edit(j);
-  testutil::WriteJson(dir.File(name), j);
-  return Exe() + " simulate " + dir.File(name);
-}
-
-// A study of the paper case with `edit` applied; returns its file.
-std::string Study(const testutil::TempDir& dir, const std::function<void(json&)>& edit,
-                  const std::string& name = "study.json") {
-  json j;
-  j["name"] = "hostile";
-  j["base"] = Paper();
-  j["grid"] = {{"road_classes", {"C"}}, {"speeds_kmh", {100}}, {"load_cases", {3}}};
-  j["samples_per_cell"] = 4;
-  j["writer"] = {{"batch_samples", 4}, {"batch_seconds", 0.05}};
-  edit(j);
-  testutil::WriteJson(dir.File(name), j);
-  return dir.File(name);
-}
-
-void Expect(const testutil::CommandResult& r, int code, const std::string& message) {
-  INFO(r.out);
-  CHECK(r.exit_code == code);
-  CHECK_THAT(r.out, Catch::Contains(message));
-}
+using hostile::Case;
+using hostile::Exists;
+using hostile::Expect;
+using hostile::Paper;
+using hostile::Study;
 
 double Seconds(const std::function<void()>& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-
-bool Exists(const std::string& path) { return std::filesystem::exists(path); }
 
 // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "p" + std::string&&.
 std::string Label(const char* prefix, int i) {
@@ -124,7 +95,8 @@ TEST_CASE("numbers beyond a double, duplicate keys, huge files: refused with the
          "deck.nu_xy: the key is given twice in one object");
   Expect(with("\"spans\": [24.0, 30.0, 24.0]", "\"spans\": [24.0, 1e999, 24.0]"), 2,
          "deck.spans[1]: the number 1e999");
-  Expect(Run(Exe() + " simulate /dev/zero"), 2, "/dev/zero: is larger than 16 MiB");
+  Expect(Run(Exe() + " simulate /dev/zero"), 2,
+         "/dev/zero: is a character device, not a regular file");
   Expect(Run(Exe() + " modes " + dir.File("none.json")), 2, "cannot open file");
 }
 
@@ -150,12 +122,15 @@ TEST_CASE("a run that cannot mean anything is refused, a legitimate one is not",
   CHECK(coarse.exit_code == 0);
   CHECK_THAT(coarse.out, Catch::Contains("warning: solver.dt: 0.005 s is only"));
   // A point 1 cm from the entrance support deflects little, legitimately: it is no divergence.
-  const auto near = Run(Case(dir,
+  // (Its default moment_x there is within the static basis's error at the end support, where
+  // moment_x is zero: warned about on stderr, case_runner.cpp.)
+  const auto near = Run("(" +
+                        Case(dir,
                              [](json& j) {
                                j["points"] = {{{"label", "near"}, {"x", 0.01}, {"y", 6.0}}};
                                j["road"] = {{"A_r", 0}};
                              }) +
-                        " --json");
+                        " --json 2>/dev/null)");
   REQUIRE(near.exit_code == 0);
   const json r = json::parse(near.out);
   CHECK(r["ok"] == true);
@@ -215,9 +190,10 @@ TEST_CASE("command-line values that were silently taken are refused or warned ab
   Expect(Run(Case(dir, [](json& j) { j["load_paths"] = json::array(); })), 2,
          "load_paths: must hold at least one path");
   Expect(Run(Exe() + " bench --threads 100000"), 2, "--threads: must be <= 1024");
-  // --history to a path that cannot be written: refused before the run, not after it.
+  // --history to a path that cannot be written: refused before the run, not after it, as a file
+  // that cannot be written (exit 3, study/output_file.hpp invariant 3).
   const auto r = Run(Exe() + " simulate " + Paper() + " --history " + dir.File("no/such/h.csv"));
-  Expect(r, 2, "--history: cannot write");
+  Expect(r, 3, "--history: cannot write");
   CHECK_THAT(r.out, !Catch::Contains("max DAF"));
 }
 
@@ -336,10 +312,15 @@ TEST_CASE("a study file removed while it runs is reported, not called complete",
   const std::string db = dir.File("gone.sqlite");
   const std::string study = Study(dir, [](json& j) { j["samples_per_cell"] = 6000; });
   const pid_t pid = testutil::Spawn({"study", "run", study, "--db", db}, dir.File("log.txt"));
+  // Running: samples committed (the file exists from its creation on, before the run starts).
   bool running = false;
   for (int i = 0; i < 200 && !running; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    running = bridgemc::study::RunLock::IsHeld(db) && Exists(db);
+    try {
+      running = bridgemc::study::RunLock::IsHeld(db) && Exists(db) &&
+                bridgemc::storage::StudyStore::Open(db, true)->SamplesDone() > 0;
+    } catch (const bridgemc::storage::SqliteError&) {
+    }
   }
   REQUIRE(running);
   std::filesystem::remove(db);
@@ -389,10 +370,10 @@ TEST_CASE("edited or damaged study files are exit 3 with what is wrong, never a 
        "effect_index = 40",
        "not a kind"},
       {"UPDATE cells SET n_used = 2 WHERE cell_index = 0", "n_used must be set exactly when"},
-      {"DROP VIEW daf_stats", "the schema lacks"},
+      {"DROP VIEW daf_stats", "it lacks the view \"daf_stats\""},
       {"INSERT INTO studies (name, config_json, master_seed, program_version, state, "
-       "samples_budget, created_at) SELECT name, config_json, master_seed, program_version, "
-       "state, samples_budget, created_at FROM studies",
+       "samples_budget, created_at, config_digest) SELECT name, config_json, master_seed, "
+       "program_version, state, samples_budget, created_at, config_digest FROM studies",
        "it holds 2 studies, not one"},
   };
   for (const Edit& e : edits) {
@@ -419,19 +400,7 @@ TEST_CASE("study verify recomputes everything and finds a flipped bit", "[study]
     REQUIRE(s.Step());
     p95 = s.Double(0);
   }
-  std::string bytes;
-  {
-    std::ifstream in(db, std::ios::binary);
-    bytes.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  }
-  std::uint64_t bits;
-  std::memcpy(&bits, &p95, 8);
-  std::string big(8, '\0');
-  for (int i = 0; i < 8; ++i) big[i] = static_cast<char>((bits >> (56 - 8 * i)) & 0xff);
-  const auto at = bytes.find(big);
-  REQUIRE(at != std::string::npos);
-  bytes[at + 7] = static_cast<char>(bytes[at + 7] ^ 1);
-  std::ofstream(db, std::ios::binary) << bytes;
+  REQUIRE(hostile::FlipStoredBit(db, p95));
   Expect(Run(Exe() + " study verify --db " + db), 3, "differ from those its samples give");
   // A result edited by hand: its DAF is no longer the rule applied to its extremes, for a
   // deflection and for a moment (a different rule).

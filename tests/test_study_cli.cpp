@@ -9,6 +9,7 @@
 #include <random>
 #include <thread>
 
+#include "sample_checksum.hpp"
 #include "study_helpers.hpp"
 
 using nlohmann::json;
@@ -370,7 +371,7 @@ TEST_CASE(
   CHECK(resumed.size() == 8 * 58);
   CHECK(resumed == studytest::SampleEffects(fresh));
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->schema_version() == 5);
+  CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
   CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_parameters").value_or(-1) == 0);
   CHECK(store->db().QueryInt("SELECT COUNT(*) FROM daf_stats WHERE traffic = ''").value_or(0) ==
         2 * 58);
@@ -428,7 +429,7 @@ TEST_CASE("a schema-4 study file (bridgemc 0.5) reads as it is and resumes with 
   CHECK(parameters(db).size() == 12 * 3);
   CHECK(parameters(db) == parameters(fresh));
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->schema_version() == 5);
+  CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
   CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_results").value_or(0) == 12);
   const auto migrated = store->LoadSample(1, 1);
   REQUIRE(migrated);
@@ -462,11 +463,12 @@ TEST_CASE("a schema-3 study file (bridgemc 0.3) reads as it is and gains the Gum
   }
   CHECK(FileBytes(db) == before);
   const auto resume = Run(Exe() + " study resume --db " + db);
-  CHECK_THAT(resume.out, Catch::Contains("brought from schema 3 to 5"));
+  CHECK_THAT(resume.out, Catch::Contains("brought from schema 3 to " +
+                                         std::to_string(bridgemc::storage::kSchemaVersion)));
   const std::string fresh = FreshRunOf(dir, "tests/data/study_v3.json");
   auto stats = [](const std::string& file) {
     auto store = bridgemc::storage::StudyStore::Open(file, true);
-    CHECK(store->schema_version() == 5);
+    CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
     std::vector<std::vector<double>> out;
     for (const auto& c : store->CellStatistics()) {
       const auto& t = c.stats;
@@ -592,4 +594,57 @@ TEST_CASE("study report --json and --cells: every cell, and where each envelope 
   const auto text = Run(Exe() + " study report --db " + db);
   CHECK_THAT(text.out, Catch::Contains("max p95 at") && Catch::Contains("24800 kg"));
   CHECK(Run(Exe() + " study report --db " + db + " --json --csv").exit_code == 2);
+}
+
+TEST_CASE(
+    "a schema-5 study file (bridgemc 0.6) is verified, then gains its checksums, and resumes to "
+    "the bits of a new run",
+    "[study][cli]") {
+  // tests/data/study_v5.json run by bridgemc 0.6.0 (13c6de9, schema 5: no config_digest, no
+  // checksums), then cut back to an interrupted study (cell 1 keeps samples 0 and 1, no
+  // statistics). Read-only it reads as it is and changes no byte; `resume` verifies it as it
+  // is, gives it the digest and every sample's checksum (schema.hpp, invariant 10) and completes
+  // it to the bits of a new run, which `verify` then checks in full.
+  testutil::TempDir dir;
+  const std::string db = CopyFixture(dir, "tests/data/study_v5.db");
+  const std::string before = FileBytes(db);
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
+  {
+    auto store = bridgemc::storage::StudyStore::Open(db, true);
+    CHECK(store->schema_version() == 5);
+    CHECK(store->Study().config_digest.empty());
+    CHECK(store->CheckInvariants().empty());
+  }
+  CHECK(FileBytes(db) == before);
+  const auto old_effects = studytest::SampleEffects(db);
+  CHECK(old_effects.size() == 8 * 58);
+  // An edit made to the old file before it is resumed is refused, not blessed with checksums.
+  {
+    const std::string edited = dir.File("edited.sqlite");
+    std::filesystem::copy_file(db, edited);
+    bridgemc::storage::Database d(edited, bridgemc::storage::Database::Mode::kReadWrite);
+    d.Exec("UPDATE sample_results SET daf_3 = daf_3 * 1.0000001");
+    const auto r = Run(Exe() + " study resume --db " + edited);
+    CHECK(r.exit_code == 3);
+    CHECK_THAT(r.out, Catch::Contains("whose DAF is not the DAF rule"));
+    auto store = bridgemc::storage::StudyStore::Open(edited, true);
+    CHECK(store->schema_version() == 5);
+  }
+  const auto resume = Run(Exe() + " study resume --db " + db);
+  REQUIRE(resume.exit_code == 0);
+  const std::string fresh = FreshRunOf(dir, "tests/data/study_v5.json");
+  CHECK(studytest::SampleEffects(db) == studytest::SampleEffects(fresh));
+  CHECK(studytest::SampleEffects(fresh, "NOT (c.cell_index = 1 AND s.sample_index >= 2)") ==
+        old_effects);
+  CHECK(studytest::Identical(studytest::DafStats(db), studytest::DafStats(fresh)));
+  // Every sample has its checksum: the 8 old ones (computed at the migration) and the 4 new.
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  CHECK(store->db()
+            .QueryInt("SELECT COUNT(DISTINCT checksum) FROM samples WHERE checksum IS NOT NULL")
+            .value() == 12);
+  CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
+  CHECK(store->Study().config_digest ==
+        bridgemc::storage::ConfigDigest(store->Study().config_json));
+  CHECK(store->CheckInvariants().empty());
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
 }

@@ -493,9 +493,12 @@ TEST_CASE("a study of more effects than a results row holds stores each sample i
       "UPDATE sample_results SET daf_49 = NULL, dyn_max_49 = NULL, dyn_min_49 = NULL, sta_max_49 "
       "= NULL, sta_min_49 = NULL WHERE part = 2 AND sample_id = " +
       sample2);
+  // Each edit also breaks the sample's checksum (schema.hpp, invariant 10): the last line.
   auto problems = store->CheckInvariants();
-  REQUIRE(problems.size() == 1);
+  REQUIRE(problems.size() == 2);
   CHECK_THAT(problems[0], Catch::Contains("cell 0 sample 2: has 449 effects' results, not 450"));
+  CHECK_THAT(problems[1], Catch::Contains("cell 0 sample 2: its numbers are not those it was "
+                                          "stored with (its checksum differs)"));
   CHECK_THROWS_WITH(store->ForEachCellSamples([](int, const auto&) {}),
                     Catch::Contains("has 449 effects' results, not 450"));
   store->db().Exec(
@@ -504,17 +507,18 @@ TEST_CASE("a study of more effects than a results row holds stores each sample i
       "sample_id = " +
       sample2);
   problems = store->CheckInvariants();
-  REQUIRE(problems.size() == 2);
+  REQUIRE(problems.size() == 3);
   CHECK_THAT(problems[0], Catch::Contains("1 results that are not finite numbers, or whose DAF "
                                           "is not the DAF rule"));
   CHECK_THAT(problems[1], Catch::Contains("numbers past its last effect"));
+  CHECK_THAT(problems[2], Catch::Contains("checksum differs"));
   CHECK_THROWS_WITH(store->ForEachCellSamples([](int, const auto&) {}),
                     Catch::Contains("has a result past its last effect"));
   // A third part row twice is not possible (the primary key); a part 3 is out of place.
   store->db().Exec("UPDATE sample_results SET daf_50 = NULL WHERE sample_id = " + sample2);
   store->db().Exec("INSERT INTO sample_results (sample_id, part) VALUES (" + sample2 + ", 3)");
   problems = store->CheckInvariants();
-  REQUIRE(problems.size() == 2);
+  REQUIRE(problems.size() == 3);
   CHECK_THAT(problems[1], Catch::Contains("1 results rows of a part it cannot have"));
 
   // The cell stopped at 1: samples 1..3 deleted, their results rows by the cascade.

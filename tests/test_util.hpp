@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -68,6 +69,14 @@ inline int Wait(pid_t pid) {
 }
 
 inline std::string Exe() { return BRIDGEMC_EXE; }
+
+// Ends the test as skipped (ctest's SKIP_RETURN_CODE, cmake/CatchTestsWithLabels.cmake): what
+// it needs is not there, and it says why.
+[[noreturn]] inline void Skip(const std::string& why) {
+  std::fprintf(stderr, "skipped: %s\n", why.c_str());
+  std::fflush(stderr);
+  std::_Exit(77);
+}
 inline std::string Source(const std::string& relative) {
   return std::string(BRIDGEMC_SOURCE_DIR) + "/" + relative;
 }

@@ -1,5 +1,8 @@
 #include "cli_common.hpp"
 
+#include <sched.h>
+
+#include <algorithm>
 #include <iostream>
 #include <thread>
 
@@ -51,14 +54,26 @@ void PrintWarnings(const std::string& command, const std::vector<std::string>& w
   std::cerr.flush();
 }
 
+int UsableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 int ThreadsOption(const po::variables_map& vm, const std::string& command) {
   const int threads = vm["threads"].as<int>();
-  if (threads < 1) throw UsageError("--threads: must be >= 1");
+  if (threads < 1) throw UsageError("--threads: must be >= 1, got " + std::to_string(threads));
   if (threads > limits::kMaxThreads)
     throw UsageError("--threads: must be <= " + std::to_string(limits::kMaxThreads) + ", got " +
                      std::to_string(threads));
-  const unsigned cores = std::thread::hardware_concurrency();
-  if (cores > 0 && static_cast<unsigned>(threads) > cores)
+  const int cores = UsableCores();
+  if (threads > limits::kMaxThreadsPerCore * cores)
+    throw UsageError("--threads: must be <= " + std::to_string(limits::kMaxThreadsPerCore * cores) +
+                     " (" + std::to_string(limits::kMaxThreadsPerCore) +
+                     " per core: this process " + "may run on " + std::to_string(cores) +
+                     " cores), got " + std::to_string(threads));
+  if (threads > cores)
     PrintWarnings(
         command, {"--threads: " + std::to_string(threads) + " threads on " + std::to_string(cores) +
                   " cores run no faster than " + std::to_string(cores)});

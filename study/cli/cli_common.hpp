@@ -46,7 +46,10 @@ void PrintJson(const nlohmann::json& j);
 
 // Prints each warning to stderr as "bridgemc <command>: warning: ...".
 void PrintWarnings(const std::string& command, const std::vector<std::string>& warnings);
-// --threads: 1 .. limits::kMaxThreads, with a warning above the machine's cores.
+// The cores this process may run on (its CPU affinity).
+int UsableCores();
+// --threads: 1 .. limits::kMaxThreads and kMaxThreadsPerCore x UsableCores(), with a warning
+// above the cores.
 int ThreadsOption(const po::variables_map& vm, const std::string& command);
 
 using Command = int (*)(const std::vector<std::string>& args);

@@ -247,6 +247,15 @@ int RunBench(const std::vector<std::string>& args) {
     throw UsageError("--batch: must be from 1 to " + std::to_string(kMaxBatch));
   const double seconds = vm["seconds"].as<double>();
   if (!(seconds > 0) || !(seconds <= 3600)) throw UsageError("--seconds: must be > 0 and <= 3600");
+  // --sims: exactly that many runs (for instruction counts), instead of a duration.
+  long sims = 0;
+  if (vm.count("sims")) {
+    if (!vm["seconds"].defaulted())
+      throw UsageError("--sims and --seconds: give one (a number of runs or a duration)");
+    sims = vm["sims"].as<long>();
+    if (sims < 1 || sims > 100000000)
+      throw UsageError("--sims: must be from 1 to 1e8, got " + std::to_string(sims));
+  }
 
   CaseConfig config =
       vm.count("config") ? LoadCaseConfig(vm["config"].as<std::string>()) : DefaultBenchCase();
@@ -290,18 +299,22 @@ int RunBench(const std::vector<std::string>& args) {
   if (!probe_out[0].ok) throw std::runtime_error("the benchmark case fails: " + probe_out[0].error);
   const double per_run = probe_out[0].wall_s;  // the batch's time per run
   const long batches =
-      std::max<long>(2L * threads, static_cast<long>(seconds * threads / (per_run * batch)));
-  const long total = batches * batch;
+      sims > 0
+          ? (sims + batch - 1) / batch
+          : std::max<long>(2L * threads, static_cast<long>(seconds * threads / (per_run * batch)));
+  const long total = sims > 0 ? sims : batches * batch;
 
-  // The road of one run alone: its phases drawn and its grid built by one FFT.
+  // The road of one run alone, as a run builds it: its phases drawn and its tracks' grids
+  // built by FFT (a measured road's from its series, the same in every run).
   double road_s = 0;
   {
-    RoadBatch grid(runner.terms(), runner.period(), config.contact.patch_length, 1);
+    RunWorkspace ws;
     const int n = 200;
     const auto t = std::chrono::steady_clock::now();
     for (int i = 0; i < n; ++i) {
-      const RoadSample r = runner.DrawRoad(A_r, SampleRandom(config.road.seed, 1, i));
-      grid.Build(0, r.A_r, r.left.data());
+      const RoadSample r =
+          runner.DrawRoad(A_r, SampleRandom(config.road.seed, 1, i), crossing->road_tracks() / 2);
+      runner.BuildRoads(*crossing, &r, 1, 1, &ws);
     }
     road_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() / n;
   }
@@ -315,11 +328,12 @@ int RunBench(const std::vector<std::string>& args) {
     std::vector<RunSummary> out(batch);
 #pragma omp for schedule(dynamic)
     for (long b = 0; b < batches; ++b) {
+      const int count = static_cast<int>(std::min<long>(batch, total - b * batch));
       roads_of(b * batch, &roads);
-      runner.RunBatch(*crossing, config.run.speed_kmh, roads.data(), batch, &ws, out.data());
-      for (const RunSummary& s : out) {
-        steps += s.steps;
-        failed += s.ok ? 0 : 1;
+      runner.RunBatch(*crossing, config.run.speed_kmh, roads.data(), count, &ws, out.data());
+      for (int i = 0; i < count; ++i) {
+        steps += out[i].steps;
+        failed += out[i].ok ? 0 : 1;
       }
     }
   }

@@ -39,7 +39,8 @@ int RunModes(const std::vector<std::string>& args) {
     j["modes"] = list;
     j["basis"] = {{"beam_modes", config.deck.basis.beam_modes},
                   {"transverse_terms", config.deck.basis.transverse_terms},
-                  {"elements_per_span", config.deck.basis.elements_per_span}};
+                  {"elements_per_span", config.deck.basis.elements_per_span},
+                  {"stiffness_condition", modes.stiffness_condition()}};
     PrintJson(j);
     return kOk;
   }

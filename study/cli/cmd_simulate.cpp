@@ -37,8 +37,10 @@ int RunSimulate(const std::vector<std::string>& args) {
   RequireMemory(PlannedMemoryBytes(config, 1, with_history ? steps : 0),
                 with_history ? "--history" : "configuration");
   // The history file is opened before the run: an unwritable path must not cost a run.
-  std::unique_ptr<HistoryFile> history_file;
-  if (with_history) history_file = std::make_unique<HistoryFile>(vm["history"].as<std::string>());
+  std::unique_ptr<study::OutputFile> history_file;
+  if (with_history)
+    history_file =
+        std::make_unique<study::OutputFile>(vm["history"].as<std::string>(), "--history");
 
   CaseRunner runner(config);
   std::vector<std::string> warnings = runner.warnings();

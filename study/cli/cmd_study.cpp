@@ -9,6 +9,7 @@
 // every query in the store.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -124,8 +125,11 @@ int RunOnThisRank(const po::variables_map& vm, const std::string& db,
           "--rank0-threads: only for a study on several MPI ranks (mpirun -np N); one process "
           "computes on --threads");
     const int t = vm["rank0-threads"].as<int>();
-    if (t < 0 || t > limits::kMaxThreads)
-      throw UsageError("--rank0-threads: must be from 0 to " + std::to_string(limits::kMaxThreads));
+    const int most = std::min(limits::kMaxThreads, limits::kMaxThreadsPerCore * UsableCores());
+    if (t < 0 || t > most)
+      throw UsageError("--rank0-threads: must be from 0 to " + std::to_string(most) + " (" +
+                       std::to_string(limits::kMaxThreadsPerCore) + " per core), got " +
+                       std::to_string(t));
     if (rank == 0) o.threads = t;
   }
 #if BRIDGEMC_HAVE_MPI
@@ -209,11 +213,24 @@ std::string Clock(double s) {
   return buf;
 }
 
-// Opens a study file for reading at its resolved path.
+// Opens a study file for reading at its resolved path. *held: whether a run holds it, asked
+// before the file is opened (run_lock.hpp: the lock's probe must not close a descriptor of a
+// file this process has SQLite connections to). A file with schema objects bridgemc did not
+// make is read through bridgemc's own views, and said so (schema.hpp, invariant 9).
 std::unique_ptr<StudyStore> OpenForReading(const std::string& db, std::string* resolved,
-                                           bool check = true) {
+                                           bool check = true, bool* held = nullptr) {
   *resolved = study::ResolveStudyPath(db);
-  return StudyStore::Open(*resolved, true, nullptr, check);
+  if (held) *held = study::RunLock::IsHeld(*resolved);
+  auto store = StudyStore::Open(*resolved, true, nullptr, check);
+  if (!store->foreign_objects().empty())
+    PrintWarnings("study", {db + ": " + store->foreign_objects().front() +
+                            (store->foreign_objects().size() > 1
+                                 ? " (and " + std::to_string(store->foreign_objects().size() - 1) +
+                                       " more objects bridgemc did not make)"
+                                 : "") +
+                            "; read through bridgemc's own views, not the file's; study verify "
+                            "calls the file damaged"});
+  return store;
 }
 
 int Status(const std::vector<std::string>& args) {
@@ -225,9 +242,9 @@ int Status(const std::vector<std::string>& args) {
   const std::string db = vm["db"].as<std::string>();
   try {
     std::string path;
-    auto store = OpenForReading(db, &path);
+    bool held = false;
+    auto store = OpenForReading(db, &path, true, &held);
     const storage::StudyRow row = store->Study();
-    const bool held = study::RunLock::IsHeld(path);
     const std::string state = study::DisplayedState(row.state, held);
     const storage::ProgressRow p = store->Progress();
     const bool running = held;
@@ -342,7 +359,8 @@ int Report(const std::vector<std::string>& args) {
   const std::string db = vm["db"].as<std::string>();
   try {
     std::string path;
-    auto store = OpenForReading(db, &path);
+    bool held = false;
+    auto store = OpenForReading(db, &path, true, &held);
     const storage::StudyRow row = store->Study();
     const std::vector<storage::CellStatsRow> cells = store->CellStatistics();
     const std::vector<storage::EnvelopeRow> envelope = StudyStore::Envelope(cells);
@@ -385,7 +403,6 @@ int Report(const std::vector<std::string>& args) {
       allowances = study::DesignAllowances(study::StoredStudyConfig(*store).base);
     } catch (const std::exception&) {
     }
-    const bool held = study::RunLock::IsHeld(path);
     if (vm.count("json")) {
       Json j;
       j["study"] = {{"name", row.name},
@@ -579,9 +596,11 @@ int Replay(const std::vector<std::string>& args) {
   if (sample < 0 || sample >= budget)
     throw UsageError("--sample: cell " + std::to_string(cell_index) + " has samples 0.." +
                      std::to_string(budget - 1));
-  std::unique_ptr<HistoryFile> history_file;
+  std::unique_ptr<study::OutputFile> history_file;
   const bool with_history = vm.count("history") > 0;
-  if (with_history) history_file = std::make_unique<HistoryFile>(vm["history"].as<std::string>());
+  if (with_history)
+    history_file =
+        std::make_unique<study::OutputFile>(vm["history"].as<std::string>(), "--history");
   const Crossing& crossing = plan.crossing(cell_index);
   HistoryRecorder history(crossing.effects(), crossing.vehicle());
   const study::ReplayedSample r =

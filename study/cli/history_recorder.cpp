@@ -49,22 +49,7 @@ void HistoryRecorder::Step(double t, double front_x, const double* w, const doub
   rows_.insert(rows_.end(), f, f + contacts_);
 }
 
-HistoryFile::HistoryFile(const std::string& filename) : name_(filename) {
-  file_ = std::fopen(filename.c_str(), "w");
-  if (!file_) throw UsageError("--history: cannot write " + filename + ": " + std::strerror(errno));
-}
-
-HistoryFile::~HistoryFile() {
-  if (file_) std::fclose(file_);
-}
-
-void HistoryFile::Close() {
-  std::FILE* f = file_;
-  file_ = nullptr;
-  if (std::fclose(f) != 0) throw std::runtime_error(name_ + ": write failed");
-}
-
-void HistoryRecorder::Write(HistoryFile* file) const {
+void HistoryRecorder::Write(study::OutputFile* file) const {
   std::FILE* out = file->get();
   for (std::size_t i = 0; i < header_.size(); ++i)
     std::fprintf(out, "%s%s", i ? "," : "", header_[i].c_str());
@@ -74,8 +59,8 @@ void HistoryRecorder::Write(HistoryFile* file) const {
     for (std::size_t i = 0; i < cols; ++i) std::fprintf(out, "%s%.9g", i ? "," : "", rows_[r + i]);
     std::fprintf(out, "\n");
   }
-  if (std::ferror(out)) throw std::runtime_error(file->name() + ": write failed");
-  file->Close();
+  if (std::ferror(out)) throw study::FileError(file->path() + ": write failed");
+  file->Commit();
 }
 
 }  // namespace bridgemc::cli

@@ -8,35 +8,18 @@
 #include <vector>
 
 #include "crossing.hpp"
+#include "output_file.hpp"
 
 namespace bridgemc::cli {
-
-// The CSV file of a history, opened (and so checked) before the run; written after it.
-class HistoryFile {
- public:
-  // Throws UsageError naming the file if it cannot be opened for writing.
-  explicit HistoryFile(const std::string& filename);
-  ~HistoryFile();
-  HistoryFile(const HistoryFile&) = delete;
-  HistoryFile& operator=(const HistoryFile&) = delete;
-  std::FILE* get() const { return file_; }
-  const std::string& name() const { return name_; }
-  // Closes the file; throws std::runtime_error if a write failed.
-  void Close();
-
- private:
-  std::string name_;
-  std::FILE* file_ = nullptr;
-};
 
 class HistoryRecorder : public StepObserver {
  public:
   HistoryRecorder(const std::vector<EffectConfig>& effects, const VehicleModel& vehicle);
   void Begin(long steps, int points, int contacts) override;
   void Step(double t, double front_x, const double* w_points, const double* forces) override;
-  // Writes the CSV into `file` and closes it; throws std::runtime_error naming the file if a
-  // write fails.
-  void Write(HistoryFile* file) const;
+  // Writes the CSV into `file` (opened, and so checked, before the run: study/output_file.hpp)
+  // and puts it in place; throws study::FileError naming the file if a write fails.
+  void Write(study::OutputFile* file) const;
 
  private:
   std::vector<std::string> header_;

@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "config_error.hpp"
+#include "output_file.hpp"
 #if BRIDGEMC_HAVE_MPI
 #include "cluster_runner.hpp"
 #endif
@@ -75,6 +76,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "bridgemc " << name << ": " << e.what() << std::endl;
     return kBadInput;
+  } catch (const bridgemc::study::FileError& e) {
+    std::cerr << "bridgemc " << name << ": " << e.what() << std::endl;
+    return kIoError;
   } catch (const std::bad_alloc&) {
     // Every planned size is bounded (limits.hpp); this is a machine with less memory free than
     // the plan assumed.
