@@ -9,10 +9,10 @@
 // in config_json (every sample's checksum then differs), a changed A_r or extreme (that
 // sample's), a sample moved to another cell.
 //
-// The values are hashed as the file gives them back: a NaN (stored as NULL) as NULL, -0.0 as 0
-// (SQLite stores an integral REAL as an integer), every other double by its bits; integers as
-// 64-bit; texts with their length. So the writer's checksum of a record equals verify's of the
-// row it reads back.
+// The values are hashed as the file gives them back, one 64-bit word each (little-endian): a
+// NaN (stored as NULL) as a word of its own, -0.0 as 0 (SQLite stores an integral REAL as an
+// integer), every other double by its bits; integers as themselves; texts and lists after their
+// length. So the writer's checksum of a record equals verify's of the row it reads back.
 #pragma once
 
 #include <cstdint>
