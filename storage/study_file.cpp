@@ -77,6 +77,15 @@ bool IsSqliteFile(const std::string& path) {
   return in.read(header, sizeof header) && std::memcmp(header, "SQLite format 3\0", 16) == 0;
 }
 
+std::string NotAStudyFile(const std::string& path, bool may_be_missing) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return may_be_missing ? "" : path + ": no such file";
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > 0 && !IsSqliteFile(path))
+    return path + ": not a bridgemc study file (not an SQLite database)";
+  return "";
+}
+
 std::string OutputConflict(const std::string& path, bool database_allowed) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);

@@ -13,7 +13,9 @@
 //  3. the companions of a removed study never reach a new file at its path: a study made where
 //     none exists first removes x-wal, x-shm and x-journal left there (RemoveLeftovers), which
 //     SQLite would otherwise read as the new file's journal;
-//  4. a study on read-only media is read without writing anything beside it (ReadOnlyAccess).
+//  4. a study on read-only media is read without writing anything beside it (ReadOnlyAccess);
+//  5. a command refused because its --db is missing or not an SQLite file writes nothing, not
+//     even the run lock's .lock: NotAStudyFile is asked before the lock is taken.
 #pragma once
 
 #include <array>
@@ -44,6 +46,11 @@ std::string OutputConflict(const std::string& path, bool database_allowed);
 
 // Whether the file at `path` starts with SQLite's header ("SQLite format 3").
 bool IsSqliteFile(const std::string& path);
+// Why the file at `path` cannot be a study by what is there alone (invariant 5): "PATH: no such
+// file" when it is missing (unless `may_be_missing`: a new study), "PATH: not a bridgemc study
+// file (not an SQLite database)" when it has bytes but not SQLite's header. Empty otherwise (an
+// empty file, or one whose header says SQLite: opening it tells the rest).
+std::string NotAStudyFile(const std::string& path, bool may_be_missing);
 
 // Removes x-wal, x-shm and x-journal when no file x is there (invariant 3); returns the names
 // of those it removed. The caller holds the run lock, so no process is using them.

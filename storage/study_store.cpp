@@ -219,9 +219,8 @@ std::unique_ptr<StudyStore> StudyStore::Create(const std::string& path, const Ne
 
 std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_only,
                                              const char* vfs, bool check) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw SqliteError(SQLITE_CANTOPEN, path + ": no such file");
+  if (const std::string problem = NotAStudyFile(path, /*may_be_missing=*/false); !problem.empty())
+    throw SqliteError(std::filesystem::exists(path) ? SQLITE_NOTADB : SQLITE_CANTOPEN, problem);
   Database::Mode mode = read_only ? Database::Mode::kReadOnly : Database::Mode::kReadWrite;
   if (read_only && !vfs) {
     // study_file.hpp, invariant 4: read-only media.
@@ -307,7 +306,15 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
     tx.Commit();
   } else {
     store->CheckStructure(&problems);
-    if (!check && !problems.empty()) return store;  // CheckInvariants() will list them
+    if (!check && !problems.empty()) {
+      // CheckInvariants() will list them, and reads what it can of the rest: the study's ids
+      // if they can be read (else its first problem says the study cannot be found).
+      try {
+        store->LoadIds();
+      } catch (const SqliteError&) {
+      }
+      return store;
+    }
     if (!problems.empty()) refuse();
     store->LoadIds();
   }
@@ -561,7 +568,9 @@ StudyRow StudyStore::Study() {
       std::string(version_ >= kSchemaVersion ? ", config_digest" : "") +
       " FROM studies WHERE id = ?");
   s.Bind(1, study_id_);
-  s.Step();
+  if (!s.Step())
+    throw SqliteError(SQLITE_CORRUPT,
+                      db_->path() + ": holds no study of id " + std::to_string(study_id_));
   StudyRow r;
   r.id = s.Int(0);
   r.name = s.Text(1);

@@ -126,6 +126,10 @@ ServiceResult RunNewStudy(const std::string& study_file, const std::string& db_a
   RequireMemory(PlannedMemoryBytes(config.base, options.threads, 0), "--threads");
   if (options.on_warnings) options.on_warnings(plan.warnings());
   if (ServiceResult r; Interrupted(&r)) return r;
+  // storage/study_file.hpp, invariant 5: a file that is no study is refused before the lock.
+  if (const std::string problem = storage::NotAStudyFile(db, /*may_be_missing=*/true);
+      !problem.empty())
+    return Result(Outcome::kFileError, problem + "; not overwriting it");
 
   RunLock::Attempt lock = RunLock::TryAcquire(db);
   if (!lock.lock) return Locked(lock, db);
@@ -175,6 +179,11 @@ ServiceResult ResumeStudy(const std::string& db_arg, const ServiceOptions& optio
   } catch (const SqliteError& e) {
     return Result(Outcome::kFileError, e.what());
   }
+  // storage/study_file.hpp, invariant 5: a missing file or one that is no study is refused
+  // before the lock.
+  if (const std::string problem = storage::NotAStudyFile(db, /*may_be_missing=*/false);
+      !problem.empty())
+    return Result(Outcome::kFileError, problem);
   RunLock::Attempt lock = RunLock::TryAcquire(db);
   if (!lock.lock) return Locked(lock, db);
   try {

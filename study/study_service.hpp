@@ -2,6 +2,12 @@
 // and plan (an invalid study writes nothing), take the file's lock, create or open and check the
 // file, mark it running, run, and mark its final state. The command line only parses arguments
 // and maps the Outcome to an exit code; the MPI runner reuses the same steps.
+//
+// Rules kept here: a new study is never made over one of its inputs or a companion of another
+// file (storage/study_file.hpp); `study resume` refuses (kFileError) every file that `study
+// verify` rejects, complete or not, and verifies a file of an older version as it is, before it
+// is migrated; a signal (SIGINT, SIGTERM) from the service's start on is caught, and one that
+// comes before the study starts ends it as kInterrupted with nothing written.
 #pragma once
 
 #include <functional>

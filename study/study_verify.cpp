@@ -160,6 +160,30 @@ VerifyReport VerifyStudy(storage::StudyStore& store) {
       current = computed[i].cell_index == stored[i].cell_index &&
                 computed[i].effect_index == stored[i].effect_index && computed[i].n == stored[i].n;
     if (!current) {
+      // A cell's samples are only ever added until it stops (the stop removes those past its
+      // n_used): a row from before the last commits of a cell that has not stopped summarises
+      // no more samples than the cell holds now, of an effect and cell the samples have.
+      std::vector<bool> stopped;
+      for (const storage::CellRow& c : store.Cells()) {
+        if (c.cell_index >= static_cast<int>(stopped.size())) stopped.resize(c.cell_index + 1);
+        if (c.cell_index >= 0) stopped[c.cell_index] = c.n_used >= 0;
+      }
+      for (const auto& b : stored) {
+        if (b.cell_index >= 0 && b.cell_index < static_cast<int>(stopped.size()) &&
+            stopped[b.cell_index])
+          continue;
+        auto a = std::find_if(computed.begin(), computed.end(), [&](const auto& c) {
+          return c.cell_index == b.cell_index && c.effect_index == b.effect_index;
+        });
+        const long have = a == computed.end() ? 0 : a->n;
+        if (b.n > have) {
+          report.problems.push_back("cell_effect_stats of cell " + std::to_string(b.cell_index) +
+                                    ", effect " + std::to_string(b.effect_index) + " summarises " +
+                                    std::to_string(b.n) + " samples, where the file holds " +
+                                    std::to_string(have) + " (samples are never removed)");
+          return report;
+        }
+      }
       report.notes.push_back(std::string("statistics not compared: the study is ") +
                              storage::StateName(row.state) +
                              " and they are from before its last commits; they are recomputed "

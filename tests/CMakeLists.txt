@@ -67,3 +67,11 @@ add_custom_command(TARGET bridgemc_tests POST_BUILD
   BYPRODUCTS ${ctest_file}
   VERBATIM)
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${ctest_file})
+
+# The hostile sweep (hostile_sweep.py): ~1 700 hostile inputs in the long form (BRIDGEMC_LONG=1),
+# every 8th of each group otherwise.
+add_test(NAME "hostile sweep: every kind of bad input is refused cleanly or runs cleanly"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_sweep.py
+                 --bridgemc ${test_program} --ctest --jobs 1)
+set_tests_properties("hostile sweep: every kind of bad input is refused cleanly or runs cleanly"
+                     PROPERTIES LABELS "long;cli" TIMEOUT 3600)

@@ -9,8 +9,9 @@ fails, then the counts: cases tried, refused cleanly, run cleanly, left (anythin
 
   tests/hostile_sweep.py --bridgemc build/bridgemc [--short] [--jobs N] [--list]
 
---short runs every 8th case of each group (ctest runs that, label "long"; BRIDGEMC_LONG=1 the
-whole sweep). Exit 0 when nothing is left, 1 otherwise.
+--short runs every 8th case of each group. ctest runs the sweep (label "long") with --ctest:
+short unless BRIDGEMC_LONG=1, which runs the whole sweep. Exit 0 when nothing is left, 1
+otherwise.
 """
 
 import argparse
@@ -79,11 +80,15 @@ def run_case(exe, case):
             return "left", "changed %s" % path
     if p.returncode in (2, 3, 4):
         text = err + p.stdout.decode(errors="replace")
-        line = [l for l in text.splitlines() if l.startswith("bridgemc") and "warning" not in l]
+        # "bridgemc <command>: ..." on stderr, or verify's "PROBLEM: ..." lines on stdout.
+        line = [l for l in text.splitlines()
+                if (l.startswith("bridgemc") and "warning" not in l) or l.startswith("PROBLEM: ")]
         if not line:
             return "left", "exit %d without a message" % p.returncode
         said = line[0].split(": ", 1)[-1]  # after "bridgemc <command>: "
-        if case.need_field and not any(t in said for t in (": ", "'", '"', "--")):
+        # verify's PROBLEM lines name the table, cell, sample or column they are about.
+        if (case.need_field and not line[0].startswith("PROBLEM: ") and
+                not any(t in said for t in (": ", "'", '"', "--"))):
             return "left", "a message that names nothing: " + line[0]
         return "refused", "%.1f s" % wall
     return "ran", "%.1f s" % wall
@@ -273,16 +278,37 @@ def output_cases(work, exe):
                "a FIFO": (cfg, fifo), "/dev/null": (cfg, "/dev/null"),
                "a missing folder": (cfg, os.path.join(work, "no", "h.csv")),
                "/proc/self/mem": (cfg, "/proc/self/mem")}
+    originals = {p: open(p, "rb").read() for p in (cfg, truck, cfg_truck)}
+
+    def restore():
+        # The cases write (or may write) these files: each starts from the same ones, one at a
+        # time (a case with a set-up runs alone).
+        # An output renamed over one of them made it a new file: its hard link is made again.
+        for p, b in originals.items():
+            with open(p, "wb") as f:
+                f.write(b)
+        if os.path.lexists(hard):
+            os.remove(hard)
+        os.link(cfg, hard)
+        return None
+
+    # Replay reads only the study: a file that is no part of it (a case's configuration) is an
+    # output path like any other, which replay may write.
+    not_replays = {cfg, hard, link, truck}
     for what, (config, target) in targets.items():
         keep = [p for p in (config, truck, db, target) if os.path.isfile(p)]
         cases.append(Case("outputs", "simulate --history " + what,
-                          ["simulate", config, "--history", target], {2, 3}, untouched=keep))
+                          ["simulate", config, "--history", target], {2, 3}, untouched=keep,
+                          setup=restore))
+        replay_may = target in not_replays
         cases.append(Case("outputs", "replay --history " + what,
                           ["study", "replay", "--db", db, "--cell", "0", "--sample", "0",
-                           "--history", target], {2, 3}, untouched=keep))
+                           "--history", target], {0} if replay_may else {2, 3},
+                          untouched=[db] if replay_may else keep, setup=restore))
         cases.append(Case("outputs", "study run --db " + what,
                           ["study", "run", study, "--db", target], {2, 3, 4},
-                          untouched=[p for p in (study, db, target) if os.path.isfile(p)]))
+                          untouched=[p for p in (study, db, target) if os.path.isfile(p)],
+                          setup=restore))
     return cases
 
 
@@ -324,7 +350,7 @@ def edited_studies(work, exe):
         "-sta_min_0, sta_min_0 = -sta_max_0 WHERE sample_id = 2",
         "UPDATE sample_results SET sta_max_5 = 'text'", "UPDATE sample_results SET part = 1",
         "UPDATE cell_effect_stats SET mean = mean + 1e-12",
-        "UPDATE cell_effect_stats SET gumbel_p999 = NULL",
+        "UPDATE cell_effect_stats SET p50 = NULL",
         "DELETE FROM cell_effect_stats WHERE effect_id = 1",
         "UPDATE cells SET state = 'stopped', n_used = 2 WHERE cell_index = 0; DELETE FROM samples "
         "WHERE cell_id = (SELECT id FROM cells WHERE cell_index = 0) AND sample_index >= 2",
@@ -349,15 +375,23 @@ def edited_studies(work, exe):
                 c = sqlite3.connect(f)
                 c.execute("PRAGMA foreign_keys = ON")
                 if state == "interrupted":
+                    # As a study killed before its first run ended: half its samples, no
+                    # statistics yet.
                     c.executescript("DELETE FROM samples WHERE sample_index >= 2; "
+                                    "DELETE FROM cell_effect_stats; "
                                     "UPDATE studies SET state = 'interrupted'")
                     c.commit()
                 applied = True
+                changes = c.total_changes
                 try:
                     c.executescript(sql)
                     c.commit()
                 except sqlite3.Error:
                     applied = False  # an edit SQLite refuses leaves the file as it was
+                # An UPDATE or DELETE of no row (of a sample the interruption removed) changes
+                # nothing either.
+                if sql.split()[0] in ("UPDATE", "DELETE") and c.total_changes == changes:
+                    applied = False
                 c.close()
                 return applied
             # Every edit but a benign one (the commit log; a TEMP trigger, which is not kept;
@@ -416,7 +450,7 @@ def option_cases(work):
     bad = {
         "simulate": [["--speed", "-1"], ["--speed", "nan"], ["--dt", "0"], ["--modes", "0"],
                      ["--modes", "100000"], ["--fmax", "-1"], ["--mass", "0"], ["--path", "1e9"],
-                     ["--load-case", "99"], ["--seed", "-5"], ["--terms", "0"],
+                     ["--load-case", "99"], ["--seed", "-5"], ["--terms", "-1"],
                      ["--coupling", "x"], ["--contact", "x"], ["--patch", "5"],
                      ["--road-class", "Z"], ["--ar", "-1"], ["--bogus"], ["--damping", "2"]],
         "bench": [["--threads", "0"], ["--threads", "1000"], ["--batch", "0"], ["--batch", "17"],
@@ -446,7 +480,10 @@ def main():
     ap.add_argument("--short", action="store_true")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--list", action="store_true")
+    ap.add_argument("--ctest", action="store_true", help="short unless BRIDGEMC_LONG=1")
     args = ap.parse_args()
+    if args.ctest and os.environ.get("BRIDGEMC_LONG") != "1":
+        args.short = True
     exe = os.path.abspath(args.bridgemc)
     work = tempfile.mkdtemp(prefix="bridgemc-sweep-")
     try:

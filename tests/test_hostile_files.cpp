@@ -150,6 +150,10 @@ TEST_CASE("a time history (--history) is never written over an input, a study or
   REQUIRE(Run(cmd + " --history " + dir.File("h.csv")).exit_code == 0);
   CHECK(Bytes(dir.File("h.csv")).rfind("t_s,front_x_m", 0) == 0);
   CHECK(Bytes(dir.File("h_old.csv")) == "old");
+  // Standard output that cannot be written (a full disk) is a file error, not a success.
+  const std::string report = Exe() + " study report --db " + db + " --csv";
+  for (const std::string& c : {cmd + " --json", report})
+    Expect(Run(std::string("(") += c + " > /dev/full)"), 3, "its output could not be written");
   // No temporary file is left beside it.
   for (const auto& e : fs::directory_iterator(dir.File("")))
     CHECK(e.path().filename().string().rfind(".h.csv.", 0) != 0);
@@ -171,6 +175,24 @@ TEST_CASE("a new study is never made over its inputs or a companion of another f
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
 }
 
+TEST_CASE("a run or resume refused for a missing or foreign --db leaves not even a lock file",
+          "[study][cli]") {
+  // storage/study_file.hpp, invariant 5: 0.7.0's first build left x.lock beside each of these.
+  testutil::TempDir dir;
+  const std::string study = Study(dir, [](json&) {}), other = dir.File("case.json");
+  testutil::WriteJson(other, testutil::PaperJson());
+  const std::string other_bytes = Bytes(other);
+  Expect(Run(Exe() + " study run " + study + " --db " + other), 3,
+         "not a bridgemc study file (not an SQLite database); not overwriting it");
+  CHECK(Bytes(other) == other_bytes);
+  CHECK_FALSE(Exists(other + ".lock"));
+  Expect(Run(Exe() + " study resume --db " + other), 3, "not a bridgemc study file");
+  CHECK_FALSE(Exists(other + ".lock"));
+  Expect(Run(Exe() + " study resume --db " + dir.File("missing.sqlite")), 3, "no such file");
+  CHECK_FALSE(Exists(dir.File("missing.sqlite.lock")));
+  CHECK_FALSE(Exists(dir.File("missing.sqlite")));
+}
+
 // --- planted SQL -------------------------------------------------------------------------------
 
 TEST_CASE("a trigger planted in a study file is never fired: resume refuses, readers read",
@@ -180,8 +202,9 @@ TEST_CASE("a trigger planted in a study file is never fired: resume refuses, rea
   testutil::TempDir dir;
   const std::string db = CompleteStudy(dir);
   Edit(db,
-       "DELETE FROM samples WHERE sample_index >= 2; UPDATE studies SET state = 'interrupted'; "
-       "CREATE TRIGGER wipe AFTER INSERT ON samples BEGIN DELETE FROM sample_results; END");
+       "DELETE FROM samples WHERE sample_index >= 2; DELETE FROM cell_effect_stats; UPDATE "
+       "studies SET state = 'interrupted'; CREATE TRIGGER wipe AFTER INSERT ON samples BEGIN "
+       "DELETE FROM sample_results; END");
   const std::string before = Bytes(db);
   Expect(Run(Exe() + " study resume --db " + db), 3, "it holds a trigger \"wipe\" on samples");
   CHECK(Bytes(db) == before);
@@ -224,7 +247,10 @@ TEST_CASE("a configuration edited under its samples is found, and resume refuses
   // studies in one file (schema.hpp, invariant 10).
   testutil::TempDir dir;
   const std::string db = CompleteStudy(dir);
-  Edit(db, "DELETE FROM samples WHERE sample_index >= 2; UPDATE studies SET state = 'interrupted'");
+  // As a study killed before its first run ended: half its samples, no statistics yet.
+  Edit(db,
+       "DELETE FROM samples WHERE sample_index >= 2; DELETE FROM cell_effect_stats; UPDATE "
+       "studies SET state = 'interrupted'");
   for (const char* edit : {"json_set(config_json, '$.master_seed', 12345)",
                            "json_set(config_json, '$.base.deck.damping_ratio', 0.05)"}) {
     INFO(edit);
@@ -271,6 +297,9 @@ TEST_CASE("verify finds edits that keep every other invariant, down to one flipp
        "samples in a study marked complete"},
       {"its statistics edited", "UPDATE cell_effect_stats SET mean = mean + 1e-9",
        "differ from those its samples give"},
+      {"samples deleted from an unfinished study whose statistics summarise them",
+       "DELETE FROM samples WHERE sample_index >= 2; UPDATE studies SET state = 'interrupted'",
+       "summarises 4 samples, where the file holds 2"},
   };
   for (const Case& c : cases) {
     INFO(c.what);

@@ -600,9 +600,10 @@ TEST_CASE(
     "a schema-5 study file (bridgemc 0.6) is verified, then gains its checksums, and resumes to "
     "the bits of a new run",
     "[study][cli]") {
-  // tests/data/study_v5.json run by bridgemc 0.6.0 (13c6de9, schema 5: no config_digest, no
-  // checksums), then cut back to an interrupted study (cell 1 keeps samples 0 and 1, no
-  // statistics). Read-only it reads as it is and changes no byte; `resume` verifies it as it
+  // tests/data/study_v5.json run by bridgemc 0.6.0 (eb04d23: 13c6de9 with Eigen's blocking
+  // pinned, so its bits on any CPU are 13c6de9's on a 48 KiB-L1 one; schema 5: no
+  // config_digest, no checksums), then cut back to an interrupted study (cell 1 keeps samples 0 and
+  // 1, no statistics). Read-only it reads as it is and changes no byte; `resume` verifies it as it
   // is, gives it the digest and every sample's checksum (schema.hpp, invariant 10) and completes
   // it to the bits of a new run, which `verify` then checks in full.
   testutil::TempDir dir;

@@ -226,7 +226,7 @@ std::unique_ptr<StudyStore> OpenForReading(const std::string& db, std::string* r
     PrintWarnings("study", {db + ": " + store->foreign_objects().front() +
                             (store->foreign_objects().size() > 1
                                  ? " (and " + std::to_string(store->foreign_objects().size() - 1) +
-                                       " more objects bridgemc did not make)"
+                                       " more differences from the objects bridgemc makes)"
                                  : "") +
                             "; read through bridgemc's own views, not the file's; study verify "
                             "calls the file damaged"});

@@ -1,5 +1,7 @@
 // bridgemc: dynamic amplification of bridge decks under trucks on rough roads.
 // Dispatches to one subcommand; every error ends here with a message and its exit code.
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -68,8 +70,17 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
   std::vector<std::string> args(argv + 2, argv + argc);
+  // What a command printed must have reached its output: a full disk or a closed pipe under
+  // stdout is a file that cannot be written (exit 3), not a success.
+  auto written = [&](int code) {
+    std::cout.flush();
+    if (std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout.good()) return code;
+    std::cerr << "bridgemc " << name << ": error: its output could not be written ("
+              << std::strerror(errno) << ")" << std::endl;
+    return static_cast<int>(kIoError);
+  };
   try {
-    return it->second(args);
+    return written(it->second(args));
   } catch (const bridgemc::ConfigError& e) {
     std::cerr << "bridgemc " << name << ": " << e.what() << std::endl;
     return kBadInput;

@@ -18,7 +18,8 @@ void AddRunOptions(po::options_description* o) {
       "road-class", po::value<std::string>(), "ISO 8608 road class A..H")(
       "seed", po::value<std::string>(), "seed of the random phases (0 .. 2^64 - 1)")(
       "phases", po::value<std::string>(), "JSON file with an array of phases (rad)")(
-      "terms", po::value<int>(), "number of terms N of the road series")(
+      "terms", po::value<int>(),
+      "number of terms N of the road series (0: the smallest N reaching road.n_max, as in JSON)")(
       "coupling", po::value<std::string>(), "direct or iterative")(
       "contact", po::value<std::string>(), "linear or unilateral")(
       "patch", po::value<double>(), "tyre patch length (m), 0 for a point contact");
