@@ -110,6 +110,15 @@ bool IsInputFile(const FileIdentity& id, std::string* path) {
   return false;
 }
 
+std::string InputConflict(const std::string& path, const std::string& given) {
+  FileIdentity id;
+  std::string input;
+  if (!IdentityOf(path, &id) || !IsInputFile(id, &input)) return "";
+  std::string what = "\"" + given + "\" is ";
+  if (input != given) what += "\"" + input + "\", ";
+  return what + "an input";
+}
+
 void RecordInputFile(const std::string& path) {
   FileIdentity id;
   if (IdentityOf(path, &id)) Record(id, path);

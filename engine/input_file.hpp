@@ -32,6 +32,10 @@ std::string ReadInputFile(const std::string& path, const std::string& field, std
 bool IdentityOf(const std::string& path, FileIdentity* id);
 // Whether this process has read the file `id` as an input (invariant 3), and its path if so.
 bool IsInputFile(const FileIdentity& id, std::string* path = nullptr);
+// When `path` names a file this process read as an input: the message's words for it,
+// "\"given\" is an input", or "\"given\" is \"input\", an input" when it was read by another
+// name (a link, "./x"). Empty when it is none.
+std::string InputConflict(const std::string& path, const std::string& given);
 // Records a file as an input that was read elsewhere (the study file that SQLite opens).
 void RecordInputFile(const std::string& path);
 

@@ -17,13 +17,9 @@ namespace bridgemc::study {
 OutputFile::OutputFile(const std::string& path, const std::string& option) {
   // Invariant 1.
   path_ = storage::ResolvePath(path, option);
-  if (FileIdentity id; IdentityOf(path_, &id)) {
-    std::string input;
-    if (IsInputFile(id, &input))
-      throw ConfigError(option, "\"" + path + "\" is \"" + input +
-                                    "\", an input of this command; bridgemc writes no output "
-                                    "over its inputs");
-  }
+  if (const std::string input = InputConflict(path_, path); !input.empty())
+    throw ConfigError(option,
+                      input + " of this command; bridgemc writes no output over its inputs");
   if (const std::string conflict = storage::OutputConflict(path_, /*database_allowed=*/false);
       !conflict.empty())
     throw ConfigError(option, conflict);

@@ -112,13 +112,8 @@ ServiceResult RunNewStudy(const std::string& study_file, const std::string& db_a
   const StudyConfig config = LoadStudyConfig(study_file, &resolved);
   // The study is written neither over one of its inputs nor over a companion of another file
   // (storage/study_file.hpp, invariant 2); a study there already is handled below.
-  if (FileIdentity id; IdentityOf(db, &id)) {
-    std::string input;
-    if (IsInputFile(id, &input))
-      throw ConfigError("--db", "\"" + db_arg + "\" is \"" + input +
-                                    "\", an input of this study; a study is never written over "
-                                    "its inputs");
-  }
+  if (const std::string input = InputConflict(db, db_arg); !input.empty())
+    throw ConfigError("--db", input + " of this study; a study is never written over its inputs");
   if (const std::string conflict = storage::OutputConflict(db, /*database_allowed=*/true);
       !conflict.empty())
     throw ConfigError("--db", conflict);
