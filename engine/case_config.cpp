@@ -100,8 +100,7 @@ RoadConfig ReadRoad(ObjectReader r) {
   r.Optional("phases", &road.phases);
   std::string tracks = "shared";
   r.Optional("tracks", &tracks);
-  if (!RoadTracksFromName(tracks, &road.tracks))
-    throw ConfigError(r.Path("tracks"), "must be \"shared\", \"independent\" or \"coherent\"");
+  road.tracks = RoadTracksFromName(tracks, r.Path("tracks"));
   if (r.Has("coherence")) {
     const Json& a = r.Array("coherence");
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -129,8 +128,7 @@ RoadConfig ReadRoad(ObjectReader r) {
       defect.length = d.Number("length");
       std::string shape = "cosine";
       d.Optional("shape", &shape);
-      if (!DefectShapeFromName(shape, &defect.shape))
-        throw ConfigError(d.Path("shape"), "must be \"ramp\" or \"cosine\"");
+      defect.shape = DefectShapeFromName(shape, d.Path("shape"));
       d.Finish();
       road.defects.push_back(defect);
     }
@@ -143,13 +141,7 @@ ContactConfig ReadContact(ObjectReader r) {
   ContactConfig c;
   std::string model = "linear";
   r.Optional("model", &model);
-  if (model == "linear") {
-    c.model = ContactModel::kLinear;
-  } else if (model == "unilateral") {
-    c.model = ContactModel::kUnilateral;
-  } else {
-    throw ConfigError(r.Path("model"), "must be \"linear\" or \"unilateral\"");
-  }
+  c.model = ContactModelFromName(model, r.Path("model"));
   r.Optional("patch_length", &c.patch_length);
   r.Finish();
   return c;
@@ -162,13 +154,7 @@ SolverConfig ReadSolver(ObjectReader r) {
   r.Optional("newmark_beta", &s.newmark_beta);
   std::string coupling = "direct";
   r.Optional("coupling", &coupling);
-  if (coupling == "direct") {
-    s.coupling = Coupling::kDirect;
-  } else if (coupling == "iterative") {
-    s.coupling = Coupling::kIterative;
-  } else {
-    throw ConfigError(r.Path("coupling"), "must be \"direct\" or \"iterative\"");
-  }
+  s.coupling = CouplingFromName(coupling, r.Path("coupling"));
   r.Optional("tolerance", &s.tolerance);
   r.Optional("max_iterations", &s.max_iterations);
   r.Optional("tail", &s.tail);
@@ -539,10 +525,7 @@ VehicleConfig ReadVehicleObject(const Json& json, const std::string& path) {
   VehicleConfig v;
   std::string type = "rigid_chassis";
   r.Optional("type", &type);
-  if (!VehicleTypeFromName(type, &v.type))
-    throw ConfigError(r.Path("type"),
-                      "must be \"rigid_chassis\", \"articulated\", \"sprung_mass\" or "
-                      "\"moving_force\"");
+  v.type = VehicleTypeFromName(type, r.Path("type"));
   r.Optional("name", &v.name);
   // Documentation of a library vehicle: where its numbers come from.
   r.Optional("source", &v.source);

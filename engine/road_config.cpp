@@ -58,8 +58,8 @@ constexpr EnumName<RoadTracks> kRoadTracks[] = {{RoadTracks::kShared, "shared"},
 
 std::string RoadTracksName(RoadTracks tracks) { return NameIn(kRoadTracks, tracks); }
 
-bool RoadTracksFromName(const std::string& name, RoadTracks* tracks) {
-  return ValueIn(kRoadTracks, name, tracks);
+RoadTracks RoadTracksFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kRoadTracks, name, field);
 }
 
 double RoadConfig::CoherenceAt(double n) const {
@@ -75,8 +75,8 @@ double RoadConfig::CoherenceAt(double n) const {
 
 std::string DefectShapeName(DefectShape shape) { return NameIn(kDefectShapes, shape); }
 
-bool DefectShapeFromName(const std::string& name, DefectShape* shape) {
-  return ValueIn(kDefectShapes, name, shape);
+DefectShape DefectShapeFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kDefectShapes, name, field);
 }
 
 void RoadDefect::At(double at, double* r, double* drdx) const {

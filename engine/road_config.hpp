@@ -20,9 +20,10 @@ enum class DefectShape {
   kRamp,    // a step of `height` spread linearly over `length`: a joint's misalignment
   kCosine,  // a bump (1 - cos) / 2 up and back down over `length`; negative height: a pothole
 };
-// One table of the shapes: JSON name and back.
+// One table of the shapes: JSON name and back (enum_names.hpp: ConfigError at `field` for a name
+// not in it).
 std::string DefectShapeName(DefectShape shape);
-bool DefectShapeFromName(const std::string& name, DefectShape* shape);
+DefectShape DefectShapeFromName(const std::string& name, const std::string& field);
 
 // The wheel tracks of a lane: one profile under both (the paper), two independent ones, or two
 // whose coherence follows a given function of the wavenumber (a real road: long waves are common
@@ -30,7 +31,7 @@ bool DefectShapeFromName(const std::string& name, DefectShape* shape);
 enum class RoadTracks { kShared, kIndependent, kCoherent };
 // One table of the track models: JSON name and back.
 std::string RoadTracksName(RoadTracks tracks);
-bool RoadTracksFromName(const std::string& name, RoadTracks* tracks);
+RoadTracks RoadTracksFromName(const std::string& name, const std::string& field);
 
 // A point of the coherence function between the left and the right track: the magnitude-squared
 // coherence gamma^2(n) = |G_lr(n)|^2 / (G_ll(n) G_rr(n)) in [0, 1] at wavenumber n (cycles/m).

@@ -2,14 +2,26 @@
 
 #include <cmath>
 
+#include "enum_names.hpp"
 #include "limits.hpp"
 #include "validation.hpp"
 
 namespace bridgemc {
 
-std::string CouplingName(Coupling c) { return c == Coupling::kDirect ? "direct" : "iterative"; }
-std::string ContactModelName(ContactModel m) {
-  return m == ContactModel::kLinear ? "linear" : "unilateral";
+namespace {
+constexpr EnumName<Coupling> kCouplings[] = {{Coupling::kDirect, "direct"},
+                                             {Coupling::kIterative, "iterative"}};
+constexpr EnumName<ContactModel> kContactModels[] = {{ContactModel::kLinear, "linear"},
+                                                     {ContactModel::kUnilateral, "unilateral"}};
+}  // namespace
+
+std::string CouplingName(Coupling c) { return NameIn(kCouplings, c); }
+Coupling CouplingFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kCouplings, name, field);
+}
+std::string ContactModelName(ContactModel m) { return NameIn(kContactModels, m); }
+ContactModel ContactModelFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kContactModels, name, field);
 }
 
 bool ContactConfig::IsValid(std::string* error) const {

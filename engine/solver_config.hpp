@@ -50,7 +50,11 @@ struct SolverConfig {
   bool IsValid(std::string* error) const;
 };
 
+// One table each: JSON and command-line name and back (ConfigError at `field` for a name not in
+// it, enum_names.hpp).
 std::string CouplingName(Coupling c);
+Coupling CouplingFromName(const std::string& name, const std::string& field);
 std::string ContactModelName(ContactModel m);
+ContactModel ContactModelFromName(const std::string& name, const std::string& field);
 
 }  // namespace bridgemc

@@ -30,8 +30,8 @@ constexpr EnumName<VehicleType> kVehicleTypes[] = {{VehicleType::kRigidChassis, 
 
 std::string VehicleTypeName(VehicleType type) { return NameIn(kVehicleTypes, type); }
 
-bool VehicleTypeFromName(const std::string& name, VehicleType* type) {
-  return ValueIn(kVehicleTypes, name, type);
+VehicleType VehicleTypeFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kVehicleTypes, name, field);
 }
 
 bool BodyConfig::IsValid(std::string* error) const {

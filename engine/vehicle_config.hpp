@@ -157,8 +157,8 @@ struct VehicleConfig {
   static VehicleConfig PaperTruck();
 };
 
-// One table of the kinds: JSON name and back.
+// One table of the kinds: JSON name and back (ConfigError at `field` for a name not in it).
 std::string VehicleTypeName(VehicleType type);
-bool VehicleTypeFromName(const std::string& name, VehicleType* type);
+VehicleType VehicleTypeFromName(const std::string& name, const std::string& field);
 
 }  // namespace bridgemc

@@ -1,5 +1,7 @@
 #include "schema.hpp"
 
+#include "daf_statistics_fields.hpp"
+
 #include <algorithm>
 #include <array>
 
@@ -30,6 +32,72 @@ CREATE TABLE sample_parameters (
   PRIMARY KEY (sample_id, parameter_id)
 ) WITHOUT ROWID;
 )sql";
+  return sql;
+}
+
+// The statistics' columns of cell_effect_stats, a line each (daf_statistics_fields.hpp).
+std::string StatisticsColumnsDdl() {
+  std::string sql;
+  for (const DafStatisticField& f : kDafStatisticFields) {
+    std::string line = "\n  ";
+    line += f.name;
+    line += " REAL,";
+    if (*f.what) {
+      line.resize(std::max<std::size_t>(line.size(), 45), ' ');  // under n's comment
+      line += "-- ";
+      line += f.what;
+    }
+    sql += line;
+  }
+  return sql;
+}
+
+// The statistics a schema version added (since_version == version), as "prefix name" joined by
+// ", ".
+std::string StatisticsOf(int version, const char* prefix) {
+  std::string list;
+  for (const DafStatisticField& f : kDafStatisticFields) {
+    if (f.since_version != version) continue;
+    if (!list.empty()) list += ", ";
+    list += prefix;
+    list += f.name;
+  }
+  return list;
+}
+
+// ", NULL AS name" for each statistic a file of `version` lacks (invariant 3 of
+// daf_statistics_fields.hpp).
+std::string NullStatisticsAfter(int version) {
+  std::string list;
+  for (const DafStatisticField& f : kDafStatisticFields) {
+    if (f.since_version <= version) continue;
+    list += ", NULL AS ";
+    list += f.name;
+  }
+  return list;
+}
+
+// The ALTERs that add the statistics of `version` to cell_effect_stats.
+std::string StatisticsAddedSql(int version) {
+  std::string sql;
+  for (const DafStatisticField& f : kDafStatisticFields) {
+    if (f.since_version != version) continue;
+    sql += "ALTER TABLE cell_effect_stats ADD COLUMN ";
+    sql += f.name;
+    sql += " REAL;\n";
+  }
+  return sql;
+}
+
+// daf_stats' statistics after its cell and effect columns: each later version's on a line.
+std::string LaterStatisticsOfView() {
+  std::string sql;
+  for (int v = 3; v <= kSchemaVersion; ++v) {
+    const std::string group = StatisticsOf(v, "s.");
+    if (group.empty()) continue;
+    sql += ",\n       ";
+    sql += group;
+  }
   return sql;
 }
 
@@ -109,20 +177,8 @@ CREATE TABLE samples (
 CREATE TABLE cell_effect_stats (
   cell_id   INTEGER NOT NULL REFERENCES cells(id) ON DELETE CASCADE,
   effect_id INTEGER NOT NULL REFERENCES effects(id) ON DELETE CASCADE,
-  n         INTEGER NOT NULL,               -- successful samples summarised
-  mean      REAL,
-  std       REAL,                           -- sample standard deviation (n - 1)
-  ci95_low  REAL,                           -- mean -+ t(0.975, n-1) std / sqrt(n)
-  ci95_high REAL,
-  p50 REAL, p90 REAL, p95 REAL, p99 REAL,   -- quantiles, linear interpolation (type 7)
-  max       REAL,
-  p95_ci_low  REAL,                         -- order statistics holding the true p95 with >= 95 %
-  p95_ci_high REAL,                         -- (NULL: too few samples; README, "Statistics")
-  p95_upper95 REAL,                         -- the characteristic value: p95 at 95 % confidence
-  gumbel_loc   REAL,                        -- Gumbel fit by maximum likelihood (NULL: n < 10)
-  gumbel_scale REAL,
-  gumbel_ad    REAL,                        -- its Anderson-Darling A*^2: rejected at 5 % > 0.757
-  gumbel_p999  REAL,                        -- the fit's 0.999 quantile
+  n         INTEGER NOT NULL,               -- successful samples summarised)sql" +
+                                 StatisticsColumnsDdl() + R"sql(
   PRIMARY KEY (cell_id, effect_id)
 ) WITHOUT ROWID;
 
@@ -150,10 +206,10 @@ const std::vector<ViewDefinition>& ViewList() {
       {"daf_stats", R"sql(CREATE VIEW daf_stats AS
 SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg,
        CASE WHEN e.kind = 'deflection' THEN e.label END AS point,
-       s.n, s.mean, s.std, s.ci95_low, s.ci95_high, s.p50, s.p90, s.p95, s.p99, s.max,
-       e.label AS effect, e.kind, e.unit, e.effect_index, c.traffic, c.cell_index,
-       s.p95_ci_low, s.p95_ci_high, s.p95_upper95,
-       s.gumbel_loc, s.gumbel_scale, s.gumbel_ad, s.gumbel_p999
+       s.n, )sql" + StatisticsOf(2, "s.") +
+                        R"sql(,
+       e.label AS effect, e.kind, e.unit, e.effect_index, c.traffic, c.cell_index)sql" +
+                        LaterStatisticsOfView() + R"sql(
 FROM cell_effect_stats s
 JOIN cells c ON c.id = s.cell_id
 JOIN effects e ON e.id = s.effect_id)sql"},
@@ -345,16 +401,8 @@ const std::string& MigrateSql(int version) {
   // them, invariant 10).
   static const std::string v3 = R"sql(
 ALTER TABLE cells ADD COLUMN traffic TEXT NOT NULL DEFAULT '';
-ALTER TABLE cell_effect_stats ADD COLUMN p95_ci_low REAL;
-ALTER TABLE cell_effect_stats ADD COLUMN p95_ci_high REAL;
-ALTER TABLE cell_effect_stats ADD COLUMN p95_upper95 REAL;
-)sql" + ParametersTablesSql();
-  static const std::string v4 = R"sql(
-ALTER TABLE cell_effect_stats ADD COLUMN gumbel_loc REAL;
-ALTER TABLE cell_effect_stats ADD COLUMN gumbel_scale REAL;
-ALTER TABLE cell_effect_stats ADD COLUMN gumbel_ad REAL;
-ALTER TABLE cell_effect_stats ADD COLUMN gumbel_p999 REAL;
-)sql";
+)sql" + StatisticsAddedSql(3) + ParametersTablesSql();
+  static const std::string v4 = StatisticsAddedSql(4);
   static const std::string v6 = R"sql(
 ALTER TABLE studies ADD COLUMN config_digest TEXT;
 ALTER TABLE samples ADD COLUMN checksum INTEGER;
@@ -381,15 +429,12 @@ SELECT NULL AS sample_id, NULL AS parameter_id, NULL AS value WHERE 0;
   // Version 1's cell_effect_stats is Version1ViewsSql's, with the columns already.
   static const std::string v2 = common + R"sql(
 CREATE TEMP VIEW cell_effect_stats AS
-SELECT *, NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95, NULL AS gumbel_loc,
-       NULL AS gumbel_scale, NULL AS gumbel_ad, NULL AS gumbel_p999 FROM main.cell_effect_stats;
+SELECT *)sql" + NullStatisticsAfter(2) +
+                                R"sql( FROM main.cell_effect_stats;
 )sql";
   // Version 3 lacks only the Gumbel columns.
-  static const std::string v3 = R"sql(
-CREATE TEMP VIEW cell_effect_stats AS
-SELECT *, NULL AS gumbel_loc, NULL AS gumbel_scale, NULL AS gumbel_ad, NULL AS gumbel_p999
-FROM main.cell_effect_stats;
-)sql";
+  static const std::string v3 = "\nCREATE TEMP VIEW cell_effect_stats AS\nSELECT *" +
+                                NullStatisticsAfter(3) + " FROM main.cell_effect_stats;\n";
   static const std::string none;
   return version == 4 ? none : version == 3 ? v3 : version == 2 ? v2 : common;
 }
@@ -408,9 +453,8 @@ SELECT sample_id, point_id AS effect_id, daf, NULL AS dyn_max, NULL AS dyn_min, 
 FROM main.sample_points;
 
 CREATE TEMP VIEW cell_effect_stats AS
-SELECT cell_id, point_id AS effect_id, n, mean, std, ci95_low, ci95_high, p50, p90, p95, p99, max,
-       NULL AS p95_ci_low, NULL AS p95_ci_high, NULL AS p95_upper95, NULL AS gumbel_loc,
-       NULL AS gumbel_scale, NULL AS gumbel_ad, NULL AS gumbel_p999
+SELECT cell_id, point_id AS effect_id, n, )sql" +
+                                 StatisticsOf(2, "") + NullStatisticsAfter(2) + R"sql(
 FROM main.cell_point_stats;
 )sql";
   return sql;

@@ -98,7 +98,7 @@ std::string ResultsViewStatement(int effects);
 // A view of the schema but sample_effects: its name and its statement as sqlite_master keeps it.
 struct ViewDefinition {
   const char* name;
-  const char* sql;
+  std::string sql;
 };
 const std::vector<ViewDefinition>& ViewList();
 // Every view of ViewList(), as SQL that makes them.

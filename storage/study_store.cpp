@@ -944,37 +944,27 @@ void StudyStore::ReplaceStatistics(const std::vector<StatsRow>& rows) {
          "DELETE FROM cell_effect_stats WHERE cell_id IN (SELECT id FROM cells WHERE study_id = ?)")
       .Bind(1, study_id_)
       .Run();
-  Statement ins = db_->Prepare(
-      "INSERT INTO cell_effect_stats (cell_id, effect_id, n, mean, std, ci95_low, ci95_high, p50, "
-      "p90, p95, p99, max, p95_ci_low, p95_ci_high, p95_upper95, gumbel_loc, gumbel_scale, "
-      "gumbel_ad, gumbel_p999) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  auto bind = [&](int i, double v) {
-    if (std::isfinite(v)) {
-      ins.Bind(i, v);
-    } else {
-      ins.BindNull(i);
-    }
-  };
+  std::string columns = "cell_id, effect_id, n", values = "?, ?, ?";
+  for (const DafStatisticField& f : kDafStatisticFields) {
+    columns += ", ";
+    columns += f.name;
+    values += ", ?";
+  }
+  Statement ins =
+      db_->Prepare("INSERT INTO cell_effect_stats (" + columns + ") VALUES (" + values + ")");
   for (const StatsRow& r : rows) {
     ins.Bind(1, cell_id_.at(r.cell_index))
         .Bind(2, effect_id_.at(static_cast<std::size_t>(r.effect_index)))
         .Bind(3, static_cast<std::int64_t>(r.n));
-    bind(4, r.mean);
-    bind(5, r.std);
-    bind(6, r.ci95_low);
-    bind(7, r.ci95_high);
-    bind(8, r.p50);
-    bind(9, r.p90);
-    bind(10, r.p95);
-    bind(11, r.p99);
-    bind(12, r.max);
-    bind(13, r.p95_ci_low);
-    bind(14, r.p95_ci_high);
-    bind(15, r.p95_upper95);
-    bind(16, r.gumbel_loc);
-    bind(17, r.gumbel_scale);
-    bind(18, r.gumbel_ad);
-    bind(19, r.gumbel_p999);
+    int column = 4;
+    for (const DafStatisticField& f : kDafStatisticFields) {
+      const double v = r.*f.value;
+      if (std::isfinite(v)) {
+        ins.Bind(column++, v);
+      } else {
+        ins.BindNull(column++);  // daf_statistics_fields.hpp, invariant 2
+      }
+    }
     ins.Run();
   }
   tx.Commit();
@@ -1241,14 +1231,17 @@ ProgressRow StudyStore::Progress() {
 }
 
 std::vector<CellStatsRow> StudyStore::CellStatistics() {
+  std::string statistics;
+  for (const DafStatisticField& f : kDafStatisticFields) {
+    statistics += ", s.";
+    statistics += f.name;
+  }
   Statement s = db_->Prepare(
       "SELECT c.cell_index, e.effect_index, c.road_class, c.load_path, c.traffic, e.label, "
-      "c.speed_kmh, c.vehicle_mass_kg, e.kind, s.n, s.mean, s.std, s.ci95_low, s.ci95_high, "
-      "s.p50, s.p90, s.p95, s.p99, s.max, s.p95_ci_low, s.p95_ci_high, s.p95_upper95, "
-      "s.gumbel_loc, s.gumbel_scale, s.gumbel_ad, s.gumbel_p999 FROM "
-      "cell_effect_stats s JOIN cells c ON c.id = "
-      "s.cell_id JOIN effects e ON e.id = s.effect_id WHERE c.study_id = ? ORDER BY c.cell_index, "
-      "e.effect_index");
+      "c.speed_kmh, c.vehicle_mass_kg, e.kind, s.n" +
+      statistics +
+      " FROM cell_effect_stats s JOIN cells c ON c.id = s.cell_id JOIN effects e ON e.id = "
+      "s.effect_id WHERE c.study_id = ? ORDER BY c.cell_index, e.effect_index");
   s.Bind(1, study_id_);
   std::vector<CellStatsRow> rows;
   auto value = [&](int col) { return s.IsNull(col) ? std::nan("") : s.Double(col); };
@@ -1266,11 +1259,8 @@ std::vector<CellStatsRow> StudyStore::CellStatistics() {
     StatsRow& t = r.stats;
     t.cell_index = r.cell_index, t.effect_index = r.effect_index;
     t.n = static_cast<long>(s.Int(9));
-    t.mean = value(10), t.std = value(11), t.ci95_low = value(12), t.ci95_high = value(13);
-    t.p50 = value(14), t.p90 = value(15), t.p95 = value(16), t.p99 = value(17), t.max = value(18);
-    t.p95_ci_low = value(19), t.p95_ci_high = value(20), t.p95_upper95 = value(21);
-    t.gumbel_loc = value(22), t.gumbel_scale = value(23), t.gumbel_ad = value(24);
-    t.gumbel_p999 = value(25);
+    int column = 10;
+    for (const DafStatisticField& f : kDafStatisticFields) t.*f.value = value(column++);
     rows.push_back(std::move(r));
   }
   return rows;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "daf_statistics_fields.hpp"
 #include "effect_kind.hpp"
 #include "sample_record.hpp"
 #include "schema.hpp"
@@ -74,15 +75,9 @@ struct NewStudy {
 };
 
 // Statistics of the DAF of one effect in one cell (a row of cell_effect_stats).
-struct StatsRow {
+// (daf_statistics_fields.hpp: the statistics, and the one list of them.)
+struct StatsRow : DafStatistics {
   int cell_index = 0, effect_index = 0;
-  long n = 0;
-  double mean = 0, std = 0, ci95_low = 0, ci95_high = 0, p50 = 0, p90 = 0, p95 = 0, p99 = 0,
-         max = 0;
-  // The p95's distribution-free bounds (daf_statistics.hpp); NaN: too few samples.
-  double p95_ci_low = 0, p95_ci_high = 0, p95_upper95 = 0;
-  // The Gumbel fit (daf_statistics.hpp): location, scale, A*^2, 0.999 quantile; NaN: n < 10.
-  double gumbel_loc = 0, gumbel_scale = 0, gumbel_ad = 0, gumbel_p999 = 0;
 };
 
 // Progress of a study as `status` shows it.

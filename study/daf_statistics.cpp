@@ -111,7 +111,8 @@ GumbelFit FitGumbelSorted(const std::vector<double>& values) {
 
 DafSummary Summarise(const std::vector<double>& values) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  DafSummary s{0, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan};
+  DafSummary s;
+  for (const storage::DafStatisticField& f : storage::kDafStatisticFields) s.*f.value = nan;
   s.n = static_cast<long>(values.size());
   if (s.n == 0) return s;
   double sum = 0;

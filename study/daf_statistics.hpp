@@ -25,15 +25,13 @@
 
 #include <vector>
 
+#include "daf_statistics_fields.hpp"
+
 namespace bridgemc::study {
 
-struct DafSummary {
-  long n = 0;
-  // NaN where undefined: everything for n = 0, std and the interval for n = 1.
-  double mean, std, ci95_low, ci95_high, p50, p90, p95, p99, max;
-  double p95_ci_low, p95_ci_high, p95_upper95;
-  double gumbel_loc, gumbel_scale, gumbel_ad, gumbel_p999;
-};
+// The statistics, declared once with their names (storage/daf_statistics_fields.hpp); NaN where
+// undefined: everything for n = 0, std and the interval for n = 1.
+using DafSummary = storage::DafStatistics;
 
 // The Gumbel fit of a sample: location, scale (maximum likelihood), A*^2 and the 0.999 quantile.
 struct GumbelFit {

@@ -242,14 +242,22 @@ long StudyConfig::samples_budget() const {
 namespace {
 constexpr EnumName<RoadSeeding> kSeedings[] = {{RoadSeeding::kByCell, "by_cell"},
                                                {RoadSeeding::kBySample, "by_sample"}};
+constexpr EnumName<RoughnessSampling> kRoughness[] = {
+    {RoughnessSampling::kClassMean, "class_mean"}, {RoughnessSampling::kLogUniform, "log_uniform"}};
 // The cell key of a sample's counter under by_sample: one no cell has (limits::kMaxCells).
 constexpr std::uint32_t kEveryCell = 0xFFFFFFFFu;
 }  // namespace
 
 std::string RoadSeedingName(RoadSeeding seeding) { return NameIn(kSeedings, seeding); }
 
-bool RoadSeedingFromName(const std::string& name, RoadSeeding* seeding) {
-  return ValueIn(kSeedings, name, seeding);
+RoadSeeding RoadSeedingFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kSeedings, name, field);
+}
+
+std::string RoughnessSamplingName(RoughnessSampling r) { return NameIn(kRoughness, r); }
+
+RoughnessSampling RoughnessSamplingFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kRoughness, name, field);
 }
 
 SampleRandom RandomFor(const StudyConfig& config, const Cell& cell, std::uint32_t sample) {
@@ -418,17 +426,9 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
   r.Optional("master_seed", &c.master_seed);
   std::string roughness = "class_mean";
   r.Optional("roughness", &roughness);
-  if (roughness == "class_mean") {
-    c.roughness = RoughnessSampling::kClassMean;
-  } else if (roughness == "log_uniform") {
-    c.roughness = RoughnessSampling::kLogUniform;
-  } else {
-    throw ConfigError("roughness", "must be \"class_mean\" or \"log_uniform\"");
-  }
+  c.roughness = RoughnessSamplingFromName(roughness, r.Path("roughness"));
   if (r.Has("road_seeding")) {
-    const std::string name = r.String("road_seeding");
-    if (!RoadSeedingFromName(name, &c.seeding))
-      throw ConfigError(r.Path("road_seeding"), "must be \"by_sample\" or \"by_cell\"");
+    c.seeding = RoadSeedingFromName(r.String("road_seeding"), r.Path("road_seeding"));
   }
   if (r.Has("stopping")) {
     ObjectReader s = r.Object("stopping");

@@ -25,9 +25,11 @@ enum class RoadSeeding {
   kBySample,  // by sample alone: road k is the same profile (scaled to the cell's A_r) and
               // truck k the same truck in every cell: common random numbers
 };
-// One table of the schemes: JSON name and back.
+// One table each: JSON name and back (ConfigError at `field` for a name not in it).
 std::string RoadSeedingName(RoadSeeding seeding);
-bool RoadSeedingFromName(const std::string& name, RoadSeeding* seeding);
+RoadSeeding RoadSeedingFromName(const std::string& name, const std::string& field);
+std::string RoughnessSamplingName(RoughnessSampling r);
+RoughnessSampling RoughnessSamplingFromName(const std::string& name, const std::string& field);
 
 struct StoppingRule {
   // Stop a cell once the 95 % confidence half-width of its mean DAF is below this at every

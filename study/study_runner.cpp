@@ -69,26 +69,11 @@ std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
   const std::size_t np = store.Effects().size();
   const auto cells = store.Cells();
   auto row = [&](int cell_index, std::size_t p, const std::vector<double>& values) {
-    const DafSummary d = Summarise(values);
-    return storage::StatsRow{cell_index,
-                             static_cast<int>(p),
-                             d.n,
-                             d.mean,
-                             d.std,
-                             d.ci95_low,
-                             d.ci95_high,
-                             d.p50,
-                             d.p90,
-                             d.p95,
-                             d.p99,
-                             d.max,
-                             d.p95_ci_low,
-                             d.p95_ci_high,
-                             d.p95_upper95,
-                             d.gumbel_loc,
-                             d.gumbel_scale,
-                             d.gumbel_ad,
-                             d.gumbel_p999};
+    storage::StatsRow r;
+    static_cast<storage::DafStatistics&>(r) = Summarise(values);
+    r.cell_index = cell_index;
+    r.effect_index = static_cast<int>(p);
+    return r;
   };
   // Every cell's rows, in cell order, those of a cell without samples n = 0; then each cell's
   // from its samples, one cell's samples in memory at a time.

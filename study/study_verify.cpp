@@ -205,25 +205,19 @@ VerifyReport VerifyStudy(storage::StudyStore& store) {
     if (SameBits(x, y)) return true;
     return !exact && std::abs(x - y) <= 1e-12 * std::max(std::abs(x), std::abs(y));
   };
-  // The p95's bounds came with schema 3: a file summarised by an older version stores none
-  // (NULL) until its statistics are recomputed.
-  auto same_bound = [&](double x, double y) {
-    return (!exact && std::isnan(y)) || same_value(x, y);
+  // A statistic added after schema 2 (the p95's bounds with 3, the Gumbel fit with 4): a file
+  // summarised by an older version stores none (NULL) until its statistics are recomputed
+  // (storage/daf_statistics_fields.hpp, invariant 3).
+  auto same_statistic = [&](const storage::DafStatisticField& f, double x, double y) {
+    return (!exact && f.since_version > 2 && std::isnan(y)) || same_value(x, y);
   };
   long differ = 0;
   for (std::size_t i = 0; i < computed.size(); ++i) {
     const auto& a = computed[i];
     const auto& b = stored[i];
-    const bool same =
-        a.cell_index == b.cell_index && a.effect_index == b.effect_index && a.n == b.n &&
-        same_value(a.mean, b.mean) && same_value(a.std, b.std) &&
-        same_value(a.ci95_low, b.ci95_low) && same_value(a.ci95_high, b.ci95_high) &&
-        same_value(a.p50, b.p50) && same_value(a.p90, b.p90) && same_value(a.p95, b.p95) &&
-        same_value(a.p99, b.p99) && same_value(a.max, b.max) &&
-        same_bound(a.p95_ci_low, b.p95_ci_low) && same_bound(a.p95_ci_high, b.p95_ci_high) &&
-        same_bound(a.p95_upper95, b.p95_upper95) && same_bound(a.gumbel_loc, b.gumbel_loc) &&
-        same_bound(a.gumbel_scale, b.gumbel_scale) && same_bound(a.gumbel_ad, b.gumbel_ad) &&
-        same_bound(a.gumbel_p999, b.gumbel_p999);
+    bool same = a.cell_index == b.cell_index && a.effect_index == b.effect_index && a.n == b.n;
+    for (const storage::DafStatisticField& f : storage::kDafStatisticFields)
+      same = same && same_statistic(f, a.*f.value, b.*f.value);
     if (!same && differ++ < 10)
       report.problems.push_back("statistics of " + Where(b) +
                                 " differ from those its samples give");

@@ -18,6 +18,8 @@ constexpr EnumName<DistributionKind> kDistributions[] = {
     {DistributionKind::kLognormal, "lognormal"},
     {DistributionKind::kUniform, "uniform"},
     {DistributionKind::kTruncatedNormal, "truncated_normal"}};
+// vehicle_parameters.inertia as a name: the inertias scaled with the masses, or kept.
+constexpr EnumName<bool> kInertiaChoices[] = {{true, "scaled"}, {false, "fixed"}};
 
 constexpr const char* kFactorNames[kVehicleFactors] = {
     "body_mass",          "inertia",        "suspension_stiffness",
@@ -42,8 +44,8 @@ void LognormalParameters(const Distribution& d, double* mu, double* sigma) {
 
 std::string DistributionName(DistributionKind kind) { return NameIn(kDistributions, kind); }
 
-bool DistributionFromName(const std::string& name, DistributionKind* kind) {
-  return ValueIn(kDistributions, name, kind);
+DistributionKind DistributionFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kDistributions, name, field);
 }
 
 const char* VehicleFactorName(VehicleFactor f) { return kFactorNames[static_cast<int>(f)]; }
@@ -220,8 +222,7 @@ std::vector<double> StoredValues(const VehicleParameters& p, const SampleDraw& d
 Distribution ReadDistribution(ObjectReader r) {
   Distribution d;
   const std::string name = r.String("distribution");
-  if (!DistributionFromName(name, &d.kind))
-    throw ConfigError(r.Path("distribution"), "must be one of " + NamesIn(kDistributions));
+  d.kind = DistributionFromName(name, r.Path("distribution"));
   if (d.kind != DistributionKind::kUniform) {
     d.mean = r.Number("mean");
     d.std = r.Number("std");
@@ -241,13 +242,9 @@ VehicleParameters ReadVehicleParameters(ObjectReader r) {
     if (!r.Has(name)) continue;
     if (i == static_cast<int>(VehicleFactor::kInertia) && r.Raw(name).is_string()) {
       const std::string how = r.Raw(name).get<std::string>();
-      if (how == "scaled") {
-        p.inertia_scaled = true;
-      } else if (how == "fixed") {
-        p.inertia_scaled = false;
-      } else {
-        throw ConfigError(r.Path(name), "must be \"scaled\", \"fixed\" or a distribution");
-      }
+      if (!ValueIn(kInertiaChoices, how, &p.inertia_scaled))
+        throw ConfigError(r.Path(name),
+                          "must be " + QuotedNamesIn(kInertiaChoices, "a distribution"));
       continue;
     }
     p.factors[i] = ReadDistribution(r.Object(name));

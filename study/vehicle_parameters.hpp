@@ -29,7 +29,7 @@ namespace bridgemc::study {
 enum class DistributionKind { kNormal, kLognormal, kUniform, kTruncatedNormal };
 // One table of the kinds: JSON name and back.
 std::string DistributionName(DistributionKind kind);
-bool DistributionFromName(const std::string& name, DistributionKind* kind);
+DistributionKind DistributionFromName(const std::string& name, const std::string& field);
 
 // normal(mean, std); lognormal with that mean and std (of the variable, not of its log);
 // uniform(min, max); truncated_normal: normal(mean, std) restricted to [min, max].

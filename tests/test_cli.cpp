@@ -131,7 +131,7 @@ TEST_CASE("bridgemc simulate refuses bad input with exit code 2 and names it", "
   check("--speed -5", "--speed: must be > 0");
   check("--load-case 4", "run.load_case: there are only 3 load paths");
   check("--road-class Q", "road.class: must be one of A, B, C, D, E, F, G, H");
-  check("--coupling fast", "--coupling: must be direct or iterative");
+  check("--coupling fast", "--coupling: must be \"direct\" or \"iterative\"");
   check("--path 20", "--path: must be on the deck");
   check("--path 0.2", "wheel 4 runs at y = -0.7 m, off the deck");
   check("--dt 0", "solver.dt: must be > 0");

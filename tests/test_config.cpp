@@ -4,6 +4,8 @@
 #include <filesystem>
 
 #include "case_config.hpp"
+#include "enum_names.hpp"
+#include "solver_config.hpp"
 #include "study_config.hpp"
 #include "test_util.hpp"
 
@@ -153,4 +155,22 @@ TEST_CASE("every example case and study of examples/ loads and validates", "[uni
   }
   CHECK(cases >= 3);
   CHECK(studies >= 15);
+}
+
+TEST_CASE("every enum parses through its one table, whose names its message lists", "[unit]") {
+  // enum_names.hpp: the names in a message come from the table, never typed again.
+  enum class Colour { kRed, kGreen, kBlue };
+  static constexpr bridgemc::EnumName<Colour> kColours[] = {
+      {Colour::kRed, "red"}, {Colour::kGreen, "green"}, {Colour::kBlue, "blue"}};
+  CHECK(bridgemc::ParseIn(kColours, "green", "paint") == Colour::kGreen);
+  CHECK_THROWS_WITH(bridgemc::ParseIn(kColours, "Green", "paint"),
+                    "paint: must be \"red\", \"green\" or \"blue\"");
+  CHECK(bridgemc::QuotedNamesIn(kColours, "a number") ==
+        "\"red\", \"green\", \"blue\" or a number");
+  static constexpr bridgemc::EnumName<bool> kOne[] = {{true, "on"}};
+  CHECK(bridgemc::QuotedNamesIn(kOne) == "\"on\"");
+  // The command line parses through the same tables as JSON.
+  CHECK(bridgemc::CouplingFromName("iterative", "--coupling") == bridgemc::Coupling::kIterative);
+  CHECK_THROWS_WITH(bridgemc::ContactModelFromName("sticky", "--contact"),
+                    "--contact: must be \"linear\" or \"unilateral\"");
 }

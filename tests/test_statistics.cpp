@@ -121,7 +121,12 @@ TEST_CASE("road seeding by sample: road k is one profile in every cell, by cell:
   CHECK(resolved["road_seeding"] == "by_sample");
   CHECK(ParseStudyConfig(resolved).seeding == RoadSeeding::kBySample);
   j["road_seeding"] = "by_road";
-  CHECK_THROWS_WITH(ParseStudyConfig(j), Catch::Contains("road_seeding: must be \"by_sample\""));
+  CHECK_THROWS_WITH(ParseStudyConfig(j),
+                    Catch::Contains("road_seeding: must be \"by_cell\" or \"by_sample\""));
+  j.erase("road_seeding");
+  j["roughness"] = "log_normal";
+  CHECK_THROWS_WITH(ParseStudyConfig(j),
+                    Catch::Contains("roughness: must be \"class_mean\" or \"log_uniform\""));
 }
 
 TEST_CASE("the p95's order-statistic bounds cover the true p95 as often as the binomial says",

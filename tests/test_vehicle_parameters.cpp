@@ -120,7 +120,8 @@ TEST_CASE("vehicle parameters: bad distributions are refused with their field", 
       refused(json::parse(R"({"body_mass": {"distribution": "uniform", "min": 1.2, "max": 1.1}})")),
       Catch::Contains("vehicle_parameters.body_mass.max: must be > min"));
   CHECK_THAT(refused(json::parse(R"({"body_mass": {"distribution": "gamma", "mean": 1}})")),
-             Catch::Contains("vehicle_parameters.body_mass.distribution: must be one of"));
+             Catch::Contains("vehicle_parameters.body_mass.distribution: must be \"normal\", "
+                             "\"lognormal\", \"uniform\" or \"truncated_normal\""));
   CHECK_THAT(
       refused(json::parse(R"({"speed_kmh": {"distribution": "normal", "mean": 80, "std": 5}})")),
       Catch::Contains("vehicle_parameters.speed_kmh: must be bounded"));

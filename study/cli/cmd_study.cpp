@@ -317,32 +317,19 @@ Json AtJson(double value, const storage::CellStatsRow& c) {
 Json StatsJson(const storage::CellStatsRow& c) {
   const storage::StatsRow& t = c.stats;
   auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
-  return {{"cell_index", c.cell_index},
-          {"road_class", c.road_class},
-          {"speed_kmh", c.speed_kmh},
-          {"load_path", c.load_path},
-          {"vehicle_mass_kg", c.vehicle_mass_kg},
-          {"traffic", c.traffic},
-          {"effect", c.effect},
-          {"kind", Info(c.kind).name},
-          {"unit", Info(c.kind).unit},
-          {"n", t.n},
-          {"mean", num(t.mean)},
-          {"std", num(t.std)},
-          {"ci95_low", num(t.ci95_low)},
-          {"ci95_high", num(t.ci95_high)},
-          {"p50", num(t.p50)},
-          {"p90", num(t.p90)},
-          {"p95", num(t.p95)},
-          {"p99", num(t.p99)},
-          {"max", num(t.max)},
-          {"p95_ci_low", num(t.p95_ci_low)},
-          {"p95_ci_high", num(t.p95_ci_high)},
-          {"p95_upper95", num(t.p95_upper95)},
-          {"gumbel_loc", num(t.gumbel_loc)},
-          {"gumbel_scale", num(t.gumbel_scale)},
-          {"gumbel_ad", num(t.gumbel_ad)},
-          {"gumbel_p999", num(t.gumbel_p999)}};
+  Json j = {{"cell_index", c.cell_index},
+            {"road_class", c.road_class},
+            {"speed_kmh", c.speed_kmh},
+            {"load_path", c.load_path},
+            {"vehicle_mass_kg", c.vehicle_mass_kg},
+            {"traffic", c.traffic},
+            {"effect", c.effect},
+            {"kind", Info(c.kind).name},
+            {"unit", Info(c.kind).unit},
+            {"n", t.n}};
+  for (const storage::DafStatisticField& f : storage::kDafStatisticFields)
+    j[f.name] = num(t.*f.value);
+  return j;
 }
 
 int Report(const std::vector<std::string>& args) {
@@ -365,20 +352,22 @@ int Report(const std::vector<std::string>& args) {
     const std::vector<storage::CellStatsRow> cells = store->CellStatistics();
     const std::vector<storage::EnvelopeRow> envelope = StudyStore::Envelope(cells);
     if (vm.count("csv") && vm.count("cells")) {
-      std::printf(
-          "cell_index,road_class,speed_kmh,load_path,vehicle_mass_kg,traffic,effect,kind,unit,n,"
-          "mean,std,ci95_low,ci95_high,p50,p90,p95,p99,max,p95_ci_low,p95_ci_high,p95_upper95,"
-          "gumbel_loc,gumbel_scale,gumbel_ad,gumbel_p999\n");
+      std::string header =
+          "cell_index,road_class,speed_kmh,load_path,vehicle_mass_kg,traffic,effect,kind,unit,n";
+      for (const storage::DafStatisticField& f : storage::kDafStatisticFields) {
+        header += ',';
+        header += f.name;
+      }
+      std::printf("%s\n", header.c_str());
       for (const auto& c : cells) {
         const storage::StatsRow& t = c.stats;
-        std::printf(
-            "%d,%s,%g,%s,%g,%s,%s,%s,%s,%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-            "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-            c.cell_index, Csv(c.road_class).c_str(), c.speed_kmh, Csv(c.load_path).c_str(),
-            c.vehicle_mass_kg, Csv(c.traffic).c_str(), Csv(c.effect).c_str(),
-            Csv(Info(c.kind).name).c_str(), Csv(Info(c.kind).unit).c_str(), t.n, t.mean, t.std,
-            t.ci95_low, t.ci95_high, t.p50, t.p90, t.p95, t.p99, t.max, t.p95_ci_low, t.p95_ci_high,
-            t.p95_upper95, t.gumbel_loc, t.gumbel_scale, t.gumbel_ad, t.gumbel_p999);
+        std::printf("%d,%s,%g,%s,%g,%s,%s,%s,%s,%ld", c.cell_index, Csv(c.road_class).c_str(),
+                    c.speed_kmh, Csv(c.load_path).c_str(), c.vehicle_mass_kg,
+                    Csv(c.traffic).c_str(), Csv(c.effect).c_str(), Csv(Info(c.kind).name).c_str(),
+                    Csv(Info(c.kind).unit).c_str(), t.n);
+        for (const storage::DafStatisticField& f : storage::kDafStatisticFields)
+          std::printf(",%.17g", t.*f.value);
+        std::printf("\n");
       }
       return kOk;
     }

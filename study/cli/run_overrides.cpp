@@ -70,24 +70,10 @@ RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* c) {
       c->road.phases.push_back(AsNumber(j[i], IndexPath(file, i)));
     if (!vm.count("terms")) c->road.terms = 0;
   }
-  if (vm.count("coupling")) {
-    const std::string s = vm["coupling"].as<std::string>();
-    if (s == "direct")
-      c->solver.coupling = Coupling::kDirect;
-    else if (s == "iterative")
-      c->solver.coupling = Coupling::kIterative;
-    else
-      throw UsageError("--coupling: must be direct or iterative");
-  }
-  if (vm.count("contact")) {
-    const std::string s = vm["contact"].as<std::string>();
-    if (s == "linear")
-      c->contact.model = ContactModel::kLinear;
-    else if (s == "unilateral")
-      c->contact.model = ContactModel::kUnilateral;
-    else
-      throw UsageError("--contact: must be linear or unilateral");
-  }
+  if (vm.count("coupling"))
+    c->solver.coupling = CouplingFromName(vm["coupling"].as<std::string>(), "--coupling");
+  if (vm.count("contact"))
+    c->contact.model = ContactModelFromName(vm["contact"].as<std::string>(), "--contact");
   if (vm.count("patch")) c->contact.patch_length = vm["patch"].as<double>();
   RunChoice choice;
   if (vm.count("mass")) {
