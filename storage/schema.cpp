@@ -89,10 +89,11 @@ std::string StatisticsAddedSql(int version) {
   return sql;
 }
 
-// daf_stats' statistics after its cell and effect columns: each later version's on a line.
-std::string LaterStatisticsOfView() {
+// daf_stats' statistics after its cell and effect columns: each later version's on a line, up
+// to `version`'s (a file of an older version keeps its view as that version made it).
+std::string LaterStatisticsOfView(int version) {
   std::string sql;
-  for (int v = 3; v <= kSchemaVersion; ++v) {
+  for (int v = 3; v <= version; ++v) {
     const std::string group = StatisticsOf(v, "s.");
     if (group.empty()) continue;
     sql += ",\n       ";
@@ -198,18 +199,17 @@ CREATE INDEX commits_by_study ON commits (study_id, at_unix);
 
 }  // namespace
 
-// Every view of the current version but sample_effects (ResultsViewSql()), by name: derived,
-// so a migration drops the old ones and makes these, and a reader of a file it does not trust
-// makes them as temporary views of the same names (invariant 9).
-const std::vector<ViewDefinition>& ViewList() {
-  static const std::vector<ViewDefinition> views = {
+namespace {
+
+std::vector<ViewDefinition> MakeViewList(int version) {
+  return {
       {"daf_stats", R"sql(CREATE VIEW daf_stats AS
 SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg,
        CASE WHEN e.kind = 'deflection' THEN e.label END AS point,
        s.n, )sql" + StatisticsOf(2, "s.") +
                         R"sql(,
        e.label AS effect, e.kind, e.unit, e.effect_index, c.traffic, c.cell_index)sql" +
-                        LaterStatisticsOfView() + R"sql(
+                        LaterStatisticsOfView(version) + R"sql(
 FROM cell_effect_stats s
 JOIN cells c ON c.id = s.cell_id
 JOIN effects e ON e.id = s.effect_id)sql"},
@@ -266,7 +266,17 @@ JOIN samples s ON s.id = sp.sample_id
 JOIN cells c ON c.id = s.cell_id
 JOIN parameters p ON p.id = sp.parameter_id)sql"},
   };
-  return views;
+}
+
+}  // namespace
+
+const std::vector<ViewDefinition>& ViewList(int version) {
+  static const auto lists = [] {
+    std::array<std::vector<ViewDefinition>, kSchemaVersion + 1> l;
+    for (int v = kPackedResultsVersion; v <= kSchemaVersion; ++v) l[v] = MakeViewList(v);
+    return l;
+  }();
+  return lists[std::clamp(version, kPackedResultsVersion, kSchemaVersion)];
 }
 
 int ResultColumns(int effects) { return std::clamp(effects, 1, kEffectsPerRow); }
@@ -363,9 +373,9 @@ std::string ResultsViewSql(int effects) {
          ResultsViewStatement(effects) + ";\n";
 }
 
-std::string ViewsSql() {
+std::string ViewsSql(int version) {
   std::string sql;
-  for (const ViewDefinition& v : ViewList()) {
+  for (const ViewDefinition& v : ViewList(version)) {
     sql += '\n';  // (piece by piece: GCC 12 warns falsely of -Wrestrict on "\n" + std::string)
     sql += v.sql;
     sql += ";\n";
@@ -391,31 +401,39 @@ std::string TemporaryViewsSql(int effects, const std::vector<std::string>& skip)
   return sql;
 }
 
-std::string SchemaSql(int effects) {
-  return TablesSql() + ResultsTableSql(effects) + ResultsViewSql(effects) + ViewsSql();
+std::string SchemaSql(int effects, int version) {
+  return TablesSql() + ResultsTableSql(effects) + ResultsViewSql(effects) + ViewsSql(version);
 }
 
 const std::string& MigrateSql(int version) {
-  // Version 3 added cells.traffic, the p95's bounds and the parameters tables; version 4 the
-  // Gumbel fit's columns; version 6 the digest and the checksums (NULL here: the store computes
-  // them, invariant 10).
-  static const std::string v3 = R"sql(
-ALTER TABLE cells ADD COLUMN traffic TEXT NOT NULL DEFAULT '';
-)sql" + StatisticsAddedSql(3) + ParametersTablesSql();
-  static const std::string v4 = StatisticsAddedSql(4);
-  static const std::string v6 = R"sql(
-ALTER TABLE studies ADD COLUMN config_digest TEXT;
-ALTER TABLE samples ADD COLUMN checksum INTEGER;
-)sql";
-  static const std::string views = [] {
-    std::string sql;
-    for (const ViewDefinition& v : ViewList())
-      sql += "DROP VIEW IF EXISTS " + std::string(v.name) + ";\n";
-    return sql + ViewsSql();
+  // Each version's step: version 3 added cells.traffic and the parameters tables; version 5
+  // packed the results (the store's: MigrateResults); version 6 the digest and the checksums
+  // (NULL here: the store computes them, invariant 10); and every version the statistics it
+  // added (daf_statistics_fields.hpp: the p95's bounds with 3, the Gumbel fit with 4). Then the
+  // views are made again, of this version.
+  static const std::array<std::string, kSchemaVersion + 1> steps = [] {
+    std::array<std::string, kSchemaVersion + 1> own;
+    own[3] = "\nALTER TABLE cells ADD COLUMN traffic TEXT NOT NULL DEFAULT '';\n";
+    own[6] =
+        "\nALTER TABLE studies ADD COLUMN config_digest TEXT;\nALTER TABLE samples ADD COLUMN "
+        "checksum INTEGER;\n";
+    for (int v = 3; v <= kSchemaVersion; ++v) own[v] += StatisticsAddedSql(v);
+    own[3] += ParametersTablesSql();
+    return own;
   }();
-  static const std::string from2 = v3 + v4 + v6 + views, from3 = v4 + v6 + views,
-                           from4 = v6 + views, from5 = v6;
-  return version == 2 ? from2 : version == 3 ? from3 : version == 4 ? from4 : from5;
+  static const std::array<std::string, kSchemaVersion + 1> from = [] {
+    std::string views;
+    for (const ViewDefinition& v : ViewList())
+      views += "DROP VIEW IF EXISTS " + std::string(v.name) + ";\n";
+    views += ViewsSql();
+    std::array<std::string, kSchemaVersion + 1> sql;
+    for (int old = 2; old < kSchemaVersion; ++old) {
+      for (int v = old + 1; v <= kSchemaVersion; ++v) sql[old] += steps[v];
+      sql[old] += views;
+    }
+    return sql;
+  }();
+  return from[std::clamp(version, 2, kSchemaVersion)];
 }
 
 const std::string& OldVersionViewsSql(int version) {
@@ -435,8 +453,21 @@ SELECT *)sql" + NullStatisticsAfter(2) +
   // Version 3 lacks only the Gumbel columns.
   static const std::string v3 = "\nCREATE TEMP VIEW cell_effect_stats AS\nSELECT *" +
                                 NullStatisticsAfter(3) + " FROM main.cell_effect_stats;\n";
-  static const std::string none;
-  return version == 4 ? none : version == 3 ? v3 : version == 2 ? v2 : common;
+  // Versions 4 and later lack the statistics added after them, if any (none so far).
+  static const std::array<std::string, kSchemaVersion + 1> later = [] {
+    std::array<std::string, kSchemaVersion + 1> sql;
+    for (int v = 4; v <= kSchemaVersion; ++v) {
+      const std::string nulls = NullStatisticsAfter(v);
+      if (!nulls.empty())
+        sql[v] = "\nCREATE TEMP VIEW cell_effect_stats AS\nSELECT *" + nulls +
+                 " FROM main.cell_effect_stats;\n";
+    }
+    return sql;
+  }();
+  return version >= 4   ? later[std::min(version, kSchemaVersion)]
+         : version == 3 ? v3
+         : version == 2 ? v2
+                        : common;
 }
 
 const std::string& Version1ViewsSql() {

@@ -85,8 +85,10 @@ std::string ResultColumnList(int effects, const std::string& prefix, bool daf_on
 // sample_id, part, then 5 K values.
 std::string ResultsInsertSql(const std::string& table, int effects);
 
-// The DDL of version kSchemaVersion (tables, indexes, views) for a study of `effects` effects.
-std::string SchemaSql(int effects);
+// The DDL of version kSchemaVersion (tables, indexes, views) for a study of `effects` effects;
+// with the views of `version` (5 or later), which a file of that version has (its tables are
+// compared by their columns: schema_objects.cpp).
+std::string SchemaSql(int effects, int version = kSchemaVersion);
 // sample_results for a study of `effects` effects (temporary: temp.sample_results, without the
 // foreign key, which a read-only connection fills from an old file), and the view
 // sample_effects over it.
@@ -100,21 +102,24 @@ struct ViewDefinition {
   const char* name;
   std::string sql;
 };
-const std::vector<ViewDefinition>& ViewList();
-// Every view of ViewList(), as SQL that makes them.
-std::string ViewsSql();
+// The views of `version` (5 or later; the statistics daf_stats shows are those the version has).
+const std::vector<ViewDefinition>& ViewList(int version = kSchemaVersion);
+// Every view of ViewList(version), as SQL that makes them.
+std::string ViewsSql(int version = kSchemaVersion);
 // Every view of the schema (sample_effects and ViewList()) as a temporary view of the same name,
 // which shadows the file's own for this connection (invariant 9), but those named in `skip` (an
 // old file's tables of those names, or its shims'). Drops a temporary view of the name first.
 std::string TemporaryViewsSql(int effects, const std::vector<std::string>& skip);
-// Brings a version-2 to -5 file's other tables to version 6: (from 2) cells.traffic (''),
-// the p95's bounds, the parameters tables (empty); (from 2 or 3) the Gumbel fit's columns (NULL
-// until the statistics are recomputed); (from 2 to 4) the views made again; (all) the columns of
-// the digest and the checksums, NULL. The results' table and the checksums are the store's to
-// migrate (they need the effects and every sample).
+// Brings a version-2 to -5 file's other tables to version 6, a step per version: (from 2)
+// cells.traffic (''), the p95's bounds, the parameters tables (empty); (from 2 or 3) the Gumbel
+// fit's columns (NULL until the statistics are recomputed); (all) the columns of the digest and
+// the checksums, NULL, any statistic added since (daf_statistics_fields.hpp), and the views made
+// again. The results' table and the checksums are the store's to migrate (they need the effects
+// and every sample).
 const std::string& MigrateSql(int version);
-// Temporary views that show what later versions added for a read-only file of version 1, 2 or 3:
-// cells with traffic '', the parameters tables empty, the p95's bounds and the Gumbel fit NULL.
+// Temporary views that show what later versions added for a read-only file of an older version:
+// cells with traffic '', the parameters tables empty, the p95's bounds and the Gumbel fit NULL,
+// any statistic added after its version NULL.
 // (TemporaryViewsSql makes the schema's views over them.)
 const std::string& OldVersionViewsSql(int version);
 // Temporary views that show a version-1 file as version 2 to this connection (effects,

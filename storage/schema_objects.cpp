@@ -5,6 +5,7 @@
 #include <set>
 #include <tuple>
 
+#include "daf_statistics_fields.hpp"
 #include "schema.hpp"
 
 namespace bridgemc::storage {
@@ -136,12 +137,16 @@ std::vector<std::string> CheckSchemaObjects(Database& db, int version) {
     return problems;
   }
   Database reference(":memory:", Database::Mode::kReadWriteCreate);
-  reference.Exec(SchemaSql(static_cast<int>(std::clamp<std::int64_t>(effects, 0, 1000000))));
+  reference.Exec(
+      SchemaSql(static_cast<int>(std::clamp<std::int64_t>(effects, 0, 1000000)), version));
   std::map<std::string, Object> want;
   for (const Object& o : Objects(reference, "main")) want[o.name] = o;
-  // Version 6's additions, absent from a version-5 file.
-  const std::set<std::pair<std::string, std::string>> added_in_6 = {{"studies", "config_digest"},
-                                                                    {"samples", "checksum"}};
+  // The columns added after the file's version: version 6's digest and checksums, and the
+  // statistics (daf_statistics_fields.hpp).
+  std::set<std::pair<std::string, std::string>> added_later;
+  if (version < 6) added_later = {{"studies", "config_digest"}, {"samples", "checksum"}};
+  for (const DafStatisticField& f : kDafStatisticFields)
+    if (f.since_version > version) added_later.insert({"cell_effect_stats", f.name});
   std::set<std::string> seen;
   for (const Object& o : found) {
     if (SqliteOwn(o)) continue;
@@ -165,11 +170,8 @@ std::vector<std::string> CheckSchemaObjects(Database& db, int version) {
     }
     if (o.type == "table") {
       Columns expected = ColumnsOf(reference, "main", o.name);
-      if (version < kSchemaVersion) {
-        for (auto it = expected.begin(); it != expected.end();) {
-          it = added_in_6.count({o.name, std::get<0>(*it)}) ? expected.erase(it) : std::next(it);
-        }
-      }
+      for (auto it = expected.begin(); it != expected.end();)
+        it = added_later.count({o.name, std::get<0>(*it)}) ? expected.erase(it) : std::next(it);
       const Columns have = ColumnsOf(db, "main", o.name);
       if (have != expected) {
         std::vector<std::string> missing, extra;

@@ -385,7 +385,7 @@ void StudyStore::CheckStructure(std::vector<std::string>* all) {
       return;
     }
   }
-  if (version_ < kPackedResultsVersion && !old_views_) {
+  if (version_ < kSchemaVersion && !old_views_) {
     db_->Exec(OldVersionViewsSql(version_));
     old_views_ = true;
   }
