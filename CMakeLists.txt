@@ -18,7 +18,12 @@ option(BRIDGEMC_MPI "Build the MPI study runner when MPI is found" ON)
 # and libFuzzer's coverage, the fuzz targets of tests/fuzz, and their ctest tests (label "fuzz").
 option(BRIDGEMC_FUZZ "Build the libFuzzer targets with ASan and UBSan (Clang)" OFF)
 
+option(BRIDGEMC_WERROR "Treat warnings as errors (the test suite and CI build with it)" OFF)
+
 add_compile_options(-Wall -Wextra)
+if(BRIDGEMC_WERROR)
+  add_compile_options(-Werror)
+endif()
 # No implicit fused multiply-adds: GCC contracts a * b + c even in ISO mode, and a vector loop and
 # its scalar tail (or two batch widths) could then round differently. The engine writes each
 # fused multiply-add it wants as std::fma, exactly rounded on every CPU, so a sample's bits never

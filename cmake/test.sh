@@ -5,9 +5,9 @@
 # fuzzes each target for 10 minutes.
 set -eu
 cd "$(dirname "$0")/.."
-./cmake/build.sh
+./cmake/build.sh -DBRIDGEMC_WERROR=ON
 ctest --test-dir build -j "$(nproc)" --output-on-failure
-cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DBRIDGEMC_FUZZ=ON -DBRIDGEMC_TESTS=OFF \
+cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DBRIDGEMC_FUZZ=ON -DBRIDGEMC_TESTS=OFF -DBRIDGEMC_WERROR=ON \
   -DBRIDGEMC_NATIVE=OFF -DBRIDGEMC_MPI=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-fuzz -j "$(nproc)"
 ctest --test-dir build-fuzz -j "$(nproc)" -L fuzz --output-on-failure

@@ -579,7 +579,8 @@ RunReport RunStudyOnRanks(MpiWorld& world, storage::StudyStore& store, const Stu
                  "bridgemc study: %s\nbridgemc study: a worker rank did not answer; "
                  "ending the job\n",
                  report.message.c_str());
-    world.Abort(report.outcome == RunReport::kInterrupted ? 130 : 1);
+    world.Abort(ExitCodeOf(report.outcome == Outcome::kInterrupted ? Outcome::kInterrupted
+                                                                   : Outcome::kWorkerFault));
   }
   return report;
 }

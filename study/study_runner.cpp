@@ -220,7 +220,7 @@ RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, lo
   std::ostringstream msg;
   const std::string resume = "resume with: " + resume_command;
   if (writer.failed()) {
-    report.outcome = RunReport::kStorageError;
+    report.outcome = Outcome::kFileError;
     report.storage_condition = writer.disk_full_or_read_only();
     msg << "the study file cannot be written: " << writer.error()
         << "\nno committed sample is lost; when the file is writable again, " << resume;
@@ -244,24 +244,24 @@ RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, lo
     report.samples_run = store.SamplesDone() - done_before;
     report.sims_per_s = wall > 0 ? writer.submitted() / wall : 0;
     if (!fault.empty()) {
-      report.outcome = RunReport::kWorkerFault;
+      report.outcome = Outcome::kWorkerFault;
       store.MarkState(StudyState::kInterrupted, fault);
       UpdateStatistics(store);
       msg << "the run failed: " << fault << "\nno committed sample is lost; " << resume;
     } else if (const int sig = PendingSignal(); sig != 0) {
-      report.outcome = RunReport::kInterrupted;
+      report.outcome = Outcome::kInterrupted;
       store.MarkState(StudyState::kInterrupted, SignalReason(sig));
       UpdateStatistics(store);
       msg << "interrupted: " << store.SamplesDone() << " samples are in the file; " << resume;
     } else {
-      report.outcome = RunReport::kComplete;
+      report.outcome = Outcome::kComplete;
       UpdateStatistics(store);
       store.MarkState(StudyState::kComplete);
       msg << "study complete: " << report.samples_run << " samples stored in " << wall << " s ("
           << report.sims_per_s << " sims/s " << where << ")";
     }
   } catch (const storage::SqliteError& e) {
-    report.outcome = RunReport::kStorageError;
+    report.outcome = Outcome::kFileError;
     report.storage_condition = e.disk_full() || e.read_only() || e.io_error();
     msg.str("");
     msg << "the study file cannot be written: " << e.what()

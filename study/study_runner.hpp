@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "case_runner.hpp"
+#include "outcome.hpp"
 #include "study_config.hpp"
 #include "study_store.hpp"
 
@@ -34,8 +35,9 @@ struct RunOptions {
 };
 
 struct RunReport {
-  // kWorkerFault: a study on MPI lost a rank or had a record refused (cluster_runner.hpp).
-  enum Outcome { kComplete, kInterrupted, kStorageError, kWorkerFault } outcome = kComplete;
+  // kComplete, kInterrupted, kFileError (the file could not be written) or kWorkerFault (a study
+  // on MPI lost a rank or had a record refused: cluster_runner.hpp); outcome.hpp.
+  Outcome outcome = Outcome::kComplete;
   std::string message;             // for the user
   long samples_run = 0;            // samples made by this run
   double wall_s = 0;               // the parallel phase

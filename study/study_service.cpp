@@ -40,20 +40,7 @@ ServiceResult Execute(StudyStore& store, const StudyConfig& config, const StudyP
   r.report =
       options.run ? options.run(store, config, plan, opt) : RunStudy(store, config, plan, opt);
   r.message = r.report.message;
-  switch (r.report.outcome) {
-    case RunReport::kComplete:
-      r.outcome = Outcome::kComplete;
-      break;
-    case RunReport::kInterrupted:
-      r.outcome = Outcome::kInterrupted;
-      break;
-    case RunReport::kStorageError:
-      r.outcome = Outcome::kFileError;
-      break;
-    case RunReport::kWorkerFault:
-      r.outcome = Outcome::kWorkerFault;
-      break;
-  }
+  r.outcome = r.report.outcome;
   // The lock keeps other bridgemc processes away, not `rm`: a file removed or replaced under a
   // running study took its results with it, and "complete" would be a lie.
   if (!store.IsAt(db))

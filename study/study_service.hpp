@@ -19,16 +19,6 @@
 
 namespace bridgemc::study {
 
-enum class Outcome {
-  kComplete,     // every needed sample is stored (exit 0)
-  kNothingToDo,  // resume of a complete study (exit 0)
-  kInterrupted,  // SIGINT or SIGTERM; resumable (exit 130)
-  kBadInput,     // the study or the command (exit 2)
-  kFileError,    // the study file cannot be read, written or trusted (exit 3)
-  kHeld,         // another process runs this study (exit 4)
-  kWorkerFault,  // on MPI: a rank was lost or sent what was refused; resumable (exit 1)
-};
-
 struct ServiceResult {
   Outcome outcome = Outcome::kComplete;
   std::string message;                // for the user: the result, or what went wrong

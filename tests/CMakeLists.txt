@@ -1,8 +1,10 @@
 # The test suite: Catch2 (Debian's v2, header only), one ctest test per test case.
-# Labels: "unit" (fast checks of one part), "physics" (model against an independent result),
-# "study" (the study service and its file), "cli" (the program as a user runs it), "mpi" (a study
-# on mpirun's ranks; built when MPI is found), "long" (long checks; CI runs them in a short form unless
-# BRIDGEMC_LONG=1 is set, which the README explains).
+# Labels, each with the budget of one of its tests (seconds, on a loaded two-core CI machine; the
+# test's ctest TIMEOUT, cmake/CatchTestsWithLabels.cmake): "unit" (fast checks of one part, 30),
+# "physics" (model against an independent result, 120), "study" (the study service and its file,
+# 180), "cli" (the program as a user runs it, 180), "hostile" (sweeps of hostile input, 180),
+# "mpi" (a study on mpirun's ranks; built when MPI is found, 300), "long" (long checks, 3600; CI
+# runs them in a short form unless BRIDGEMC_LONG=1 is set, which the README explains).
 find_package(Catch2 2 REQUIRED)
 
 add_executable(bridgemc_tests
@@ -62,7 +64,7 @@ endif()
 set(ctest_file "${CMAKE_CURRENT_BINARY_DIR}/bridgemc_tests_list.cmake")
 add_custom_command(TARGET bridgemc_tests POST_BUILD
   COMMAND ${CMAKE_COMMAND} -D TEST_EXECUTABLE=$<TARGET_FILE:bridgemc_tests> -D CTEST_FILE=${ctest_file}
-          -D TEST_LABELS=unit,physics,study,cli,long,mpi -D TEST_TIMEOUT=600
+          -D TEST_BUDGETS=unit=30,physics=120,study=180,cli=180,hostile=180,mpi=300,long=3600
           -P ${PROJECT_SOURCE_DIR}/cmake/CatchTestsWithLabels.cmake
   BYPRODUCTS ${ctest_file}
   VERBATIM)
@@ -74,4 +76,4 @@ add_test(NAME "hostile sweep: every kind of bad input is refused cleanly or runs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_sweep.py
                  --bridgemc ${test_program} --ctest --jobs 1)
 set_tests_properties("hostile sweep: every kind of bad input is refused cleanly or runs cleanly"
-                     PROPERTIES LABELS "long;cli" TIMEOUT 3600)
+                     PROPERTIES LABELS "long;cli;hostile" TIMEOUT 3600)

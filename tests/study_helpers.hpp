@@ -123,10 +123,10 @@ inline bool Identical(const std::vector<StatsRow>& a, const std::vector<StatsRow
 // Runs `study` into one.sqlite on one thread and two.sqlite on two threads in `dir`; true when
 // both complete with bit-identical statistics.
 inline bool SameOnOneAndTwoThreads(const testutil::TempDir& dir, const json& study) {
-  const bool done = RunInProcess(dir.File("one.sqlite"), study, 1).outcome ==
-                        bridgemc::study::RunReport::kComplete &&
-                    RunInProcess(dir.File("two.sqlite"), study, 2).outcome ==
-                        bridgemc::study::RunReport::kComplete;
+  const bool done =
+      RunInProcess(dir.File("one.sqlite"), study, 1).outcome ==
+          bridgemc::study::Outcome::kComplete &&
+      RunInProcess(dir.File("two.sqlite"), study, 2).outcome == bridgemc::study::Outcome::kComplete;
   return done && Identical(DafStats(dir.File("one.sqlite")), DafStats(dir.File("two.sqlite")));
 }
 

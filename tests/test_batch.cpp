@@ -131,7 +131,7 @@ TEST_CASE("a study's samples are the same bits at batch 1, 3, 8 and 16, on 1 or 
   // 13 samples a cell: batches of 3 and 8 end short; four cells interleave.
   json s = studytest::Study(13, {"B", "C"}, {80.0, 100.0});
   REQUIRE(studytest::RunInProcess(dir.File("b1.sqlite"), s, 1, nullptr, true, {}, {}, 1).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   const auto reference = studytest::SamplePoints(dir.File("b1.sqlite"));
   REQUIRE(reference.size() == 4 * 13 * 15);
   const struct { int batch, threads; } runs[] = {{3, 2}, {8, 1}, {8, 2}, {16, 2}};
@@ -140,7 +140,7 @@ TEST_CASE("a study's samples are the same bits at batch 1, 3, 8 and 16, on 1 or 
     const std::string db =
         dir.File("b" + std::to_string(r.batch) + "t" + std::to_string(r.threads));
     REQUIRE(studytest::RunInProcess(db, s, r.threads, nullptr, true, {}, {}, r.batch).outcome ==
-            study::RunReport::kComplete);
+            study::Outcome::kComplete);
     CHECK(studytest::Identical(studytest::SamplePoints(db), reference));
   }
   // Interrupted (a write fails part-way), then resumed at another batch and thread count.
@@ -150,10 +150,10 @@ TEST_CASE("a study's samples are the same bits at batch 1, 3, 8 and 16, on 1 or 
   const auto broken = studytest::RunInProcess(
       db, s, 2, faultvfs::Name(), false, [] { faultvfs::FailAfter(12, SQLITE_FULL); }, {}, 8);
   faultvfs::Disarm();
-  REQUIRE(broken.outcome == study::RunReport::kStorageError);
+  REQUIRE(broken.outcome == study::Outcome::kFileError);
   CHECK(studytest::SamplePoints(db).size() < reference.size());
   REQUIRE(studytest::RunInProcess(db, s, 1, nullptr, false, {}, {}, 3).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   CHECK(studytest::Identical(studytest::SamplePoints(db), reference));
 }
 
@@ -162,7 +162,7 @@ TEST_CASE("simulate --phases of a study sample's phases prints that sample's num
   json s = studytest::Study(5, {"C"}, {100.0});
   const std::string db = dir.File("s.sqlite");
   REQUIRE(studytest::RunInProcess(db, s, 2, nullptr, true, {}, {}, 8).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   const auto stored = studytest::SamplePoints(db);
   const auto config = study::ParseStudyConfig(s);
   const int terms = config.base.road.EffectiveTerms(config.base.deck.length());

@@ -482,7 +482,8 @@ TEST_CASE("the samples a run reports are the samples status counts", "[study][cl
 // The sweep: every numeric value of the paper's case replaced by each hostile value, read in
 // process. Each must be refused with a message that names the field, or run to a finite DAF, or
 // fail with its reason; nothing may crash, hang or come back as DAF 0.
-TEST_CASE("every numeric field of a case at -1, 0, 1e308, 1e-300, 1e999 and a string", "[unit]") {
+TEST_CASE("every numeric field of a case at -1, 0, 1e308, 1e-300, 1e999 and a string",
+          "[hostile]") {
   const json paper = testutil::PaperJson();
   std::vector<std::pair<json::json_pointer, std::string>> fields;
   std::function<void(const json&, const json::json_pointer&, const std::string&)> walk =

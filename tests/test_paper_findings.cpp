@@ -34,8 +34,7 @@ TEST_CASE(
   testutil::TempDir dir;
   const json s = Reduced(
       {{"A_r", {0}}, {"road_classes", {"A"}}, {"speeds_kmh", {100}}, {"load_cases", {1}}}, 24);
-  REQUIRE(studytest::RunInProcess(dir.File("f.sqlite"), s, 2).outcome ==
-          study::RunReport::kComplete);
+  REQUIRE(studytest::RunInProcess(dir.File("f.sqlite"), s, 2).outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("f.sqlite"), true);
   for (const std::string road : {"smooth", "A"}) {
     for (int span = 1; span <= 3; ++span) {
@@ -58,8 +57,7 @@ TEST_CASE("paper finding: the DAF against speed has a local peak between 110 and
   std::vector<double> speeds;
   for (int v = 100; v <= 170; ++v) speeds.push_back(v);
   const json s = Reduced({{"A_r", {0}}, {"speeds_kmh", speeds}, {"load_cases", {1, 3}}}, 50);
-  REQUIRE(studytest::RunInProcess(dir.File("p.sqlite"), s, 2).outcome ==
-          study::RunReport::kComplete);
+  REQUIRE(studytest::RunInProcess(dir.File("p.sqlite"), s, 2).outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("p.sqlite"), true);
   CHECK(store->SamplesDone() == 2 * 71);  // the smooth road ran once per cell, not 50 times
   for (const std::string path : {"case 1", "case 3"}) {
@@ -85,8 +83,7 @@ TEST_CASE("paper finding: a rougher road raises the mean DAF", "[physics][study]
                           {"speeds_kmh", {100}},
                           {"load_cases", {3}}},
                          30);
-  REQUIRE(studytest::RunInProcess(dir.File("r.sqlite"), s, 2).outcome ==
-          study::RunReport::kComplete);
+  REQUIRE(studytest::RunInProcess(dir.File("r.sqlite"), s, 2).outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("r.sqlite"), true);
   for (const std::string point : {"S1G3", "S2G3", "S3G3", "S2G1"}) {
     const double smooth = Mean(*store, "smooth", 100, "case 3", point),

@@ -46,7 +46,7 @@ TEST_CASE("daf_stats agrees with an independent computation from sample_effects"
   testutil::TempDir dir;
   const std::string db = dir.File("s.sqlite");
   const auto r = studytest::RunInProcess(db, studytest::Study(41, {"B", "C"}, {80.0, 120.0}), 2);
-  REQUIRE(r.outcome == study::RunReport::kComplete);
+  REQUIRE(r.outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(db, true);
   auto& sql = store->db();
   // Independently: gather per (cell, point) with SQL, then nth_element quantiles, Welford std.
@@ -134,7 +134,7 @@ TEST_CASE("a run that fails is stored as failed with its reason, and the study g
   };
   const auto r =
       studytest::RunInProcess(dir.File("f.sqlite"), s, 2, nullptr, true, {}, fail_second);
-  REQUIRE(r.outcome == study::RunReport::kComplete);
+  REQUIRE(r.outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("f.sqlite"), true);
   auto& sql = store->db();
   CHECK(
@@ -189,9 +189,9 @@ TEST_CASE("with roads seeded by sample, a part of a grid is that part of the who
        whole = studytest::Study(6, {"A", "B"}, {80.0, 100.0});
   part["road_seeding"] = whole["road_seeding"] = "by_sample";
   REQUIRE(studytest::RunInProcess(dir.File("part.sqlite"), part, 1).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   REQUIRE(studytest::RunInProcess(dir.File("whole.sqlite"), whole, 2).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   // The one cell of each file, without its cell_index (its place in the grid differs).
   auto cell = [](const std::string& file) {
     auto rows = studytest::SampleEffects(file, "c.road_class = 'B' AND c.speed_kmh = 100");
@@ -207,8 +207,7 @@ TEST_CASE("log-uniform roughness stays within its ISO class", "[study]") {
   testutil::TempDir dir;
   json s = studytest::Study(30, {"C"}, {100.0});
   s["roughness"] = "log_uniform";
-  REQUIRE(studytest::RunInProcess(dir.File("l.sqlite"), s, 2).outcome ==
-          study::RunReport::kComplete);
+  REQUIRE(studytest::RunInProcess(dir.File("l.sqlite"), s, 2).outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("l.sqlite"), true);
   auto q = store->db().Prepare("SELECT MIN(A_r), MAX(A_r), COUNT(DISTINCT A_r) FROM samples");
   q.Step();
@@ -232,7 +231,7 @@ TEST_CASE("files that are not bridgemc studies of this schema are refused", "[st
   CHECK_THROWS_WITH(storage::StudyStore::Open(dir.File("text.sqlite"), false),
                     Catch::Contains("not a bridgemc study file"));
   REQUIRE(studytest::RunInProcess(dir.File("v.sqlite"), studytest::Study(2), 1).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   {
     storage::Database db(dir.File("v.sqlite"), storage::Database::Mode::kReadWrite);
     db.Exec("PRAGMA user_version = 7");
@@ -251,7 +250,7 @@ TEST_CASE("a full disk or a read-only file stops the study, and nothing committe
   // Commits by count (every 4 samples), not by time.
   s["writer"] = {{"batch_samples", 4}, {"batch_seconds", 3600}};
   REQUIRE(studytest::RunInProcess(dir.File("base.sqlite"), s, 2).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   const auto baseline = studytest::DafStats(dir.File("base.sqlite"));
   const char* vfs = faultvfs::Name();
   // How many writes an undisturbed run makes through the VFS: the faults fall at fractions of
@@ -263,7 +262,7 @@ TEST_CASE("a full disk or a read-only file stops the study, and nothing committe
                                 study::DescribeNewStudy(config, s.dump()));
     REQUIRE(studytest::RunInProcess(dir.File("count.sqlite"), s, 2, vfs, false, [] {
               faultvfs::FailAfter(1L << 40, SQLITE_FULL);
-            }).outcome == study::RunReport::kComplete);
+            }).outcome == study::Outcome::kComplete);
     writes = faultvfs::Writes();
     faultvfs::Disarm();
   }
@@ -282,13 +281,13 @@ TEST_CASE("a full disk or a read-only file stops the study, and nothing committe
       const auto r =
           studytest::RunInProcess(db, s, 2, vfs, false, [&] { faultvfs::FailAfter(after, code); });
       faultvfs::Disarm();
-      CHECK(r.outcome == study::RunReport::kStorageError);
+      CHECK(r.outcome == study::Outcome::kFileError);
       CHECK(r.storage_condition);
       CHECK_THAT(r.message, Catch::Contains("cannot be written") &&
                                 Catch::Contains("no committed sample is lost"));
       CheckInvariants(db);
       const auto resumed = studytest::RunInProcess(db, s, 2, nullptr, false);
-      CHECK(resumed.outcome == study::RunReport::kComplete);
+      CHECK(resumed.outcome == study::Outcome::kComplete);
       CheckInvariants(db);
       CHECK(studytest::Identical(studytest::DafStats(db), baseline));
     }
@@ -336,8 +335,7 @@ TEST_CASE("a smooth road is deterministic: its cells run one sample", "[study]")
   s["grid"] = {{"A_r", {0, 2e-5}}, {"speeds_kmh", {90, 110}}, {"load_cases", {3}}};
   const auto config = study::ParseStudyConfig(s);
   CHECK(config.samples_budget() == 2 * 1 + 2 * 7);
-  REQUIRE(studytest::RunInProcess(dir.File("d.sqlite"), s, 2).outcome ==
-          study::RunReport::kComplete);
+  REQUIRE(studytest::RunInProcess(dir.File("d.sqlite"), s, 2).outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("d.sqlite"), true);
   CHECK(store->SamplesDone() == 16);
   for (const auto& c : store->Cells())

@@ -252,11 +252,11 @@ TEST_CASE("a study grid over traffic: each traffic's cells are that traffic's st
   const json second = {{"label", "lanes 1 and 3"}, {"traffic", beside}};
   grid["grid"]["traffic"] = {first, second};
   REQUIRE(studytest::RunInProcess(dir.File("grid.db"), grid, 2).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   json reversed = grid;
   reversed["grid"]["traffic"] = {second, first};
   REQUIRE(studytest::RunInProcess(dir.File("reversed.db"), reversed, 2).outcome ==
-          study::RunReport::kComplete);
+          study::Outcome::kComplete);
   auto rows = [](const std::string& db, const std::string& traffic) {
     auto store = storage::StudyStore::Open(db, true);
     auto s = store->db().Prepare(
@@ -276,7 +276,7 @@ TEST_CASE("a study grid over traffic: each traffic's cells are that traffic's st
     single["grid"].erase("traffic");
     single["base"]["traffic"] = traffic;
     const std::string db = dir.File("single" + std::to_string(t++) + ".db");
-    REQUIRE(studytest::RunInProcess(db, single, 1).outcome == study::RunReport::kComplete);
+    REQUIRE(studytest::RunInProcess(db, single, 1).outcome == study::Outcome::kComplete);
     const auto a = rows(dir.File(t == 1 ? "grid.db" : "reversed.db"), label), b = rows(db, "");
     CHECK(a.size() == 6 * 58);
     CHECK(a == b);

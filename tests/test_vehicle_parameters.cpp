@@ -274,9 +274,9 @@ TEST_CASE("a study with vehicle parameters stores every draw, whatever threads a
     "suspension_stiffness": {"distribution": "lognormal", "mean": 1.0, "std": 0.15},
     "tyre_damping": {"distribution": "uniform", "min": 0.5, "max": 1.5}})");
   REQUIRE(studytest::RunInProcess(dir.File("a.db"), j, 1, nullptr, true, {}, {}, 1).outcome ==
-          RunReport::kComplete);
+          Outcome::kComplete);
   REQUIRE(studytest::RunInProcess(dir.File("b.db"), j, 2, nullptr, true, {}, {}, 16).outcome ==
-          RunReport::kComplete);
+          Outcome::kComplete);
   auto rows = [&](const std::string& db, const std::string& sql, int columns) {
     auto store = storage::StudyStore::Open(db, true);
     auto s = store->db().Prepare(sql);
@@ -328,7 +328,7 @@ TEST_CASE("a study with a speed distribution runs each sample at its drawn speed
   j["grid"].erase("speeds_kmh");
   j["vehicle_parameters"] =
       json::parse(R"({"speed_kmh": {"distribution": "uniform", "min": 60, "max": 100}})");
-  REQUIRE(studytest::RunInProcess(dir.File("s.db"), j, 2).outcome == RunReport::kComplete);
+  REQUIRE(studytest::RunInProcess(dir.File("s.db"), j, 2).outcome == Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("s.db"), true);
   auto s = store->db().Prepare(
       "SELECT v.value, s.steps FROM sample_parameter_values v JOIN samples s ON s.id = "
@@ -352,7 +352,7 @@ TEST_CASE("verify finds a drawn parameter missing or not a number", "[study]") {
   json j = studytest::Study(4);
   j["vehicle_parameters"] =
       json::parse(R"({"body_mass": {"distribution": "normal", "mean": 1, "std": 0.1}})");
-  REQUIRE(studytest::RunInProcess(db, j, 1).outcome == RunReport::kComplete);
+  REQUIRE(studytest::RunInProcess(db, j, 1).outcome == Outcome::kComplete);
   {
     storage::Database d(db, storage::Database::Mode::kReadWrite);
     d.Exec(

@@ -8,15 +8,21 @@
 
 #include "case_config.hpp"
 #include "case_runner.hpp"
+#include "outcome.hpp"
 
 namespace bridgemc::cli {
 
 namespace po = boost::program_options;
 
-// Exit codes: 0 done, 1 a run failed, 2 bad input (usage, configuration; nothing written),
-// 3 the study file cannot be read or written, 4 the study is being run by another process,
-// 130 the study was interrupted (SIGINT or SIGTERM) and can be resumed.
-enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2, kIoError = 3, kBusy = 4, kInterrupted = 130 };
+// Exit codes, by outcome (study/outcome.hpp, the one table of them).
+enum ExitCode {
+  kOk = study::ExitCodeOf(study::Outcome::kComplete),
+  kFailed = study::ExitCodeOf(study::Outcome::kFailed),
+  kBadInput = study::ExitCodeOf(study::Outcome::kBadInput),
+  kIoError = study::ExitCodeOf(study::Outcome::kFileError),
+  kBusy = study::ExitCodeOf(study::Outcome::kHeld),
+  kInterrupted = study::ExitCodeOf(study::Outcome::kInterrupted),
+};
 
 // A usage or input error: printed as "bridgemc <cmd>: message", exit code 2.
 struct UsageError : std::runtime_error {

@@ -57,27 +57,26 @@ void PrintStudyWarnings(const std::vector<std::string>& w) { PrintWarnings("stud
 
 int ExitCode(const study::ServiceResult& r, const std::string& db) {
   switch (r.outcome) {
+    // Where the message goes; the code is the outcome's (study/outcome.hpp).
     case study::Outcome::kComplete:
       std::cout << r.message << "\nreport: bridgemc study report --db " << db << std::endl;
-      return kOk;
+      break;
     case study::Outcome::kNothingToDo:
       std::cout << r.message << std::endl;
-      return kOk;
+      break;
     case study::Outcome::kInterrupted:
       std::cerr << r.message << std::endl;
-      return kInterrupted;
+      break;
     case study::Outcome::kBadInput:
       throw UsageError(r.message);
     case study::Outcome::kFileError:
-      return StorageFailure(r.message);
     case study::Outcome::kHeld:
-      std::cerr << "bridgemc study: " << r.message << std::endl;
-      return kBusy;
     case study::Outcome::kWorkerFault:
+    case study::Outcome::kFailed:
       std::cerr << "bridgemc study: " << r.message << std::endl;
-      return kFailed;
+      break;
   }
-  return kFailed;
+  return study::ExitCodeOf(r.outcome);
 }
 
 study::ServiceOptions Options(const po::variables_map& vm) {
