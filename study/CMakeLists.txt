@@ -15,6 +15,7 @@ add_library(bridgemc_study STATIC
   record_gate.cpp
   sample_worker.cpp
   wire_format.cpp
+  study_plan.cpp
   study_runner.cpp
   study_service.cpp
   study_verify.cpp

@@ -17,8 +17,9 @@
 #include "cell_stopper.hpp"
 #include "progress_display.hpp"
 #include "result_writer.hpp"
+#include "run_options.hpp"
 #include "sample_record.hpp"
-#include "study_runner.hpp"
+#include "study_plan.hpp"
 
 namespace bridgemc::study {
 
@@ -99,5 +100,16 @@ struct RunParts {
 // hands their records to the writer.
 void Compute(const StudyConfig& config, const StudyPlan& plan, const RunOptions& options,
              RunParts& parts, const std::function<bool()>& stop);
+
+// One sample of a study run alone, as the study runs it: its road and roughness, its drawn
+// vehicles and speed (a lane of a batch has the bits of a batch of one, crossing.hpp), for
+// `study replay`. `observer` receives its time history; the record is what the study stores.
+struct ReplayedSample {
+  RunSummary run;
+  storage::SampleRecord record;
+  double speed_kmh = 0;
+};
+ReplayedSample ReplaySample(const StudyConfig& config, const StudyPlan& plan, const Cell& cell,
+                            int sample, StepObserver* observer = nullptr);
 
 }  // namespace bridgemc::study
