@@ -103,7 +103,7 @@ struct IsoClass {
 // The ISO 8608 class table; IsoClassByName returns nullptr for an unknown name.
 const std::vector<IsoClass>& IsoClasses();
 const IsoClass* IsoClassByName(const std::string& name);
-// A_r of a one-sided G_d(0.1) (MODEL.md): A_r = 0.02 pi^2 G_d(0.1).
+// A_r of a one-sided G_d(0.1) (docs/model.md): A_r = 0.02 pi^2 G_d(0.1).
 double ArFromGd(double gd_0_1);
 double GdFromAr(double A_r);
 // The class's A_r range: a factor 2 either side of its geometric mean in G_d.

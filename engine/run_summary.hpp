@@ -20,9 +20,9 @@ struct PointResult {
 };
 
 // One effect of a run: its extremes, those of its quasi-static reference, and its DAF. For a
-// deflection the DAF is max |w_dyn| / max |w_sta| (MODEL.md); for every other effect it is taken
-// on the extreme of the static reference with the larger magnitude, against the dynamic extreme
-// of the same sign.
+// deflection the DAF is max |w_dyn| / max |w_sta| (docs/model.md); for every other effect it is
+// taken on the extreme of the static reference with the larger magnitude, against the dynamic
+// extreme of the same sign.
 struct EffectResult {
   std::string label;
   EffectKind kind = EffectKind::kDeflection;

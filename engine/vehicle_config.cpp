@@ -365,8 +365,8 @@ VehicleConfig VehicleConfig::WithFactors(double mass, double inertia, double sus
 
 VehicleConfig VehicleConfig::PaperTruck() {
   VehicleConfig v;
-  // Geometry of MODEL.md: centre of gravity 3.9405 m behind the front axle and 1.6095 m ahead of
-  // the tandem centre; tandem axles 0.9 m either side of it; track 1.8 m.
+  // Geometry of docs/model.md: centre of gravity 3.9405 m behind the front axle and 1.6095 m ahead
+  // of the tandem centre; tandem axles 0.9 m either side of it; track 1.8 m.
   const double front = 3.9405, tandem = -1.6095;
   v.axles = {AxleConfig{front, 1.8, 800.0, 2.0e6, 4000.0},
              AxleConfig{tandem + 0.9, 1.8, 1200.0, 4.0e6, 6928.0},

@@ -153,7 +153,7 @@ struct VehicleConfig {
   // Its contacts with the road: two wheels an axle, one sprung mass, or one per load.
   int ContactCount() const;
 
-  // The paper's truck (MODEL.md, "Truck"), the default vehicle.
+  // The paper's truck (docs/model.md, "Truck"), the default vehicle.
   static VehicleConfig PaperTruck();
 };
 

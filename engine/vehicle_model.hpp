@@ -19,7 +19,7 @@
 namespace bridgemc {
 
 struct VehicleContact {
-  std::string label;        // "1".."6" for the truck (MODEL.md numbering)
+  std::string label;        // "1".."6" for the truck (docs/model.md numbering)
   double behind_front = 0;  // distance behind the foremost contact (m), >= 0
   double y_offset = 0;      // left of the vehicle's centreline (m)
   int dof = -1;             // the wheel DOF the tyre acts on, -1 for a prescribed force

@@ -46,7 +46,7 @@ KIND_NAMES = {"deflection": "deflection", "moment_x": "Mx: moment per unit width
               "section_moment": "section moment", "reaction": "reaction", "strip_reaction": "strip reaction",
               "section_shear": "shear"}
 
-# The paper's values (Rezaiguia et al., section 4; MODEL.md reads 9.77 Hz as 8.77 Hz).
+# The paper's values (Rezaiguia et al., section 4; docs/model.md reads 9.77 Hz as 8.77 Hz).
 PAPER_FREQUENCIES = [4.13, 5.45, 6.30, 7.59, 7.75, 8.77, 9.08, 11.26, 11.97, 15.07]
 PAPER_TABLE1 = {  # load case -> span -> girders 1..5
     1: [[1.337, 1.371, 1.501, 1.889, 2.630], [1.072, 1.089, 1.153, 1.288, 1.723], [1.133, 1.157, 1.194, 1.291, 1.778]],
@@ -625,10 +625,10 @@ def reproduce(args):
     w("runs it makes; do not edit by hand. Rerun: `examples/reproduce.sh` (about 3 minutes on two cores once")
     w("built, plus about 3 minutes to build from a clean clone).")
     w("")
-    w("What the paper leaves open, and what the runs below therefore choose: the modal damping (2 %, MODEL.md's")
+    w("What the paper leaves open, and what the runs below therefore choose: the modal damping (2 %, docs/model.md's")
     w("default), the road behind each table and figure (here: a smooth road, and ISO class A as the stated")
     w("random road for sections 4.1-4.3), the number of road terms N (442, up to 2.83 cycles/m) and the phases")
-    w("(random: every statistic is over many roads). The truck, deck, contact and integration follow MODEL.md.")
+    w("(random: every statistic is over many roads). The truck, deck, contact and integration follow docs/model.md.")
     w("")
     studies = (s41, s41a, s42, smf, s43, s44, seff, *contact.values())
     total = sum(st.samples() for st in studies)
@@ -695,7 +695,7 @@ def reproduce(args):
     w("")
     change = 100 * max(abs(s1(s41a, lc) / s1(s41, lc) - 1) for lc in (1, 2, 3))
     excess = [100 * (pp(lc, 0) / pp(lc, 2) - 1) for lc in (1, 2, 3)]
-    w("In bridgemc spans 1 and 3 are alike, and the start of the run (MODEL.md's truck at rest in equilibrium")
+    w("In bridgemc spans 1 and 3 are alike, and the start of the run (docs/model.md's truck at rest in equilibrium")
     w("on a flat road over a road that is not flat) adds little to span 1: the approach changes its DAFs by")
     w("%.1f %% at most. The paper's span-1 DAFs stand %.0f-%.0f %% above its span-3 ones; the cause is outside what" % (change, min(excess), max(excess)))
     w("the paper states (its road under span 1, or how its run started), and bridgemc does not reproduce it.")
@@ -776,7 +776,7 @@ def reproduce(args):
     w("out) gives %.1f, %.1f and %.1f Hz: the light truck bounces near the deck's first frequency (%.2f Hz), so" %
       (bounce[8200.0], bounce[24800.0], bounce[31300.0], modes[0]))
     w("it interacts most with the deck, and the loaded ones well below it. The paper's truck may scale its")
-    w("inertias differently (MODEL.md scales both with the body mass) or carry a different suspension for each")
+    w("inertias differently (docs/model.md scales both with the body mass) or carry a different suspension for each")
     w("load, and it does not say.")
     w("")
     w("## Section 4.4: road roughness")
@@ -800,7 +800,7 @@ def reproduce(args):
     w("is about %.0f %% above the smooth road's near the critical speed. The paper's +25 %% is one road of that" % (100 * (y_b[near] / y_s[near] - 1)))
     n44 = s44.db.execute("SELECT MAX(samples_budget) FROM cells").fetchone()[0]
     w("roughness with unstated phases and N; bridgemc's figure is the mean over %d roads per speed, each with" % n44)
-    w("road content up to 2.83 cycles/m passing through a point contact into the deck (MODEL.md: with this truck")
+    w("road content up to 2.83 cycles/m passing through a point contact into the deck (docs/model.md: with this truck")
     w("the tandem wheels lose contact in nearly every run on such roads; see the contact models below).")
     w("")
     w("![Fig. 10](figures/fig10_contact_force.png)")
@@ -808,7 +808,7 @@ def reproduce(args):
     h_bad = read_history(os.path.join(data, "fig10_bad.csv"))
     w("Fig. 10: the contact force of the right rear wheel fluctuates about its static load (%.1f kN), with an" % static6)
     w("amplitude that grows with roughness, as in the paper. The spike at the start (%.0f kN on the bad road at" % (h_bad["P_6_N"][0] / 1e3))
-    w("t = 0) is MODEL.md's initial condition: the truck at rest in equilibrium on a flat road, over a road that")
+    w("t = 0) is docs/model.md's initial condition: the truck at rest in equilibrium on a flat road, over a road that")
     w("is not flat; `solver.approach` lets it settle on the road before the deck (see span 1 above).")
     w("")
     w("## The paper's qualitative findings")

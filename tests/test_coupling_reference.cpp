@@ -1,8 +1,8 @@
 // The whole coupled step against an independent integration of the same equations: a sprung
 // mass with a dashpot crossing a two-mode simply supported beam over a three-term rough road,
-// with modal damping, written out here from MODEL.md and integrated by classical Runge-Kutta at
-// a ten times finer step. It checks every term of the contact law (both velocity terms included),
-// the signs of the deck and vehicle forces, and the Newmark integration.
+// with modal damping, written out here from docs/model.md and integrated by classical Runge-Kutta
+// at a ten times finer step. It checks every term of the contact law (both velocity terms
+// included), the signs of the deck and vehicle forces, and the Newmark integration.
 #include <array>
 #include <catch2/catch.hpp>
 #include <cmath>

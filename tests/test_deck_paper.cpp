@@ -41,7 +41,7 @@ struct Quadrature {
 }  // namespace
 
 TEST_CASE("paper deck: first ten frequencies against the published list", "[physics]") {
-  // Published (Rezaiguia & Laefer 2009), the sixth read as 8.77 Hz (MODEL.md). Modes 1-9 agree
+  // Published (Rezaiguia & Laefer 2009), the sixth read as 8.77 Hz (docs/model.md). Modes 1-9 agree
   // within 1.5 %. Mode 10 (three longitudinal nodal lines) converges to 14.83 Hz, 1.58 % below
   // the published 15.07 Hz: the published list is a Ritz upper bound of a coarser transverse basis
   // (ours gives 15.36 Hz with 6 Legendre terms and 14.836 Hz with 8), so it is held to 1.6 %.

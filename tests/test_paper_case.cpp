@@ -120,7 +120,7 @@ TEST_CASE("iterative and direct coupling agree to 1e-6 on every DAF", "[physics]
 }
 
 TEST_CASE("linear contact reports lift-off, unilateral contact never pulls", "[physics]") {
-  // MODEL.md: on class C at 100 km/h the tandem wheels lose contact in nearly every run.
+  // docs/model.md: on class C at 100 km/h the tandem wheels lose contact in nearly every run.
   CaseConfig c = testcase::Paper();
   testcase::Runner linear(c);
   c.contact.model = ContactModel::kUnilateral;
