@@ -45,6 +45,20 @@ inline std::string Study(const testutil::TempDir& dir, const std::function<void(
   return dir.File(name);
 }
 
+// A complete study of two cells (classes B and C) of 4 samples in `dir`: its file.
+inline std::string CompleteStudy(const testutil::TempDir& dir,
+                                 const std::string& name = "s.sqlite") {
+  const std::string db = dir.File(name);
+  REQUIRE(testutil::Run(Exe() + " study run " +
+                        Study(dir,
+                              [](json& j) {
+                                j["grid"]["road_classes"] = {"B", "C"};
+                              }) +
+                        " --db " + db)
+              .exit_code == 0);
+  return db;
+}
+
 inline void Expect(const testutil::CommandResult& r, int code, const std::string& message) {
   INFO(r.out);
   CHECK(r.exit_code == code);

@@ -333,14 +333,7 @@ TEST_CASE("a study file removed while it runs is reported, not called complete",
 TEST_CASE("edited or damaged study files are exit 3 with what is wrong, never a crash",
           "[study][cli]") {
   testutil::TempDir dir;
-  const std::string db = dir.File("e.sqlite");
-  REQUIRE(Run(Exe() + " study run " +
-              Study(dir,
-                    [](json& j) {
-                      j["grid"]["road_classes"] = {"B", "C"};
-                    }) +
-              " --db " + db)
-              .exit_code == 0);
+  const std::string db = hostile::CompleteStudy(dir, "e.sqlite");
   auto edited = [&](const std::string& sql) {
     const std::string f = dir.File("f.sqlite");
     std::filesystem::copy_file(db, f, std::filesystem::copy_options::overwrite_existing);

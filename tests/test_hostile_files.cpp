@@ -18,6 +18,7 @@
 
 using hostile::Bytes;
 using hostile::Case;
+using hostile::CompleteStudy;
 using hostile::Exists;
 using hostile::Expect;
 using hostile::Paper;
@@ -29,19 +30,6 @@ using testutil::Run;
 namespace {
 
 namespace fs = std::filesystem;
-
-// A complete study of two cells (classes B and C) of 4 samples in `dir`: its file.
-std::string CompleteStudy(const testutil::TempDir& dir, const std::string& name = "s.sqlite") {
-  const std::string db = dir.File(name);
-  REQUIRE(Run(Exe() + " study run " +
-              Study(dir,
-                    [](json& j) {
-                      j["grid"]["road_classes"] = {"B", "C"};
-                    }) +
-              " --db " + db)
-              .exit_code == 0);
-  return db;
-}
 
 // Runs SQL on a copy of `db` (or on db itself), with foreign keys on as bridgemc has them.
 void Edit(const std::string& db, const std::string& sql) {
