@@ -10,6 +10,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(BRIDGEMC_NATIVE "Tune the build for this machine's CPU (-march=native)" ON)
 option(BRIDGEMC_TESTS "Build the test suite" ON)

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "config_error.hpp"
+#include "bridgemc/config_error.hpp"
 #include "sqlite_db.hpp"
 
 namespace bridgemc::storage {

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "bridgemc/effect_kind.hpp"
 #include "daf_statistics_fields.hpp"
-#include "effect_kind.hpp"
 #include "sample_record.hpp"
 #include "schema.hpp"
 #include "sqlite_db.hpp"

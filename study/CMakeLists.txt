@@ -20,8 +20,9 @@ add_library(bridgemc_study STATIC
   study_service.cpp
   study_verify.cpp
 )
+add_library(bridgemc::study ALIAS bridgemc_study)
 target_include_directories(bridgemc_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(bridgemc_study PUBLIC bridgemc_engine bridgemc_storage Boost::boost OpenMP::OpenMP_CXX
+target_link_libraries(bridgemc_study PUBLIC bridgemc::engine bridgemc::storage Boost::boost OpenMP::OpenMP_CXX
                                      Threads::Threads)
 target_compile_definitions(bridgemc_study PRIVATE BRIDGEMC_VERSION="${PROJECT_VERSION}")
 # A study on MPI (cluster_runner.hpp), when MPI is found: Open MPI from Debian's libopenmpi-dev
@@ -51,3 +52,4 @@ add_executable(bridgemc
 target_link_libraries(bridgemc PRIVATE bridgemc_study Boost::program_options)
 # The program lands at build/bridgemc, where the README and the tests look for it.
 set_target_properties(bridgemc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS bridgemc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "case_config.hpp"
+#include "bridgemc/case_config.hpp"
 
 namespace bridgemc::study {
 

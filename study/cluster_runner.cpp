@@ -13,9 +13,9 @@
 #include <mutex>
 #include <thread>
 
-#include "config_error.hpp"
+#include "bridgemc/config_error.hpp"
+#include "bridgemc/json_reader.hpp"
 #include "interrupt.hpp"
-#include "json_reader.hpp"
 #include "progress_display.hpp"
 #include "record_gate.hpp"
 #include "result_writer.hpp"

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "config_error.hpp"
-#include "input_file.hpp"
+#include "bridgemc/config_error.hpp"
+#include "bridgemc/input_file.hpp"
 #include "study_file.hpp"
 
 namespace bridgemc::study {

@@ -6,8 +6,8 @@
 #include <ostream>
 #include <string>
 
+#include "bridgemc/run_summary.hpp"
 #include "outcome.hpp"
-#include "run_summary.hpp"
 #include "study_config.hpp"
 
 namespace bridgemc::study {

@@ -1,8 +1,9 @@
 #include "sample_worker.hpp"
 
 #include <algorithm>
+#include <span>
 
-#include "config_error.hpp"
+#include "bridgemc/config_error.hpp"
 
 namespace bridgemc::study {
 
@@ -51,8 +52,10 @@ PreparedSample PrepareSample(const StudyConfig& config, const StudyPlan& plan, c
 // its own vehicles if they are drawn), one by one when each has its own speed. A sample that
 // could not be prepared fails with its reason and runs nowhere.
 void RunSamples(const CaseRunner& runner, const Crossing& crossing, const VehicleParameters& vp,
-                const Cell& cell, const RoadSample* roads, const PreparedSample* prepared,
-                int count, RunWorkspace* ws, RunSummary* out) {
+                const Cell& cell, std::span<const RoadSample> roads,
+                std::span<const PreparedSample> prepared, RunWorkspace* ws,
+                std::span<RunSummary> out) {
+  const int count = static_cast<int>(roads.size());
   std::vector<int> lanes;
   for (int l = 0; l < count; ++l) {
     if (prepared[l].error.empty()) {
@@ -68,20 +71,23 @@ void RunSamples(const CaseRunner& runner, const Crossing& crossing, const Vehicl
   if (vp.speed_kmh) {
     for (int l : lanes) {
       const VehicleVariant* v = variant(l);
-      runner.RunBatch(crossing, prepared[l].speed_kmh, &roads[l], 1, ws, &out[l], v ? &v : nullptr);
+      runner.RunBatch(crossing, prepared[l].speed_kmh, roads.subspan(l, 1), ws, out.subspan(l, 1),
+                      v ? std::span<const VehicleVariant* const>(&v, 1)
+                        : std::span<const VehicleVariant* const>());
     }
     return;
   }
   if (static_cast<int>(lanes.size()) == count && !vp.draws_vehicle()) {
-    runner.RunBatch(crossing, cell.speed_kmh, roads, count, ws, out);
+    runner.RunBatch(crossing, cell.speed_kmh, roads, ws, out);
     return;
   }
   std::vector<RoadSample> r;
   std::vector<const VehicleVariant*> v;
   for (int l : lanes) r.push_back(roads[l]), v.push_back(variant(l));
   std::vector<RunSummary> runs(lanes.size());
-  runner.RunBatch(crossing, cell.speed_kmh, r.data(), static_cast<int>(lanes.size()), ws,
-                  runs.data(), vp.draws_vehicle() ? v.data() : nullptr);
+  runner.RunBatch(crossing, cell.speed_kmh, r, ws, runs,
+                  vp.draws_vehicle() ? std::span<const VehicleVariant* const>(v)
+                                     : std::span<const VehicleVariant* const>());
   for (std::size_t i = 0; i < lanes.size(); ++i) out[lanes[i]] = std::move(runs[i]);
 }
 
@@ -164,8 +170,10 @@ void SampleWorker::Run(const WorkItem& item, std::vector<storage::SampleRecord>*
           runner.DrawRoad(SampleAr(config_, cell, sample), random, crossing.road_tracks() / 2);
       prepared_[l] = PrepareSample(config_, plan_, cell, random);
     }
-    RunSamples(runner, crossing, config_.vehicle_parameters, cell, roads_.data(), prepared_.data(),
-               lanes, &ws_, runs_.data());
+    RunSamples(runner, crossing, config_.vehicle_parameters, cell,
+               std::span<const RoadSample>(roads_).first(lanes),
+               std::span<const PreparedSample>(prepared_).first(lanes), &ws_,
+               std::span<RunSummary>(runs_).first(lanes));
     for (int l = 0; l < lanes; ++l) {
       if (inject_) inject_(cell, item.samples[l], &runs_[l]);
       records[l] = ToRecord(cell, item.samples[l], roads_[l].A_r, runs_[l],

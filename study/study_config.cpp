@@ -6,13 +6,13 @@
 #include <filesystem>
 #include <sstream>
 
+#include "bridgemc/enum_names.hpp"
+#include "bridgemc/limits.hpp"
+#include "bridgemc/validation.hpp"
 #include "daf_statistics.hpp"
-#include "enum_names.hpp"
-#include "limits.hpp"
-#include "validation.hpp"
 
-#include "road_config.hpp"
-#include "road_phases.hpp"
+#include "bridgemc/road_config.hpp"
+#include "bridgemc/road_phases.hpp"
 
 namespace bridgemc::study {
 

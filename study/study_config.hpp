@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "case_config.hpp"
-#include "json_reader.hpp"
+#include "bridgemc/case_config.hpp"
+#include "bridgemc/json_reader.hpp"
 #include "vehicle_parameters.hpp"
 
 namespace bridgemc::study {

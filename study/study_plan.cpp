@@ -1,6 +1,6 @@
 #include "study_plan.hpp"
 
-#include "config_error.hpp"
+#include "bridgemc/config_error.hpp"
 
 namespace bridgemc::study {
 

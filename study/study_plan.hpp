@@ -8,7 +8,7 @@
 #include <tuple>
 #include <vector>
 
-#include "case_runner.hpp"
+#include "bridgemc/case_runner.hpp"
 #include "study_config.hpp"
 
 namespace bridgemc::study {

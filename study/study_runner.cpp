@@ -6,8 +6,8 @@
 #include <set>
 #include <sstream>
 
-#include "case_runner.hpp"
-#include "config_error.hpp"
+#include "bridgemc/case_runner.hpp"
+#include "bridgemc/config_error.hpp"
 #include "daf_statistics.hpp"
 #include "interrupt.hpp"
 #include "lifecycle.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "case_runner.hpp"
+#include "bridgemc/case_runner.hpp"
 #include "run_options.hpp"
 #include "sample_worker.hpp"
 #include "study_config.hpp"

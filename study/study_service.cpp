@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <optional>
 
-#include "config_error.hpp"
-#include "input_file.hpp"
+#include "bridgemc/config_error.hpp"
+#include "bridgemc/input_file.hpp"
 #include "interrupt.hpp"
 #include "lifecycle.hpp"
 #include "run_lock.hpp"

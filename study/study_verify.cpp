@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstring>
 
+#include "bridgemc/config_error.hpp"
+#include "bridgemc/validation.hpp"
 #include "cell_stopper.hpp"
-#include "config_error.hpp"
 #include "study_runner.hpp"
-#include "validation.hpp"
 
 namespace bridgemc::study {
 

@@ -4,10 +4,10 @@
 #include <boost/math/special_functions/erf.hpp>
 #include <cmath>
 
-#include "config_error.hpp"
-#include "enum_names.hpp"
-#include "limits.hpp"
-#include "validation.hpp"
+#include "bridgemc/config_error.hpp"
+#include "bridgemc/enum_names.hpp"
+#include "bridgemc/limits.hpp"
+#include "bridgemc/validation.hpp"
 
 namespace bridgemc::study {
 

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "json_reader.hpp"
-#include "road_phases.hpp"
-#include "vehicle_config.hpp"
+#include "bridgemc/json_reader.hpp"
+#include "bridgemc/road_phases.hpp"
+#include "bridgemc/vehicle_config.hpp"
 
 namespace bridgemc::study {
 

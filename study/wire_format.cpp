@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "enum_names.hpp"
-#include "limits.hpp"
+#include "bridgemc/enum_names.hpp"
+#include "bridgemc/limits.hpp"
 
 namespace bridgemc::study::wire {
 

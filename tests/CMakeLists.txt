@@ -37,7 +37,8 @@ add_executable(bridgemc_tests
   test_mpi.cpp
   fault_vfs.cpp
 )
-target_link_libraries(bridgemc_tests PRIVATE bridgemc_study Catch2::Catch2)
+# The tests of the engine's parts read its internals (bridgemc::engine_internals); nothing else does.
+target_link_libraries(bridgemc_tests PRIVATE bridgemc::study bridgemc::engine_internals Catch2::Catch2)
 # The program the command-line tests run: this build's, or (to show that a test fails without
 # a fix) another build's, e.g. -DBRIDGEMC_TEST_PROGRAM=/path/to/old/build/bridgemc.
 set(BRIDGEMC_TEST_PROGRAM "" CACHE FILEPATH "the bridgemc the tests run (empty: this build's)")
@@ -77,3 +78,13 @@ add_test(NAME "hostile sweep: every kind of bad input is refused cleanly or runs
                  --bridgemc ${test_program} --ctest --jobs 1)
 set_tests_properties("hostile sweep: every kind of bad input is refused cleanly or runs cleanly"
                      PROPERTIES LABELS "long;cli;hostile" TIMEOUT 3600)
+
+# The engine as an installed package (tests/engine_package): installed into a fresh prefix,
+# a program outside the tree built against it and run on the paper case.
+add_test(NAME "engine package: a program outside the tree builds against the installed engine"
+         COMMAND ${CMAKE_COMMAND} -D BUILD_DIR=${CMAKE_BINARY_DIR} -D SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -D WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/engine_package
+                 -D CASE=${PROJECT_SOURCE_DIR}/examples/paper.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/engine_package/check.cmake)
+set_tests_properties("engine package: a program outside the tree builds against the installed engine"
+                     PROPERTIES LABELS "cli" TIMEOUT 180)

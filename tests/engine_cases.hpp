@@ -7,7 +7,7 @@
 #include <numbers>
 #include <string>
 
-#include "case_runner.hpp"
+#include "bridgemc/case_runner.hpp"
 #include "test_util.hpp"
 
 namespace testcase {

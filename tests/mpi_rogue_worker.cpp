@@ -15,7 +15,7 @@
 #include <limits>
 #include <string>
 
-#include "json_reader.hpp"
+#include "bridgemc/json_reader.hpp"
 #include "sample_worker.hpp"
 #include "wire_format.hpp"
 

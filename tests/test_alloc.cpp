@@ -50,9 +50,7 @@ TEST_CASE("a batch's time loop does not allocate either", "[unit]") {
     roads.push_back(bridgemc::DrawRoadSample(c.road, run.runner.terms(), c.road.EffectiveAr(),
                                              bridgemc::SampleRandom(1, 0, i)));
   std::vector<bridgemc::RunSummary> out(16);
-  auto batch = [&](double kmh) {
-    run.runner.RunBatch(*run.crossing, kmh, roads.data(), 16, &run.ws, out.data());
-  };
+  auto batch = [&](double kmh) { run.runner.RunBatch(*run.crossing, kmh, roads, &run.ws, out); };
   batch(100.0);  // warm the workspace
   long before = g_allocations;
   batch(100.0);

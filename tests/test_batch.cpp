@@ -5,15 +5,17 @@
 #include <cstring>
 #include <random>
 
+#include "coupling/lane_ops.hpp"
+#include "coupling/small_solve.hpp"
+#include "deck/fixed_blocking.hpp"
 #include "engine_cases.hpp"
 #include "fault_vfs.hpp"
-#include "fixed_blocking.hpp"
-#include "lane_ops.hpp"
-#include "small_solve.hpp"
+#include "road/road_batch.hpp"
 #include "study_helpers.hpp"
 #include "study_verify.hpp"
 
 using namespace bridgemc;
+using namespace bridgemc::internal;
 using nlohmann::json;
 
 namespace {
@@ -90,8 +92,7 @@ TEST_CASE("a run's numbers are the same bits whatever batch it runs in", "[unit]
       std::vector<RoadSample> in;
       for (int i : batch) in.push_back(roads[i]);
       std::vector<RunSummary> out(batch.size());
-      run.runner.RunBatch(*run.crossing, speed, in.data(), static_cast<int>(in.size()), &ws,
-                          out.data());
+      run.runner.RunBatch(*run.crossing, speed, in, &ws, out);
       for (std::size_t l = 0; l < batch.size(); ++l) {
         std::string what;
         INFO("sample " << batch[l] << " in a batch of " << batch.size() << " at lane " << l);
@@ -115,7 +116,7 @@ TEST_CASE("a failed lane fails alone, its batch mates run on", "[unit]") {
   // diverges, and only its lane says so.
   roads[1].A_r = 1e250;
   std::vector<RunSummary> out(4);
-  run.runner.RunBatch(*run.crossing, 100.0, roads.data(), 4, &run.ws, out.data());
+  run.runner.RunBatch(*run.crossing, 100.0, roads, &run.ws, out);
   CHECK_FALSE(out[1].ok);
   CHECK_THAT(out[1].error, Catch::Contains("non-finite") || Catch::Contains("diverged"));
   CHECK(out[0].ok);

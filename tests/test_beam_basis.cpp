@@ -4,10 +4,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "beam_basis.hpp"
+#include "deck/beam_basis.hpp"
 
-using bridgemc::BeamBasis;
-using bridgemc::HermiteShape;
+using bridgemc::internal::BeamBasis;
+using bridgemc::internal::HermiteShape;
 
 TEST_CASE("single-span beam modes converge to beta L = n pi at the Hermite rate",
           "[unit][physics]") {

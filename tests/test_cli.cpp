@@ -1,8 +1,8 @@
 // The program as a user runs it: output formats, exit codes, and errors that name the field.
 #include <catch2/catch.hpp>
 
+#include "bridgemc/vehicle_library.hpp"
 #include "test_util.hpp"
-#include "vehicle_library.hpp"
 
 using nlohmann::json;
 using testutil::Exe;

@@ -6,12 +6,14 @@
 #include <complex>
 #include <numbers>
 
-#include "case_runner.hpp"
+#include "bridgemc/case_runner.hpp"
+#include "bridgemc/road_sample.hpp"
 #include "engine_cases.hpp"
-#include "road_sample.hpp"
+#include "road/road_batch.hpp"
 #include "test_util.hpp"
 
 using namespace bridgemc;
+using bridgemc::internal::RoadBatch;
 
 namespace {
 

@@ -3,9 +3,9 @@
 
 #include <filesystem>
 
-#include "case_config.hpp"
-#include "enum_names.hpp"
-#include "solver_config.hpp"
+#include "bridgemc/case_config.hpp"
+#include "bridgemc/enum_names.hpp"
+#include "bridgemc/solver_config.hpp"
 #include "study_config.hpp"
 #include "test_util.hpp"
 

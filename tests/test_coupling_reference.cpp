@@ -9,9 +9,10 @@
 #include <numbers>
 
 #include "engine_cases.hpp"
-#include "road_profile.hpp"
+#include "road/road_profile.hpp"
 
 using namespace bridgemc;
+using namespace bridgemc::internal;
 
 namespace {
 

@@ -3,10 +3,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "deck_modes.hpp"
+#include "deck/ritz_plate.hpp"
 #include "levy_reference.hpp"
 
 using namespace bridgemc;
+using namespace bridgemc::internal;
 
 namespace {
 
@@ -39,7 +40,7 @@ TEST_CASE("Levy reference reproduces Leissa's isotropic SS-F-SS-F square plate",
 
 TEST_CASE("isotropic square plate: Ritz within 0.1 % of Levy for eight modes", "[physics]") {
   const DeckConfig c = SingleSpan(1.0, 1.0, 1.0, 1.0, 0.35, 0.3, 1.0);
-  const DeckModes modes(c);
+  const RitzPlate modes(c);
   const std::vector<double> exact =
       levy::Frequencies({1.0, 1.0, 1.0, 1.0, 1.0, 0.35, 0.3}, 8, 120.0);
   REQUIRE(exact.size() == 8);
@@ -50,7 +51,7 @@ TEST_CASE("orthotropic plate (paper rigidities, one 30 m span): Ritz within 0.1 
           "[physics]") {
   const double rho_h = 3265.0 * 0.212;
   const DeckConfig c = SingleSpan(30.0, 13.715, 2.41e9, 2.18e7, 1.14e8, 0.3, rho_h);
-  const DeckModes modes(c);
+  const RitzPlate modes(c);
   const std::vector<double> exact = levy::Frequencies(
       {30.0, 13.715, rho_h, 2.41e9, 2.18e7, 1.14e8, 0.3}, 8, 2 * std::numbers::pi * 40);
   REQUIRE(exact.size() == 8);

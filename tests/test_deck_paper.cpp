@@ -5,10 +5,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "deck_modes.hpp"
-#include "transverse_basis.hpp"
+#include "deck/ritz_plate.hpp"
+#include "deck/transverse_basis.hpp"
 
 using namespace bridgemc;
+using namespace bridgemc::internal;
 
 namespace {
 
@@ -16,7 +17,7 @@ namespace {
 // degree-6 products of two cubics) and Gauss-Legendre across (exact for the polynomials).
 struct Quadrature {
   std::vector<double> x, wx, y, wy;
-  explicit Quadrature(const DeckModes& m) {
+  explicit Quadrature(const RitzPlate& m) {
     const double g[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
                          0.8611363115940526};
     const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
@@ -46,7 +47,7 @@ TEST_CASE("paper deck: first ten frequencies against the published list", "[phys
   // the published 15.07 Hz: the published list is a Ritz upper bound of a coarser transverse basis
   // (ours gives 15.36 Hz with 6 Legendre terms and 14.836 Hz with 8), so it is held to 1.6 %.
   const double published[] = {4.13, 5.45, 6.30, 7.59, 7.75, 8.77, 9.08, 11.26, 11.97, 15.07};
-  const DeckModes modes{DeckConfig{}};
+  const RitzPlate modes{DeckConfig{}};
   const Eigen::VectorXd f = modes.frequencies_hz();
   for (int i = 0; i < 9; ++i) {
     INFO("mode " << i + 1 << ": " << f(i) << " Hz, published " << published[i]);
@@ -61,8 +62,8 @@ TEST_CASE("paper deck: the default basis is converged to 0.05 %", "[physics]") {
   fine.basis.beam_modes = 60;
   fine.basis.transverse_terms = 16;
   fine.basis.elements_per_span = 80;
-  const Eigen::VectorXd f = DeckModes(DeckConfig{}).frequencies_hz();
-  const Eigen::VectorXd g = DeckModes(fine).frequencies_hz();
+  const Eigen::VectorXd f = RitzPlate(DeckConfig{}).frequencies_hz();
+  const Eigen::VectorXd g = RitzPlate(fine).frequencies_hz();
   for (int i = 0; i < 10; ++i) {
     INFO("mode " << i + 1 << ": default " << f(i) << " Hz, refined " << g(i) << " Hz");
     CHECK(std::abs(f(i) - g(i)) / g(i) < 5e-4);
@@ -76,7 +77,7 @@ TEST_CASE("paper deck with nu_xy = 0: width-uniform modes are the continuous bea
   DeckConfig c;
   c.nu_xy = 0.0;
   c.modes.count = 40;
-  const DeckModes modes(c);
+  const RitzPlate modes(c);
   const Eigen::VectorXd f = modes.frequencies_hz();
   const double beta30[] = {3.5343, 4.3659, 4.8442, 6.9131, 8.2081};
   int found = 0;
@@ -111,7 +112,7 @@ TEST_CASE("paper deck: shapes are mass-orthonormal and stiffness-orthogonal by q
   // rho h int phi_m phi_n = delta_mn and int (strain energy form) = omega_m^2 delta_mn. The second
   // catches shapes that disagree with their frequencies (a sign convention applied to the
   // nodal values but not to the Gram matrices, for instance).
-  const DeckModes modes{DeckConfig{}};
+  const RitzPlate modes{DeckConfig{}};
   const Quadrature q(modes);
   const int n = modes.count();
   const DeckConfig& c = modes.config();
@@ -153,7 +154,7 @@ TEST_CASE("paper deck: shapes are mass-orthonormal and stiffness-orthogonal by q
 }
 
 TEST_CASE("paper deck: every mode vanishes on every support line", "[physics]") {
-  const DeckModes modes{DeckConfig{}};
+  const RitzPlate modes{DeckConfig{}};
   double scale = 0;
   for (int m = 0; m < modes.count(); ++m)
     for (double x = 0.5; x < 78; x += 1.0)
@@ -167,7 +168,7 @@ TEST_CASE("paper deck: every mode vanishes on every support line", "[physics]") 
 }
 
 TEST_CASE("a wheel track gives the same values and slopes as the general evaluation", "[unit]") {
-  const DeckModes modes{DeckConfig{}};
+  const RitzPlate modes{DeckConfig{}};
   const ModeTrack track = modes.Track(5.9575);
   const int n = modes.count();
   std::vector<double> a(n), ax(n), b(n), bx(n);

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "config_error.hpp"
+#include "bridgemc/config_error.hpp"
 #include "engine_cases.hpp"
 
 using namespace bridgemc;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "deck/beam_basis.hpp"
 #include "engine_cases.hpp"
 
 using namespace bridgemc;
@@ -281,14 +282,14 @@ class EquilibriumObserver : public StepObserver {
 };
 
 // integral of rho h phi_n over the deck by Gauss-Legendre quadrature, from the mode shapes alone.
-std::vector<double> ModalMasses(const DeckModes& deck) {
+std::vector<double> ModalMasses(const Deck& deck) {
   const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
                         0.8611363115940526};
   const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                         0.3478548451374538};
   const DeckConfig& c = deck.config();
   const double rho_h = c.density * c.thickness;
-  const auto& nodes = deck.mesh_x();
+  const auto& nodes = deck.line_mesh().node_x();
   const int ny = 24;  // transverse: Legendre terms of degree < 2 ny are integrated exactly
   Eigen::VectorXd yq, wq;
   {

@@ -9,9 +9,9 @@
 #include <regex>
 #include <thread>
 
-#include "case_runner.hpp"
+#include "bridgemc/case_runner.hpp"
+#include "bridgemc/limits.hpp"
 #include "hostile_helpers.hpp"
-#include "limits.hpp"
 #include "run_lock.hpp"
 #include "study_helpers.hpp"
 #include "study_runner.hpp"
@@ -538,7 +538,8 @@ TEST_CASE("every numeric field of a case at -1, 0, 1e308, 1e-300, 1e999 and a st
 }
 
 TEST_CASE("the README's table of limits is limits.hpp", "[unit]") {
-  std::ifstream h(testutil::Source("engine/limits.hpp")), r(testutil::Source("README.md"));
+  std::ifstream h(testutil::Source("engine/include/bridgemc/limits.hpp")),
+      r(testutil::Source("README.md"));
   const std::string header((std::istreambuf_iterator<char>(h)), std::istreambuf_iterator<char>());
   std::vector<std::string> rows;
   for (std::string line; std::getline(r, line);) {

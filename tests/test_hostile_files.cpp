@@ -11,8 +11,8 @@
 #include <cstring>
 #include <thread>
 
+#include "bridgemc/limits.hpp"
 #include "hostile_helpers.hpp"
-#include "limits.hpp"
 #include "run_lock.hpp"
 #include "study_store.hpp"
 

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <random>
 
-#include "case_runner.hpp"
+#include "bridgemc/case_runner.hpp"
+#include "bridgemc/measured_profile.hpp"
 #include "engine_cases.hpp"
-#include "measured_profile.hpp"
 #include "study_config.hpp"
 #include "study_store.hpp"
 #include "test_util.hpp"

@@ -6,12 +6,13 @@
 #include <numbers>
 #include <unsupported/Eigen/FFT>
 
-#include "road_config.hpp"
-#include "road_phases.hpp"
-#include "road_profile.hpp"
-#include "road_sample.hpp"
+#include "bridgemc/road_config.hpp"
+#include "bridgemc/road_phases.hpp"
+#include "bridgemc/road_sample.hpp"
+#include "road/road_profile.hpp"
 
 using namespace bridgemc;
+using namespace bridgemc::internal;
 
 TEST_CASE("ISO 8608 classes map onto A_r through G_d = 2 S", "[unit]") {
   // G_d(n) = 2 A_r (2 pi n)^-2 must equal G_d(0.1) (n / 0.1)^-2: A_r = 0.02 pi^2 G_d(0.1).

@@ -223,12 +223,10 @@ TEST_CASE("an invalid study file writes nothing, and an existing study is not ov
 }
 
 TEST_CASE("a read-only study file stops resume with a clear error", "[study][cli]") {
-  if (geteuid() == 0) {
-    WARN(
-        "running as root: file permissions do not bind; the fault-injection test covers read-only "
-        "files");
-    return;
-  }
+  if (geteuid() == 0)
+    testutil::Skip(
+        "running as root: file permissions do not bind (the fault-injection test covers read-only "
+        "files)");
   testutil::TempDir dir;
   const std::string db = dir.File("s.sqlite");
   const pid_t pid =

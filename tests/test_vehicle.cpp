@@ -2,9 +2,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "case_config.hpp"
-#include "config_error.hpp"
-#include "vehicle_model.hpp"
+#include "bridgemc/case_config.hpp"
+#include "bridgemc/config_error.hpp"
+#include "bridgemc/vehicle_model.hpp"
 
 using namespace bridgemc;
 

@@ -5,7 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "config_error.hpp"
+#include "bridgemc/config_error.hpp"
 #include "engine_cases.hpp"
 #include "study_helpers.hpp"
 #include "vehicle_parameters.hpp"
@@ -179,8 +179,8 @@ TEST_CASE("lanes with their own vehicles: the configured ones give the shared ru
   std::vector<const VehicleVariant*> v(4, &own);
   RunWorkspace ws;
   std::vector<RunSummary> shared(4), each(4);
-  runner.RunBatch(*crossing, 80, roads.data(), 4, &ws, shared.data());
-  runner.RunBatch(*crossing, 80, roads.data(), 4, &ws, each.data(), v.data());
+  runner.RunBatch(*crossing, 80, roads, &ws, shared);
+  runner.RunBatch(*crossing, 80, roads, &ws, each, v);
   for (int l = 0; l < 4; ++l) {
     REQUIRE(shared[l].ok);
     REQUIRE(each[l].ok);
@@ -217,19 +217,19 @@ TEST_CASE("lanes with their own vehicles: each lane is that vehicle's run alone"
   for (std::uint32_t i = 0; i < 4; ++i) roads.push_back(Road(runner, c, i));
   RunWorkspace ws;
   std::vector<RunSummary> batch(4);
-  runner.RunBatch(*crossing, 80, roads.data(), 4, &ws, batch.data(), v.data());
+  runner.RunBatch(*crossing, 80, roads, &ws, batch, v);
   double largest_sta_change = 0;
   for (int l = 0; l < 4; ++l) {
     REQUIRE(batch[l].ok);
     RunSummary alone;
-    runner.RunBatch(*crossing, 80, &roads[l], 1, &ws, &alone, &v[l]);
+    runner.RunBatch(*crossing, 80, {&roads[l], 1}, &ws, {&alone, 1}, {&v[l], 1});
     CaseConfig own = c;
     own.vehicle =
         c.vehicle.WithFactors(factors[l][0], factors[l][0], factors[l][1], 1.0, factors[l][2], 1.0);
     CaseRunner own_runner(own, runner.modes());
     const auto own_crossing = own_runner.MakeCrossingFor(0, y);
     RunSummary built;
-    own_runner.RunBatch(*own_crossing, 80, &roads[l], 1, &ws, &built);
+    own_runner.RunBatch(*own_crossing, 80, {&roads[l], 1}, &ws, {&built, 1});
     REQUIRE(built.ok);
     for (std::size_t e = 0; e < batch[l].effects.size(); ++e) {
       const EffectResult &b = batch[l].effects[e], &a = alone.effects[e], &o = built.effects[e];

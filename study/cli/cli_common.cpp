@@ -6,7 +6,7 @@
 #include <iostream>
 #include <thread>
 
-#include "limits.hpp"
+#include "bridgemc/limits.hpp"
 
 namespace bridgemc::cli {
 

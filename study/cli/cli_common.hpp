@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "case_config.hpp"
-#include "case_runner.hpp"
+#include "bridgemc/case_config.hpp"
+#include "bridgemc/case_runner.hpp"
 #include "outcome.hpp"
 
 namespace bridgemc::cli {

@@ -28,9 +28,9 @@
 
 #include <filesystem>
 
-#include "case_runner.hpp"
+#include "bridgemc/case_runner.hpp"
+#include "bridgemc/limits.hpp"
 #include "cli_common.hpp"
-#include "limits.hpp"
 #include "record_gate.hpp"
 #include "result_writer.hpp"
 #include "study_config.hpp"
@@ -294,8 +294,7 @@ int RunBench(const std::vector<std::string>& args) {
   std::vector<RunSummary> probe_out(batch);
   RunWorkspace probe_ws;
   roads_of(0, &probe);
-  runner.RunBatch(*crossing, config.run.speed_kmh, probe.data(), batch, &probe_ws,
-                  probe_out.data());
+  runner.RunBatch(*crossing, config.run.speed_kmh, probe, &probe_ws, probe_out);
   if (!probe_out[0].ok) throw std::runtime_error("the benchmark case fails: " + probe_out[0].error);
   const double per_run = probe_out[0].wall_s;  // the batch's time per run
   const long batches =
@@ -314,7 +313,7 @@ int RunBench(const std::vector<std::string>& args) {
     for (int i = 0; i < n; ++i) {
       const RoadSample r =
           runner.DrawRoad(A_r, SampleRandom(config.road.seed, 1, i), crossing->road_tracks() / 2);
-      runner.BuildRoads(*crossing, &r, 1, 1, &ws);
+      runner.BuildRoads(*crossing, {&r, 1}, 1, &ws);
     }
     road_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() / n;
   }
@@ -330,7 +329,9 @@ int RunBench(const std::vector<std::string>& args) {
     for (long b = 0; b < batches; ++b) {
       const int count = static_cast<int>(std::min<long>(batch, total - b * batch));
       roads_of(b * batch, &roads);
-      runner.RunBatch(*crossing, config.run.speed_kmh, roads.data(), count, &ws, out.data());
+      runner.RunBatch(*crossing, config.run.speed_kmh,
+                      std::span<const RoadSample>(roads).first(count), &ws,
+                      std::span<RunSummary>(out).first(count));
       for (int i = 0; i < count; ++i) {
         steps += out[i].steps;
         failed += out[i].ok ? 0 : 1;

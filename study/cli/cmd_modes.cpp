@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bridgemc/deck.hpp"
 #include "cli_common.hpp"
-#include "deck_modes.hpp"
 
 namespace bridgemc::cli {
 
@@ -21,7 +21,8 @@ int RunModes(const std::vector<std::string>& args) {
   CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
   ApplyModeOptions(vm, &config);
   RequireValid(config.deck);
-  const DeckModes modes(config.deck);
+  const std::shared_ptr<const Deck> deck = MakeDeck(config.deck);
+  const Deck& modes = *deck;
   const Eigen::VectorXd f = modes.frequencies_hz();
 
   if (vm.count("json")) {

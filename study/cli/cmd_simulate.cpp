@@ -3,7 +3,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "case_runner.hpp"
+#include "bridgemc/case_runner.hpp"
 #include "cli_common.hpp"
 #include "history_recorder.hpp"
 #include "run_overrides.hpp"

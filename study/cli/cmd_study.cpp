@@ -21,11 +21,11 @@
 #if BRIDGEMC_HAVE_MPI
 #include "cluster_runner.hpp"
 #endif
+#include "bridgemc/limits.hpp"
 #include "cli_common.hpp"
 #include "history_recorder.hpp"
 #include "launcher.hpp"
 #include "lifecycle.hpp"
-#include "limits.hpp"
 #include "run_lock.hpp"
 #include "study_service.hpp"
 #include "study_verify.hpp"

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bridgemc/vehicle_library.hpp"
+#include "bridgemc/vehicle_model.hpp"
 #include "cli_common.hpp"
-#include "vehicle_library.hpp"
-#include "vehicle_model.hpp"
 
 namespace bridgemc::cli {
 

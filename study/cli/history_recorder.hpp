@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "crossing.hpp"
+#include "bridgemc/crossing.hpp"
 #include "output_file.hpp"
 
 namespace bridgemc::cli {

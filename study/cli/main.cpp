@@ -7,8 +7,8 @@
 #include <map>
 #include <new>
 
+#include "bridgemc/config_error.hpp"
 #include "cli_common.hpp"
-#include "config_error.hpp"
 #include "output_file.hpp"
 #if BRIDGEMC_HAVE_MPI
 #include "cluster_runner.hpp"

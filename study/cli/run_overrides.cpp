@@ -3,7 +3,7 @@
 #include <cerrno>
 #include <cstdlib>
 
-#include "config_error.hpp"
+#include "bridgemc/config_error.hpp"
 
 namespace bridgemc::cli {
 

@@ -1,7 +1,7 @@
 // Command-line overrides of a case's run: speed, path, step, damping, mass, road, coupling.
 #pragma once
 
-#include "case_config.hpp"
+#include "bridgemc/case_config.hpp"
 #include "cli_common.hpp"
 
 namespace bridgemc::cli {

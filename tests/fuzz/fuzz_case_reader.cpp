@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <string>
 
-#include "case_config.hpp"
-#include "case_runner.hpp"
-#include "vehicle_model.hpp"
+#include "bridgemc/case_config.hpp"
+#include "bridgemc/case_runner.hpp"
+#include "bridgemc/vehicle_model.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

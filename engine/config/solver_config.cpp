@@ -1,0 +1,70 @@
+#include "bridgemc/solver_config.hpp"
+
+#include <cmath>
+
+#include "bridgemc/enum_names.hpp"
+#include "bridgemc/limits.hpp"
+#include "bridgemc/validation.hpp"
+
+namespace bridgemc {
+
+namespace {
+constexpr EnumName<Coupling> kCouplings[] = {{Coupling::kDirect, "direct"},
+                                             {Coupling::kIterative, "iterative"}};
+constexpr EnumName<ContactModel> kContactModels[] = {{ContactModel::kLinear, "linear"},
+                                                     {ContactModel::kUnilateral, "unilateral"}};
+}  // namespace
+
+std::string CouplingName(Coupling c) { return NameIn(kCouplings, c); }
+Coupling CouplingFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kCouplings, name, field);
+}
+std::string ContactModelName(ContactModel m) { return NameIn(kContactModels, m); }
+ContactModel ContactModelFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kContactModels, name, field);
+}
+
+bool ContactConfig::IsValid(std::string* error) const {
+  if (!std::isfinite(patch_length) || patch_length < 0)
+    return Fail(error, "contact.patch_length: must be >= 0");
+  if (!AtMost(error, "contact.patch_length", patch_length, limits::kMaxPatch, "m",
+              "a truck tyre's patch is 0.1-0.3 m long"))
+    return false;
+  return true;
+}
+
+bool SolverConfig::IsValid(std::string* error) const {
+  namespace lim = limits;
+  if (!std::isfinite(dt) || dt <= 0) return Fail(error, "solver.dt: must be > 0");
+  if (dt > lim::kMaxDt)
+    return Fail(error, "solver.dt: must be <= 0.05 s to follow a vehicle crossing");
+  if (!AtLeast(error, "solver.dt", dt, lim::kMinDt, "s")) return false;
+  if (!std::isfinite(newmark_gamma) || newmark_gamma < 0.5)
+    return Fail(error, "solver.newmark_gamma: must be >= 0.5");
+  if (!AtMost(error, "solver.newmark_gamma", newmark_gamma, 1.0)) return false;
+  if (!std::isfinite(newmark_beta) ||
+      newmark_beta < 0.25 * (newmark_gamma + 0.5) * (newmark_gamma + 0.5) - 1e-12)
+    return Fail(error,
+                "solver.newmark_beta: must be >= (gamma + 1/2)^2 / 4 (unconditional stability)");
+  if (!AtMost(error, "solver.newmark_beta", newmark_beta, 1.0)) return false;
+  if (!std::isfinite(tolerance) || tolerance <= 0)
+    return Fail(error, "solver.tolerance: must be > 0");
+  if (!AtLeast(error, "solver.tolerance", tolerance, lim::kMinTolerance, "",
+               "below the rounding of a double") ||
+      !AtMost(error, "solver.tolerance", tolerance, lim::kMaxTolerance))
+    return false;
+  if (max_iterations < 1) return Fail(error, "solver.max_iterations: must be >= 1");
+  if (!AtMost(error, "solver.max_iterations", max_iterations, lim::kMaxIterations)) return false;
+  if (!std::isfinite(tail) || tail < 0) return Fail(error, "solver.tail: must be >= 0");
+  if (!AtMost(error, "solver.tail", tail, lim::kMaxTail, "s")) return false;
+  if (!std::isfinite(approach) || approach < 0) return Fail(error, "solver.approach: must be >= 0");
+  if (!AtMost(error, "solver.approach", approach, lim::kMaxApproach, "m")) return false;
+  if (!std::isfinite(static_step) || static_step <= 0)
+    return Fail(error, "solver.static_step: must be > 0");
+  if (!AtLeast(error, "solver.static_step", static_step, lim::kMinStaticStep, "m") ||
+      !AtMost(error, "solver.static_step", static_step, lim::kMaxStaticStep, "m"))
+    return false;
+  return true;
+}
+
+}  // namespace bridgemc

@@ -1,0 +1,110 @@
+#include "bridgemc/deck_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "bridgemc/limits.hpp"
+#include "bridgemc/validation.hpp"
+
+namespace bridgemc {
+
+namespace lim = limits;
+
+bool ModeSelection::IsValid(std::string* error) const {
+  if (!(fmax_hz >= 0) || !std::isfinite(fmax_hz)) return Fail(error, "modes.fmax_hz: must be >= 0");
+  if (!AtMost(error, "modes.fmax_hz", fmax_hz, lim::kMaxFmaxHz, "Hz")) return false;
+  if (fmax_hz == 0 && count < 1) return Fail(error, "modes.count: must be >= 1");
+  if (!AtMost(error, "modes.count", count, lim::kMaxModes)) return false;
+  return true;
+}
+
+bool RitzBasis::IsValid(std::string* error) const {
+  if (beam_modes < 1) return Fail(error, "basis.beam_modes: must be >= 1");
+  if (transverse_terms < 1) return Fail(error, "basis.transverse_terms: must be >= 1");
+  if (elements_per_span < 2) return Fail(error, "basis.elements_per_span: must be >= 2");
+  if (!AtMost(error, "basis.beam_modes", beam_modes, lim::kMaxBeamModes)) return false;
+  if (!AtMost(error, "basis.transverse_terms", transverse_terms, lim::kMaxTransverseTerms, "",
+              "Legendre polynomials of higher degree lose their precision"))
+    return false;
+  if (!AtMost(error, "basis.elements_per_span", elements_per_span, lim::kMaxElementsPerSpan))
+    return false;
+  if (static_transverse_terms < 0)
+    return Fail(error, "basis.static_transverse_terms: must be >= 0 (0: the default)");
+  if (!AtMost(error, "basis.static_transverse_terms", static_transverse_terms,
+              lim::kMaxTransverseTerms, "",
+              "Legendre polynomials of higher degree lose their precision"))
+    return false;
+
+  if (beam_modes * transverse_terms > lim::kMaxRitzSize)
+    return Fail(error, "basis: beam_modes x transverse_terms = " +
+                           std::to_string(beam_modes * transverse_terms) +
+                           " must be <= " + std::to_string(lim::kMaxRitzSize) +
+                           " (the dense eigenproblem grows as its cube)");
+  return true;
+}
+
+int RitzBasis::StaticTerms() const {
+  return static_transverse_terms > 0 ? static_transverse_terms : std::max(20, transverse_terms);
+}
+
+double DeckConfig::length() const { return std::accumulate(spans.begin(), spans.end(), 0.0); }
+
+bool DeckConfig::IsValid(std::string* error) const {
+  if (spans.empty()) return Fail(error, "deck.spans: must hold at least one span");
+  if (!AtMost(error, "deck.spans", static_cast<double>(spans.size()), lim::kMaxSpans, "spans"))
+    return false;
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    const std::string f = "deck.spans[" + std::to_string(i) + "]";
+    if (!Positive(spans[i])) return Fail(error, f + ": must be > 0");
+    if (!AtLeast(error, f, spans[i], lim::kMinSpan, "m") ||
+        !AtMost(error, f, spans[i], lim::kMaxSpan, "m", "a deck span"))
+      return false;
+  }
+  if (!Positive(width)) return Fail(error, "deck.width: must be > 0");
+  if (!AtLeast(error, "deck.width", width, lim::kMinWidth, "m") ||
+      !AtMost(error, "deck.width", width, lim::kMaxWidth, "m"))
+    return false;
+  if (!Positive(thickness)) return Fail(error, "deck.thickness: must be > 0");
+  if (!AtLeast(error, "deck.thickness", thickness, lim::kMinThickness, "m") ||
+      !AtMost(error, "deck.thickness", thickness, lim::kMaxThickness, "m"))
+    return false;
+  if (!Positive(density)) return Fail(error, "deck.density: must be > 0");
+  if (!AtLeast(error, "deck.density", density, lim::kMinDensity, "kg/m^3") ||
+      !AtMost(error, "deck.density", density, lim::kMaxDensity, "kg/m^3"))
+    return false;
+  const struct {
+    const char* name;
+    double value;
+  } rigidities[] = {{"deck.D_x", D_x}, {"deck.D_y", D_y}, {"deck.D_xy", D_xy}};
+  for (const auto& r : rigidities) {
+    if (!Positive(r.value)) return Fail(error, std::string(r.name) + ": must be > 0");
+    if (!AtLeast(error, r.name, r.value, lim::kMinRigidity, "N m") ||
+        !AtMost(error, r.name, r.value, lim::kMaxRigidity, "N m"))
+      return false;
+  }
+  if (!std::isfinite(nu_xy) || nu_xy < 0 || nu_xy >= 0.5)
+    return Fail(error, "deck.nu_xy: must be in [0, 0.5)");
+  // Positive definiteness of the strain energy needs nu_xy^2 D_y < D_x.
+  if (nu_xy * nu_xy * D_y >= D_x) return Fail(error, "deck.nu_xy: nu_xy^2 D_y must be < D_x");
+  if (!std::isfinite(damping_ratio) || damping_ratio < 0 || damping_ratio >= 1)
+    return Fail(error, "deck.damping_ratio: must be in [0, 1)");
+  std::string sub;
+  if (!modes.IsValid(&sub)) return Fail(error, "deck." + sub);
+  if (!basis.IsValid(&sub)) return Fail(error, "deck." + sub);
+  const long elements = static_cast<long>(spans.size()) * basis.elements_per_span;
+  if (elements > lim::kMaxElements)
+    return Fail(error, "deck.basis.elements_per_span: " + std::to_string(spans.size()) +
+                           " spans x " + std::to_string(basis.elements_per_span) + " = " +
+                           std::to_string(elements) +
+                           " elements, must be <= " + std::to_string(lim::kMaxElements) +
+                           " (the beam eigenproblem grows as its cube)");
+  if (modes.fmax_hz == 0 && modes.count > basis.beam_modes * basis.transverse_terms)
+    return Fail(error, "deck.modes.count: " + std::to_string(modes.count) +
+                           " modes asked, the Ritz basis has only " +
+                           std::to_string(basis.beam_modes * basis.transverse_terms) +
+                           " (raise deck.basis.beam_modes or transverse_terms)");
+  return true;
+}
+
+}  // namespace bridgemc

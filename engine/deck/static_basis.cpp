@@ -1,0 +1,247 @@
+#include "deck/static_basis.hpp"
+
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+
+#include "bridgemc/config_error.hpp"
+
+namespace bridgemc::internal {
+
+namespace {
+
+// Five-point Gauss-Legendre on [0, 1]: exact for the degree-6 products of two cubics.
+struct Gauss5 {
+  double s[5], w[5];
+  Gauss5() {
+    Eigen::VectorXd x, wt;
+    GaussLegendre(5, &x, &wt);
+    for (int i = 0; i < 5; ++i) s[i] = 0.5 * (1 + x(i)), w[i] = 0.5 * wt(i);
+  }
+};
+
+}  // namespace
+
+StaticBasis::StaticBasis(const DeckConfig& deck, const BeamBasis& mesh, int terms)
+    : mesh_(mesh),
+      transverse_(deck.width, terms),
+      x_dofs_(2 * mesh.node_count()),
+      terms_(terms),
+      Dx_(deck.D_x),
+      Dy_(deck.D_y),
+      nuDy_(deck.nu_xy * deck.D_y),
+      Dxy_(deck.D_xy),
+      m_(deck.mass_per_area()) {
+  static const Gauss5 gauss;
+  const int ne = mesh.element_count();
+  elements_.resize(ne);
+  for (int e = 0; e < ne; ++e) {
+    Element& el = elements_[e];
+    el.h = mesh.element_length(e);
+    for (auto* m : {&el.E22, &el.E00, &el.E20, &el.E11})
+      for (auto& row : *m) row.fill(0.0);
+    for (int q = 0; q < 5; ++q) {
+      const HermiteShape hs = HermiteShape::At(gauss.s[q], el.h);
+      const double w = gauss.w[q] * el.h;
+      for (int a = 0; a < 4; ++a) {
+        for (int b = 0; b < 4; ++b) {
+          el.E22[a][b] += w * hs.ddn[a] * hs.ddn[b];
+          el.E00[a][b] += w * hs.n[a] * hs.n[b];
+          el.E20[a][b] += w * hs.ddn[a] * hs.n[b];
+          el.E11[a][b] += w * hs.dn[a] * hs.dn[b];
+        }
+      }
+    }
+  }
+  // Free DOFs: all but the deflection of a support node, for every transverse term.
+  free_.assign(size(), -1);
+  std::vector<bool> support(x_dofs_, false);
+  for (int n : mesh.support_nodes()) support[2 * n] = true;
+  for (int d = 0; d < x_dofs_; ++d) {
+    if (support[d]) continue;
+    for (int k = 0; k < terms_; ++k) free_[Index(d, k)] = free_count_++;
+  }
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(ne) * 16 * terms_ * terms_);
+  for (int e = 0; e < ne; ++e) {
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b < 4; ++b) {
+        for (int k = 0; k < terms_; ++k) {
+          const int i = free_[Index(2 * e + a, k)];
+          if (i < 0) continue;
+          for (int l = 0; l < terms_; ++l) {
+            const int j = free_[Index(2 * e + b, l)];
+            if (j < 0) continue;
+            entries.emplace_back(i, j, Stiffness(elements_[e], a, k, b, l));
+          }
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> K(free_count_, free_count_);
+  K.setFromTriplets(entries.begin(), entries.end());
+  chol_.compute(K);
+  if (chol_.info() != Eigen::Success)
+    throw ConfigError("deck", "the static stiffness is not positive definite");
+}
+
+double StaticBasis::Stiffness(const Element& e, int a, int k, int b, int l) const {
+  // 1/2 [D_x w_xx^2 + 2 nu_xy D_y w_xx w_yy + D_y w_yy^2 + 4 D_xy w_xy^2] for w = N_a Y_k and
+  // v = N_b Y_l: the Legendre terms are orthonormal (integral of Y_k Y_l = delta_kl).
+  const TransverseBasis& t = transverse_;
+  double v =
+      Dy_ * e.E00[a][b] * t.curvature_gram()(k, l) +
+      nuDy_ * (e.E20[a][b] * t.curvature_value()(l, k) + e.E20[b][a] * t.curvature_value()(k, l)) +
+      4 * Dxy_ * e.E11[a][b] * t.slope_gram()(k, l);
+  if (k == l) v += Dx_ * e.E22[a][b];
+  return v;
+}
+
+Eigen::VectorXd StaticBasis::Value(double x, double y) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(size());
+  const MeshPoint p = mesh_.At(std::clamp(x, 0.0, mesh_.length()));
+  std::vector<double> Y(terms_);
+  transverse_.Evaluate(y, Y.data(), nullptr, nullptr);
+  for (int a = 0; a < 4; ++a)
+    for (int k = 0; k < terms_; ++k) g(Index(2 * p.element + a, k)) += p.n[a] * Y[k];
+  return g;
+}
+
+std::vector<std::pair<int, double>> StaticBasis::ElementsAt(double x) const {
+  std::vector<std::pair<int, double>> at;
+  const int node = mesh_.NodeAt(x);
+  const int ne = mesh_.element_count();
+  if (node >= 0) {
+    if (node > 0) at.emplace_back(node - 1, 1.0);
+    if (node < ne) at.emplace_back(node, 0.0);
+  } else {
+    int e;
+    double s;
+    mesh_.Locate(x, &e, &s);
+    at.emplace_back(e, s);
+  }
+  return at;
+}
+
+Eigen::VectorXd StaticBasis::Moment(double x, double y, bool along_x) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(size());
+  std::vector<double> Y(terms_), Ydd(terms_);
+  transverse_.Evaluate(y, Y.data(), nullptr, Ydd.data());
+  // The element(s) of x, at a node each with weight 1/2 (ElementsAt).
+  const std::vector<std::pair<int, double>> at = ElementsAt(x);
+  const double share = 1.0 / static_cast<double>(at.size());
+  for (const auto& [e, s] : at) {
+    const HermiteShape hs = HermiteShape::At(s, mesh_.element_length(e));
+    for (int a = 0; a < 4; ++a) {
+      for (int k = 0; k < terms_; ++k) {
+        const double wxx = hs.ddn[a] * Y[k], wyy = hs.n[a] * Ydd[k];
+        const double m = along_x ? Dx_ * wxx + nuDy_ * wyy : Dy_ * wyy + nuDy_ * wxx;
+        g(Index(2 * e + a, k)) += share * m;
+      }
+    }
+  }
+  return g;
+}
+
+Eigen::VectorXd StaticBasis::StripMomentDirect(double x, double y0, double y1) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(size());
+  const Eigen::VectorXd I0 = StripWeights(y0, y1);
+  std::vector<double> d0(terms_), d1(terms_), v(terms_);
+  transverse_.Evaluate(y0, v.data(), d0.data(), nullptr);
+  transverse_.Evaluate(y1, v.data(), d1.data(), nullptr);
+  const std::vector<std::pair<int, double>> at = ElementsAt(x);
+  const double share = 1.0 / static_cast<double>(at.size());
+  for (const auto& [e, s] : at) {
+    const HermiteShape hs = HermiteShape::At(s, mesh_.element_length(e));
+    for (int a = 0; a < 4; ++a) {
+      for (int k = 0; k < terms_; ++k)
+        g(Index(2 * e + a, k)) +=
+            share * (Dx_ * hs.ddn[a] * I0(k) + nuDy_ * hs.n[a] * (d1[k] - d0[k]));
+    }
+  }
+  return g;
+}
+
+Eigen::VectorXd StaticBasis::EndForce(int element, int local, const Eigen::VectorXd& psi) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(size());
+  const Element& e = elements_[element];
+  for (int a = 0; a < 4; ++a) {
+    for (int k = 0; k < terms_; ++k) {
+      double v = 0;
+      for (int l = 0; l < terms_; ++l) {
+        if (psi(l) != 0) v += Stiffness(e, a, k, local, l) * psi(l);
+      }
+      g(Index(2 * element + a, k)) += v;
+    }
+  }
+  return g;
+}
+
+Eigen::VectorXd StaticBasis::EndMass(int element, int local, const Eigen::VectorXd& psi) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(size());
+  const Element& e = elements_[element];
+  for (int a = 0; a < 4; ++a)
+    for (int k = 0; k < terms_; ++k) g(Index(2 * element + a, k)) += m_ * e.E00[a][local] * psi(k);
+  return g;
+}
+
+Eigen::VectorXd StaticBasis::StripWeights(double y0, double y1) const {
+  Eigen::VectorXd psi = Eigen::VectorXd::Zero(terms_);
+  if (!(y1 > y0)) return psi;
+  Eigen::VectorXd eta, w;
+  GaussLegendre(terms_ + 1, &eta, &w);  // exact for the polynomials of degree < terms
+  std::vector<double> Y(terms_);
+  for (int q = 0; q < eta.size(); ++q) {
+    const double y = y0 + 0.5 * (y1 - y0) * (1 + eta(q));
+    transverse_.Evaluate(y, Y.data(), nullptr, nullptr);
+    for (int k = 0; k < terms_; ++k) psi(k) += 0.5 * (y1 - y0) * w(q) * Y[k];
+  }
+  return psi;
+}
+
+double StaticBasis::Transverse(const Eigen::VectorXd& psi, double y) const {
+  std::vector<double> Y(terms_);
+  transverse_.Evaluate(y, Y.data(), nullptr, nullptr);
+  double v = 0;
+  for (int k = 0; k < terms_; ++k) v += psi(k) * Y[k];
+  return v;
+}
+
+Eigen::MatrixXd StaticBasis::MassTimes(const Eigen::MatrixXd& X) const {
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(X.rows(), X.cols());
+  for (std::size_t el = 0; el < elements_.size(); ++el) {
+    const Element& e = elements_[el];
+    const int d0 = 2 * static_cast<int>(el);
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        for (int k = 0; k < terms_; ++k)
+          Y.row(Index(d0 + a, k)) += m_ * e.E00[a][b] * X.row(Index(d0 + b, k));
+  }
+  return Y;
+}
+
+Eigen::MatrixXd StaticBasis::Solve(const Eigen::MatrixXd& f) const {
+  Eigen::MatrixXd rhs(free_count_, f.cols());
+  for (int i = 0; i < size(); ++i) {
+    if (free_[i] >= 0) rhs.row(free_[i]) = f.row(i);
+  }
+  const Eigen::MatrixXd x = chol_.solve(rhs);
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(size(), f.cols());
+  for (int i = 0; i < size(); ++i) {
+    if (free_[i] >= 0) u.row(i) = x.row(free_[i]);
+  }
+  return u;
+}
+
+Eigen::MatrixXd StaticBasis::HalfSolve(const Eigen::MatrixXd& f) const {
+  Eigen::MatrixXd rhs(free_count_, f.cols());
+  for (int i = 0; i < size(); ++i) {
+    if (free_[i] >= 0) rhs.row(free_[i]) = f.row(i);
+  }
+  Eigen::MatrixXd z = chol_.permutationP() * rhs;
+  chol_.matrixL().solveInPlace(z);
+  const Eigen::VectorXd scale = chol_.vectorD().cwiseSqrt().cwiseInverse();
+  return scale.asDiagonal() * z;
+}
+
+}  // namespace bridgemc::internal

@@ -1,0 +1,178 @@
+#include "bridgemc/effects.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "bridgemc/config_error.hpp"
+#include "bridgemc/validation.hpp"
+
+namespace bridgemc {
+
+double SupportX(const DeckConfig& deck, int support) {
+  double x = 0;
+  for (int s = 0; s + 1 < support && s < static_cast<int>(deck.spans.size()); ++s)
+    x += deck.spans[s];
+  return x;
+}
+
+bool EffectConfig::IsValid(const DeckConfig& deck, const std::string& field,
+                           std::string* error) const {
+  const double L = deck.length(), b = deck.width;
+  const int supports = static_cast<int>(deck.spans.size()) + 1;
+  if (label.empty()) return Fail(error, field + ".label: must not be empty");
+  auto inside = [&](const char* name, double v, double lo, double hi, bool open) {
+    if (!std::isfinite(v) || (open ? !(v > lo && v < hi) : !(v >= lo && v <= hi)))
+      return Fail(error, field + "." + name + ": must be " + (open ? "inside " : "on ") +
+                             "the deck, " + Num(lo) + (open ? " < " : " <= ") + name +
+                             (open ? " < " : " <= ") + Num(hi) + ", got " + Num(v));
+    return true;
+  };
+  auto strip = [&] {
+    if (!inside("y0", y0, 0, b, false) || !inside("y1", y1, 0, b, false)) return false;
+    if (!(y1 > y0)) return Fail(error, field + ".y1: must be > y0");
+    return true;
+  };
+  auto support_ok = [&] {
+    if (support < 1 || support > supports)
+      return Fail(error, field + ".support: must be a support line, 1.." +
+                             std::to_string(supports) + " from x = 0, got " +
+                             std::to_string(support));
+    return true;
+  };
+  switch (kind) {
+    case EffectKind::kDeflection:
+      if (!inside("x", x, 0, L, true) || !inside("y", y, 0, b, false)) return false;
+      for (int s = 2; s < supports; ++s) {
+        if (std::abs(x - SupportX(deck, s)) < 1e-6 * L)
+          return Fail(error, field + ".x: lies on the support at x = " + Num(SupportX(deck, s)) +
+                                 ", where w = 0");
+      }
+      return true;
+    case EffectKind::kMomentX:
+    case EffectKind::kMomentY:
+      return inside("x", x, 0, L, true) && inside("y", y, 0, b, false);
+    case EffectKind::kStripMoment:
+      return inside("x", x, 0, L, true) && strip();
+    case EffectKind::kSectionMoment:
+      return inside("x", x, 0, L, true);
+    case EffectKind::kReaction:
+      return support_ok();
+    case EffectKind::kStripReaction:
+      return support_ok() && strip();
+    case EffectKind::kSectionShear:
+      if (!support_ok()) return false;
+      if (side == ShearSide::kLeft && support == 1)
+        return Fail(error, field + ".side: support 1 is the deck's start; no span lies left of it");
+      if (side == ShearSide::kRight && support == supports)
+        return Fail(error, field + ".side: support " + std::to_string(supports) +
+                               " is the deck's end; no span lies right of it");
+      return true;
+  }
+  return true;
+}
+
+std::vector<EffectConfig> DefaultEffects(const DeckConfig& deck, const std::vector<double>& px,
+                                         const std::vector<double>& py,
+                                         const std::vector<std::string>& labels, int girders) {
+  std::vector<EffectConfig> e;
+  auto add = [&](EffectKind kind, std::string label) {
+    EffectConfig c;
+    c.kind = kind;
+    c.label = std::move(label);
+    e.push_back(c);
+    return &e.back();
+  };
+  for (std::size_t p = 0; p < px.size(); ++p) {
+    EffectConfig* d = add(EffectKind::kDeflection, labels[p]);
+    d->x = px[p], d->y = py[p];
+  }
+  for (std::size_t p = 0; p < px.size(); ++p) {
+    std::string mx = "Mx:";
+    mx += labels[p];
+    EffectConfig* m = add(EffectKind::kMomentX, mx);
+    m->x = px[p], m->y = py[p];
+  }
+  const int spans = static_cast<int>(deck.spans.size());
+  const double b = deck.width;
+  for (int s = 1; s <= spans; ++s) {
+    const double mid = SupportX(deck, s) + 0.5 * deck.spans[s - 1];
+    for (int g = 1; g <= girders; ++g) {
+      std::string label = "M:S";
+      label += std::to_string(s);
+      label += 'G';
+      label += std::to_string(g);
+      EffectConfig* c = add(EffectKind::kStripMoment, label);
+      c->x = mid, c->y0 = (g - 1) * b / girders, c->y1 = g * b / girders;
+    }
+  }
+  for (int s = 1; s <= spans; ++s) {
+    std::string label = "M:S";
+    label += std::to_string(s);
+    add(EffectKind::kSectionMoment, label)->x = SupportX(deck, s) + 0.5 * deck.spans[s - 1];
+  }
+  for (int j = 2; j <= spans; ++j) {
+    std::string label = "M:P";
+    label += std::to_string(j);
+    add(EffectKind::kSectionMoment, label)->x = SupportX(deck, j);
+  }
+  for (int j = 1; j <= spans + 1; ++j) {
+    std::string label = "R:P";
+    label += std::to_string(j);
+    add(EffectKind::kReaction, label)->support = j;
+  }
+  for (int j = 1; j <= spans + 1; ++j) {
+    std::string label = "V:P";
+    label += std::to_string(j);
+    EffectConfig* v = add(EffectKind::kSectionShear, label);
+    v->support = j;
+    v->side = j == 1 ? ShearSide::kRight : j == spans + 1 ? ShearSide::kLeft : ShearSide::kAuto;
+  }
+  return e;
+}
+
+std::vector<EffectConfig> ReadEffects(const Json& j, const std::string& path) {
+  if (!j.is_array()) throw ConfigError(path, "must be an array of effects");
+  if (j.empty())
+    throw ConfigError(path,
+                      "must hold at least one effect (leave the key out for the default "
+                      "set)");
+  std::vector<EffectConfig> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    ObjectReader r(j[i], IndexPath(path, i));
+    EffectConfig e;
+    const std::string kind = r.String("kind");
+    const auto k = ParseEffectKind(kind);
+    if (!k) {
+      std::string names;
+      for (const auto& info : kEffectKinds)
+        names += (names.empty() ? "" : ", ") + std::string(info.name);
+      throw ConfigError(r.Path("kind"), "must be one of " + names);
+    }
+    e.kind = *k;
+    e.label = r.String("label");
+    // The locations the kind takes (its row of kEffectKinds), and a shear's side.
+    const EffectKindInfo& info = Info(e.kind);
+    if (info.at_support) e.support = r.Integer("support");
+    if (info.at_x) e.x = r.Number("x");
+    if (info.at_y) e.y = r.Number("y");
+    if (info.strip) e.y0 = r.Number("y0"), e.y1 = r.Number("y1");
+    if (e.kind == EffectKind::kSectionShear) {
+      std::string side = "auto";
+      r.Optional("side", &side);
+      const auto parsed = ParseShearSide(side);
+      if (!parsed) throw ConfigError(r.Path("side"), "must be \"auto\", \"left\" or \"right\"");
+      e.side = *parsed;
+    }
+    // A key of another kind would be ignored: refuse it, naming what this kind takes.
+    try {
+      r.Finish();
+    } catch (const ConfigError& err) {
+      throw ConfigError(std::string(err.what()) + " (a " + kind + " takes " + Info(e.kind).where +
+                        ")");
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace bridgemc

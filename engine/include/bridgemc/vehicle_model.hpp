@@ -1,0 +1,76 @@
+// The assembled linear vehicle: mass, damping and stiffness matrices of its suspension (the tyres
+// are kept apart, as contacts), and the contacts with their static loads.
+//
+// Invariants:
+//  - DOF order of a rigid chassis: bounce z_v (up), pitch theta_v (nose up), roll alpha_v (left
+//    side up), then the left wheels front to rear, then the right wheels front to rear;
+//  - K and C come from the suspension energy 1/2 k (elongation)^2, so they are symmetric and
+//    positive semi-definite; with the tyres on a rigid road the vehicle is statically stable;
+//  - contact loads W_k are the tyre forces of the vehicle at rest on a rigid smooth road, so
+//    their sum is the vehicle's weight; displacements are measured from that equilibrium.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "bridgemc/vehicle_config.hpp"
+
+namespace bridgemc {
+
+struct VehicleContact {
+  std::string label;        // "1".."6" for the truck (docs/model.md numbering)
+  double behind_front = 0;  // distance behind the foremost contact (m), >= 0
+  double y_offset = 0;      // left of the vehicle's centreline (m)
+  int dof = -1;             // the wheel DOF the tyre acts on, -1 for a prescribed force
+  double k_tyre = 0;        // N/m
+  double c_tyre = 0;        // N s/m
+  double static_load = 0;   // W_k (N), compression positive
+};
+
+struct VehicleModel {
+  std::string name;
+  Eigen::MatrixXd M, C, K;  // suspension only, n_dof x n_dof
+  std::vector<std::string> dof_names;
+  std::vector<VehicleContact> contacts;
+  double weight = 0;        // N
+  double acceleration = 0;  // m/s^2 over the run (VehicleConfig::acceleration, motion.hpp)
+  // Natural frequencies (Hz) of the vehicle on its tyres on a rigid road, ascending (empty for
+  // moving forces): bounce, pitch, roll, then the axles' hop.
+  std::vector<double> frequencies_hz;
+
+  int dof_count() const { return static_cast<int>(M.rows()); }
+  int contact_count() const { return static_cast<int>(contacts.size()); }
+  // Distance from the foremost to the rearmost contact (m).
+  double length() const;
+  // E: n_dof x n_contacts, column k is the unit vector of contact k's wheel DOF (or zero).
+  Eigen::MatrixXd ContactMap() const;
+  // K_t: diagonal tyre stiffness (and damping) per contact.
+  Eigen::VectorXd TyreStiffness() const;
+  Eigen::VectorXd TyreDamping() const;
+};
+
+// Assembles a validated configuration; throws ConfigError if the vehicle cannot stand.
+VehicleModel BuildVehicle(const VehicleConfig& config);
+
+// The damped modes of the vehicle on its tyres on a rigid road: the eigenvalues lambda of its
+// state matrix [0 I; -M^-1 K, -M^-1 C] (K and C with the tyres), one per conjugate pair (or per
+// real root), sorted by frequency.
+struct VehicleMode {
+  double frequency_hz = 0;   // |lambda| / 2 pi (the undamped frequency of the pair)
+  double damping_ratio = 0;  // -Re(lambda) / |lambda|
+  double decay_rate = 0;     // sigma = -Re(lambda) (1/s)
+};
+std::vector<VehicleMode> VehicleModes(const VehicleModel& vehicle);
+
+// The static load of every axle (N): its wheels' static loads summed, axles front to rear (a
+// contact whose label is not a wheel of a chassis counts as an axle of its own).
+std::vector<double> AxleLoads(const VehicleModel& vehicle);
+
+// The run-up time (s): the vehicle on its tyres on a rigid road, its slowest damped mode's decay
+// rate sigma = min -Re(lambda) over the eigenvalues of its state matrix, and t = ln(100) / sigma,
+// in which that mode's start transient falls to 1 %. 0 for a vehicle without DOFs (moving forces);
+// throws ConfigError for a mode without damping (it never decays: give solver.approach in m).
+double VehicleRunUpTime(const VehicleModel& vehicle);
+
+}  // namespace bridgemc

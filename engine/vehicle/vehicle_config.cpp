@@ -1,0 +1,379 @@
+#include "bridgemc/vehicle_config.hpp"
+
+#include "bridgemc/enum_names.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "bridgemc/limits.hpp"
+#include "bridgemc/validation.hpp"
+
+namespace bridgemc {
+
+namespace lim = limits;
+
+namespace {
+std::string At(const char* list, std::size_t i) {
+  return std::string(list) + "[" + std::to_string(i) + "].";
+}
+}  // namespace
+
+namespace {
+// The kinds' one table: JSON name, and the order they are listed in messages.
+constexpr EnumName<VehicleType> kVehicleTypes[] = {{VehicleType::kRigidChassis, "rigid_chassis"},
+                                                   {VehicleType::kArticulated, "articulated"},
+                                                   {VehicleType::kSprungMass, "sprung_mass"},
+                                                   {VehicleType::kMovingForce, "moving_force"}};
+}  // namespace
+
+std::string VehicleTypeName(VehicleType type) { return NameIn(kVehicleTypes, type); }
+
+VehicleType VehicleTypeFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kVehicleTypes, name, field);
+}
+
+bool BodyConfig::IsValid(std::string* error) const {
+  if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!AtLeast(error, "mass", mass, lim::kMinMass, "kg") ||
+      !AtMost(error, "mass", mass, lim::kMaxMass, "kg"))
+    return false;
+  if (!Positive(pitch_inertia)) return Fail(error, "pitch_inertia: must be > 0");
+  if (!AtLeast(error, "pitch_inertia", pitch_inertia, lim::kMinInertia, "kg m^2") ||
+      !AtMost(error, "pitch_inertia", pitch_inertia, lim::kMaxInertia, "kg m^2"))
+    return false;
+  if (!Positive(roll_inertia)) return Fail(error, "roll_inertia: must be > 0");
+  if (!AtLeast(error, "roll_inertia", roll_inertia, lim::kMinInertia, "kg m^2") ||
+      !AtMost(error, "roll_inertia", roll_inertia, lim::kMaxInertia, "kg m^2"))
+    return false;
+  return true;
+}
+
+bool AxleConfig::IsValid(std::string* error) const {
+  if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!InMagnitude(error, "x", x, lim::kMaxVehicleExtent, "m from the centre of gravity"))
+    return false;
+  if (!Positive(track)) return Fail(error, "track: must be > 0");
+  if (!AtMost(error, "track", track, lim::kMaxTrack, "m")) return false;
+  if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!AtLeast(error, "mass", mass, lim::kMinMass, "kg") ||
+      !AtMost(error, "mass", mass, lim::kMaxMass, "kg"))
+    return false;
+  if (!Positive(k_tyre)) return Fail(error, "k_tyre: must be > 0");
+  if (!AtLeast(error, "k_tyre", k_tyre, lim::kMinStiffness, "N/m") ||
+      !AtMost(error, "k_tyre", k_tyre, lim::kMaxStiffness, "N/m"))
+    return false;
+  if (!NonNegative(c_tyre)) return Fail(error, "c_tyre: must be >= 0");
+  if (!AtMost(error, "c_tyre", c_tyre, lim::kMaxDamping, "N s/m")) return false;
+  return true;
+}
+
+bool SuspensionConfig::IsValid(std::string* error) const {
+  if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!InMagnitude(error, "x", x, lim::kMaxVehicleExtent, "m from the centre of gravity"))
+    return false;
+  if (!Positive(k)) return Fail(error, "k: must be > 0");
+  if (!AtLeast(error, "k", k, lim::kMinStiffness, "N/m") ||
+      !AtMost(error, "k", k, lim::kMaxStiffness, "N/m"))
+    return false;
+  if (!NonNegative(c)) return Fail(error, "c: must be >= 0");
+  if (!AtMost(error, "c", c, lim::kMaxDamping, "N s/m")) return false;
+  if (axles.empty()) return Fail(error, "axles: must name at least one axle");
+  if (shares.size() != axles.size()) return Fail(error, "shares: must have one share per axle");
+  double sum = 0;
+  for (std::size_t i = 0; i < shares.size(); ++i) {
+    if (!Positive(shares[i])) return Fail(error, "shares[" + std::to_string(i) + "]: must be > 0");
+    sum += shares[i];
+  }
+  if (std::abs(sum - 1.0) > 1e-9) return Fail(error, "shares: must sum to 1");
+  return true;
+}
+
+bool TrailerConfig::IsValid(std::string* error) const {
+  std::string sub;
+  if (!body.IsValid(&sub)) return Fail(error, "body." + sub);
+  if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!InMagnitude(error, "x", x, lim::kMaxVehicleExtent, "m from the centre of gravity"))
+    return false;
+  if (!std::isfinite(hitch_x)) return Fail(error, "hitch_x: must be finite");
+  if (!InMagnitude(error, "hitch_x", hitch_x, lim::kMaxVehicleExtent,
+                   "m from the centre of gravity"))
+    return false;
+  if (!NonNegative(hitch_stiffness))
+    return Fail(error, "hitch_stiffness: must be >= 0 (0: a rigid hitch)");
+  if (!AtMost(error, "hitch_stiffness", hitch_stiffness, lim::kMaxStiffness, "N/m")) return false;
+  return true;
+}
+
+bool SprungMassConfig::IsValid(std::string* error) const {
+  if (!Positive(mass)) return Fail(error, "mass: must be > 0");
+  if (!AtLeast(error, "mass", mass, lim::kMinMass, "kg") ||
+      !AtMost(error, "mass", mass, lim::kMaxMass, "kg"))
+    return false;
+  if (!Positive(k)) return Fail(error, "k: must be > 0");
+  if (!AtLeast(error, "k", k, lim::kMinStiffness, "N/m") ||
+      !AtMost(error, "k", k, lim::kMaxStiffness, "N/m"))
+    return false;
+  if (!NonNegative(c)) return Fail(error, "c: must be >= 0");
+  if (!AtMost(error, "c", c, lim::kMaxDamping, "N s/m")) return false;
+  if (!std::isfinite(y)) return Fail(error, "y: must be finite");
+  if (!InMagnitude(error, "y", y, lim::kMaxLateralOffset, "m")) return false;
+  return true;
+}
+
+bool PointLoadConfig::IsValid(std::string* error) const {
+  if (!std::isfinite(x)) return Fail(error, "x: must be finite");
+  if (!InMagnitude(error, "x", x, lim::kMaxVehicleExtent, "m")) return false;
+  if (!std::isfinite(y)) return Fail(error, "y: must be finite");
+  if (!InMagnitude(error, "y", y, lim::kMaxLateralOffset, "m")) return false;
+  if (!Positive(force)) return Fail(error, "force: must be > 0");
+  if (!AtLeast(error, "force", force, lim::kMinForce, "N") ||
+      !AtMost(error, "force", force, lim::kMaxForce, "N"))
+    return false;
+  return true;
+}
+
+bool VehicleConfig::IsValid(std::string* error) const {
+  std::string sub;
+  if (!NameIsValid(name, "vehicle.name", error)) return false;
+  if (!Positive(gravity)) return Fail(error, "vehicle.gravity: must be > 0");
+  if (!AtLeast(error, "vehicle.gravity", gravity, lim::kMinGravity, "m/s^2") ||
+      !AtMost(error, "vehicle.gravity", gravity, lim::kMaxGravity, "m/s^2"))
+    return false;
+  if (!std::isfinite(acceleration))
+    return Fail(error, "vehicle.acceleration_mps2: must be a finite number");
+  if (!InMagnitude(error, "vehicle.acceleration_mps2", acceleration, lim::kMaxAcceleration, "m/s^2",
+                   "about 1 g: beyond any tyre's grip"))
+    return false;
+  switch (type) {
+    case VehicleType::kRigidChassis:
+    case VehicleType::kArticulated: {
+      if (!body.IsValid(&sub)) return Fail(error, "vehicle.body." + sub);
+      if (type == VehicleType::kRigidChassis && !trailers.empty())
+        return Fail(error, "vehicle.trailers: a rigid_chassis has none (type \"articulated\")");
+      if (type == VehicleType::kArticulated && trailers.empty())
+        return Fail(error, "vehicle.trailers: an articulated vehicle needs at least one trailer");
+      if (!AtMost(error, "vehicle.trailers", static_cast<double>(trailers.size()),
+                  lim::kMaxTrailers, "trailers"))
+        return false;
+      for (std::size_t t = 0; t < trailers.size(); ++t) {
+        if (!trailers[t].IsValid(&sub)) return Fail(error, "vehicle." + At("trailers", t) + sub);
+      }
+      if (axles.empty()) return Fail(error, "vehicle.axles: must hold at least one axle");
+      if (!AtMost(error, "vehicle.axles", static_cast<double>(axles.size()), lim::kMaxAxles,
+                  "axles"))
+        return false;
+      for (std::size_t i = 0; i < axles.size(); ++i) {
+        if (!axles[i].IsValid(&sub)) return Fail(error, "vehicle." + At("axles", i) + sub);
+      }
+      if (suspensions.empty())
+        return Fail(error, "vehicle.suspensions: must hold at least one suspension");
+      std::set<int> carried;
+      for (std::size_t s = 0; s < suspensions.size(); ++s) {
+        const SuspensionConfig& su = suspensions[s];
+        if (!su.IsValid(&sub)) return Fail(error, "vehicle." + At("suspensions", s) + sub);
+        if (su.body < 0 || su.body >= BodyCount())
+          return Fail(error, "vehicle." + At("suspensions", s) +
+                                 "body: no such body (0 the tractor, 1.." +
+                                 std::to_string(trailers.size()) + " the trailers)");
+        for (std::size_t j = 0; j < su.axles.size(); ++j) {
+          const int a = su.axles[j];
+          const std::string field =
+              "vehicle." + At("suspensions", s) + "axles[" + std::to_string(j) + "]";
+          if (a < 0 || a >= static_cast<int>(axles.size()))
+            return Fail(error, field + ": no such axle");
+          if (!carried.insert(a).second)
+            return Fail(error, field + ": axle " + std::to_string(a) + " is carried twice");
+          if (axles[a].track != axles[su.axles[0]].track)
+            return Fail(error, field + ": the axles of one suspension must share a track");
+        }
+      }
+      for (std::size_t a = 0; a < axles.size(); ++a) {
+        if (!carried.count(static_cast<int>(a)))
+          return Fail(error, "vehicle." + At("axles", a) + "x: no suspension carries this axle");
+      }
+      // A hitch lies within the supports of the body ahead (its suspensions and its own hitch)
+      // and ahead of the trailer's suspensions: otherwise it is outside both bodies.
+      for (std::size_t t = 0; t < trailers.size(); ++t) {
+        const int ahead = static_cast<int>(t), self = static_cast<int>(t) + 1;
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo, own = -lo;
+        for (const auto& su : suspensions) {
+          if (su.body == ahead) lo = std::min(lo, su.x), hi = std::max(hi, su.x);
+          if (su.body == self) own = std::max(own, su.x);
+        }
+        if (t > 0)
+          lo = std::min(lo, trailers[t - 1].hitch_x), hi = std::max(hi, trailers[t - 1].hitch_x);
+        const double h = trailers[t].hitch_x;
+        const std::string field = "vehicle." + At("trailers", t) + "hitch_x";
+        const std::string body_ahead = t == 0 ? "the tractor" : "trailer " + std::to_string(t - 1);
+        if (!(lo <= hi))
+          return Fail(error, field + ": " + body_ahead + " has no suspension to carry the hitch");
+        if (!(own > -std::numeric_limits<double>::infinity()))
+          return Fail(error, "vehicle." + At("trailers", t) +
+                                 "body: no suspension holds this trailer (give one with body " +
+                                 std::to_string(self) + ")");
+        if (h < lo - 1e-9 || h > hi + 1e-9)
+          return Fail(error, field + ": the hitch at x = " + Num(h) + " m lies outside " +
+                                 body_ahead + " (its supports span " + Num(lo) + " .. " + Num(hi) +
+                                 " m)");
+        if (!(h > own))
+          return Fail(error, field + ": the hitch at x = " + Num(h) +
+                                 " m is not ahead of the trailer's suspensions (the foremost at " +
+                                 Num(own) + " m)");
+      }
+      break;
+    }
+    case VehicleType::kSprungMass:
+      if (!sprung.IsValid(&sub)) return Fail(error, "vehicle.sprung." + sub);
+      break;
+    case VehicleType::kMovingForce:
+      if (loads.empty()) return Fail(error, "vehicle.loads: must hold at least one load");
+      if (!AtMost(error, "vehicle.loads", static_cast<double>(loads.size()), lim::kMaxLoads,
+                  "loads"))
+        return false;
+      for (std::size_t i = 0; i < loads.size(); ++i) {
+        if (!loads[i].IsValid(&sub)) return Fail(error, "vehicle." + At("loads", i) + sub);
+      }
+      break;
+  }
+  return true;
+}
+
+double VehicleConfig::ReferenceMass() const {
+  switch (type) {
+    case VehicleType::kRigidChassis:
+    case VehicleType::kArticulated: {
+      double m = body.mass;
+      for (const auto& t : trailers) m += t.body.mass;
+      return m;
+    }
+    case VehicleType::kSprungMass:
+      return sprung.mass;
+    case VehicleType::kMovingForce: {
+      double total = 0;
+      for (const auto& l : loads) total += l.force;
+      return total / gravity;
+    }
+  }
+  return 0;
+}
+
+double VehicleConfig::GrossMass() const {
+  if (type != VehicleType::kRigidChassis && type != VehicleType::kArticulated)
+    return ReferenceMass();
+  double m = ReferenceMass();
+  for (const auto& a : axles) m += 2 * a.mass;
+  return m;
+}
+
+int VehicleConfig::ContactCount() const {
+  switch (type) {
+    case VehicleType::kRigidChassis:
+    case VehicleType::kArticulated:
+      return 2 * static_cast<int>(axles.size());
+    case VehicleType::kSprungMass:
+      return 1;
+    case VehicleType::kMovingForce:
+      return static_cast<int>(loads.size());
+  }
+  return 0;
+}
+
+double VehicleConfig::Length() const {
+  double front = 0, rear = 0;
+  bool first = true;
+  auto take = [&](double x) {
+    front = first ? x : std::max(front, x);
+    rear = first ? x : std::min(rear, x);
+    first = false;
+  };
+  switch (type) {
+    case VehicleType::kRigidChassis:
+    case VehicleType::kArticulated:
+      for (const auto& a : axles) take(a.x);
+      break;
+    case VehicleType::kSprungMass:
+      take(0);
+      break;
+    case VehicleType::kMovingForce:
+      for (const auto& l : loads) take(l.x);
+      break;
+  }
+  return front - rear;
+}
+
+VehicleConfig VehicleConfig::WithMass(double mass) const {
+  VehicleConfig v = *this;
+  const double ratio = mass / ReferenceMass();
+  switch (type) {
+    case VehicleType::kRigidChassis:
+      v.body.mass = mass;
+      if (scale_inertia_with_mass) {
+        v.body.pitch_inertia *= ratio;
+        v.body.roll_inertia *= ratio;
+      }
+      break;
+    case VehicleType::kArticulated: {
+      // Every body scaled alike: the payload's share of each is kept.
+      std::vector<BodyConfig*> bodies = {&v.body};
+      for (auto& t : v.trailers) bodies.push_back(&t.body);
+      for (BodyConfig* b : bodies) {
+        b->mass *= ratio;
+        if (scale_inertia_with_mass) b->pitch_inertia *= ratio, b->roll_inertia *= ratio;
+      }
+      break;
+    }
+    case VehicleType::kSprungMass:
+      v.sprung.mass = mass;
+      break;
+    case VehicleType::kMovingForce:
+      for (auto& l : v.loads) l.force *= ratio;
+      break;
+  }
+  return v;
+}
+
+VehicleConfig VehicleConfig::WithFactors(double mass, double inertia, double suspension_k,
+                                         double suspension_c, double tyre_k, double tyre_c) const {
+  VehicleConfig v = *this;
+  switch (type) {
+    case VehicleType::kRigidChassis:
+    case VehicleType::kArticulated: {
+      std::vector<BodyConfig*> bodies = {&v.body};
+      for (auto& t : v.trailers) bodies.push_back(&t.body);
+      for (BodyConfig* b : bodies) {
+        b->mass *= mass;
+        b->pitch_inertia *= inertia;
+        b->roll_inertia *= inertia;
+      }
+      for (auto& s : v.suspensions) s.k *= suspension_k, s.c *= suspension_c;
+      for (auto& a : v.axles) a.k_tyre *= tyre_k, a.c_tyre *= tyre_c;
+      break;
+    }
+    case VehicleType::kSprungMass:
+      v.sprung.mass *= mass;
+      v.sprung.k *= suspension_k;
+      v.sprung.c *= suspension_c;
+      break;
+    case VehicleType::kMovingForce:
+      for (auto& l : v.loads) l.force *= mass;
+      break;
+  }
+  return v;
+}
+
+VehicleConfig VehicleConfig::PaperTruck() {
+  VehicleConfig v;
+  // Geometry of docs/model.md: centre of gravity 3.9405 m behind the front axle and 1.6095 m ahead
+  // of the tandem centre; tandem axles 0.9 m either side of it; track 1.8 m.
+  const double front = 3.9405, tandem = -1.6095;
+  v.axles = {AxleConfig{front, 1.8, 800.0, 2.0e6, 4000.0},
+             AxleConfig{tandem + 0.9, 1.8, 1200.0, 4.0e6, 6928.0},
+             AxleConfig{tandem - 0.9, 1.8, 1200.0, 4.0e6, 6928.0}};
+  v.suspensions = {SuspensionConfig{0, front, 520000.0, 12194.0, {0}, {1.0}},
+                   SuspensionConfig{0, tandem, 2348000.0, 40715.0, {1, 2}, {0.5, 0.5}}};
+  return v;
+}
+
+}  // namespace bridgemc
