@@ -10,7 +10,8 @@
 // lockstep, with the crossing's vehicles or (a study's drawn vehicles) each lane with its own of
 // the same layout (VehicleVariant).
 //
-// One step of a batch, in order (engine/coupling/crossing_batch.cpp; each stage a function of that name):
+// One step of a batch, in order (engine/coupling/crossing_batch.cpp; each stage a function of that
+// name):
 //   1. Kinematics    the wheels' positions, and everything that depends on them alone, once for
 //                    the batch: mode values and slopes under each wheel, the residual (static
 //                    correction) flexibilities, the step flexibilities G and H, the direct
