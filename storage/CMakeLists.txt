@@ -5,7 +5,12 @@ add_library(bridgemc_storage STATIC
   schema_objects.cpp
   sqlite_db.cpp
   study_file.cpp
+  migrations.cpp
+  store_checks.cpp
+  study_queries.cpp
+  study_reader.cpp
   study_store.cpp
+  study_writer.cpp
 )
 add_library(bridgemc::storage ALIAS bridgemc_storage)
 target_include_directories(bridgemc_storage PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -56,6 +56,8 @@ class Statement {
   std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
   std::string Text(int col) const;
   bool IsNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+  // Whether the statement leaves the file as it is (sqlite3_stmt_readonly).
+  bool ReadOnly() const { return sqlite3_stmt_readonly(stmt_) != 0; }
   // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL.
   int Type(int col) const { return sqlite3_column_type(stmt_, col); }
   // The column's value, valid until the next Step or Reset (sqlite3_value_dup to keep it).

@@ -13,6 +13,7 @@ add_library(bridgemc_study STATIC
   interrupt.cpp
   output_file.cpp
   record_gate.cpp
+  report.cpp
   sample_worker.cpp
   wire_format.cpp
   study_plan.cpp
@@ -38,6 +39,12 @@ if(BRIDGEMC_FUZZ)
   return()  # the fuzz build needs the libraries only
 endif()
 
+# The writer's and the wire's benchmarks (bench/): the program's `bench --writer`, apart from the
+# study service, which does not need them.
+add_library(bridgemc_benchmarks STATIC bench/writer_bench.cpp)
+add_library(bridgemc::benchmarks ALIAS bridgemc_benchmarks)
+target_link_libraries(bridgemc_benchmarks PUBLIC bridgemc::study)
+
 add_executable(bridgemc
   cli/main.cpp
   cli/cli_common.cpp
@@ -49,7 +56,7 @@ add_executable(bridgemc
   cli/run_overrides.cpp
   cli/history_recorder.cpp
 )
-target_link_libraries(bridgemc PRIVATE bridgemc_study Boost::program_options)
+target_link_libraries(bridgemc PRIVATE bridgemc::study bridgemc::benchmarks Boost::program_options)
 # The program lands at build/bridgemc, where the README and the tests look for it.
 set_target_properties(bridgemc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS bridgemc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -534,7 +534,7 @@ RunReport RunStudyOnRanks(MpiWorld& world, storage::StudyStore& store, const Stu
   Dispatcher dispatcher(world, plan, ParameterCount(config), parts);
   wire::Setup setup;
   setup.program_version = BRIDGEMC_VERSION;
-  setup.config_json = store.Study().config_json;
+  setup.config_json = store.reader().Study().config_json;
   setup.batch = batch;
 
   const auto start = Clock::now();
@@ -557,8 +557,8 @@ RunReport RunStudyOnRanks(MpiWorld& world, storage::StudyStore& store, const Stu
       // Stopped by a signal: the last commit marks the study interrupted too (one fsync within
       // mpirun's second, not two); ConcludeRun marks it again, the same.
       const int sig = PendingSignal();
-      const storage::StudyStore::StateChange interrupted{storage::StudyState::kInterrupted,
-                                                         SignalReason(sig)};
+      const storage::StudyWriter::StateChange interrupted{storage::StudyState::kInterrupted,
+                                                          SignalReason(sig)};
       writer.Finish(sig != 0 && dispatcher.fault().empty() ? &interrupted : nullptr);
       parts.progress.Finish(writer.submitted());
       report = ConcludeRun(store, writer, parts.remaining.done_before, wall, dispatcher.fault(),

@@ -45,7 +45,7 @@ void ResultWriter::Submit(storage::SampleRecord record) {
   if (wake) cv_.notify_one();
 }
 
-void ResultWriter::Finish(const storage::StudyStore::StateChange* change) {
+void ResultWriter::Finish(const storage::StudyWriter::StateChange* change) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     finishing_ = true;
@@ -63,7 +63,7 @@ void ResultWriter::Loop() {
   bool changed = false;
   for (;;) {
     bool finishing;
-    std::optional<storage::StudyStore::StateChange> change;
+    std::optional<storage::StudyWriter::StateChange> change;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       cv_.wait_for(lock, std::chrono::milliseconds(200), [&] {
@@ -91,7 +91,7 @@ void ResultWriter::Loop() {
 }
 
 void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch,
-                                 const storage::StudyStore::StateChange* change) {
+                                 const storage::StudyWriter::StateChange* change) {
   // Stopping decisions first, on the samples in hand; then keep only what a cell still uses.
   std::vector<storage::StopDecision> stops;
   for (const auto& r : *batch) {
@@ -115,7 +115,7 @@ void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch,
     if (stoppers_[r.cell_index].Needs(r.sample_index)) kept.push_back(std::move(r));
   }
   try {
-    store_.CommitBatch(kept, stops, change);
+    store_.writer().CommitBatch(kept, stops, change);
   } catch (const storage::SqliteError& e) {
     storage_condition_ = e.disk_full() || e.read_only() || e.io_error();
     error_ = e.what();

@@ -49,7 +49,7 @@ class ResultWriter {
   // Commits what is left and joins the thread. With `change`, the last transaction also moves
   // the study to that state (one commit, for a run that must be marked quickly: under mpirun
   // SIGKILL follows SIGTERM by one second); it is committed even if no record is left.
-  void Finish(const storage::StudyStore::StateChange* change = nullptr);
+  void Finish(const storage::StudyWriter::StateChange* change = nullptr);
 
   bool failed() const { return failed_.load(); }
   const std::string& error() const { return error_; }  // valid once failed() and Finish()
@@ -59,7 +59,7 @@ class ResultWriter {
  private:
   void Loop();
   void CommitPending(std::vector<storage::SampleRecord>* batch,
-                     const storage::StudyStore::StateChange* change = nullptr);
+                     const storage::StudyWriter::StateChange* change = nullptr);
 
   storage::StudyStore& store_;
   WriterConfig config_;
@@ -73,7 +73,7 @@ class ResultWriter {
   std::size_t capacity_;
   std::vector<storage::SampleRecord> queue_;
   bool finishing_ = false;
-  std::optional<storage::StudyStore::StateChange> change_;  // for the last commit
+  std::optional<storage::StudyWriter::StateChange> change_;  // for the last commit
   std::thread thread_;
 
   std::atomic<bool> failed_{false};

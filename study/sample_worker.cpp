@@ -197,11 +197,11 @@ Remaining ReadRemaining(storage::StudyStore& store, const StudyConfig& config,
   const int np = static_cast<int>(plan.runner().config().effects.size());
   const int ncells = static_cast<int>(cells.size());
   Remaining r;
-  r.done_before = store.SamplesDone();
+  r.done_before = store.reader().SamplesDone();
   r.have.resize(cells.size());
   for (const Cell& c : cells) r.stoppers.emplace_back(config.stopping, CellBudget(config, c), np);
-  store.ForEachCellSamples(
-      [&](int cell_index, const std::vector<storage::StudyStore::StoredSample>& samples) {
+  store.reader().ForEachCellSamples(
+      [&](int cell_index, const std::vector<storage::StudyReader::StoredSample>& samples) {
         if (cell_index < 0 || cell_index >= ncells) return;  // CheckStructure refuses such files
         for (const auto& s : samples) {
           r.have[cell_index].push_back(s.index);

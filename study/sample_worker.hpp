@@ -59,7 +59,7 @@ struct Remaining {
   long needed = 0;                     // samples still to run
   long done_before = 0;                // samples in the file before this run
 };
-// Reads the file one cell at a time (StudyStore::ForEachCellSamples).
+// Reads the file one cell at a time (StudyReader::ForEachCellSamples).
 Remaining ReadRemaining(storage::StudyStore& store, const StudyConfig& config,
                         const StudyPlan& plan);
 

@@ -66,8 +66,8 @@ storage::NewStudy DescribeNewStudy(const StudyConfig& config,
 }
 
 std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
-  const std::size_t np = store.Effects().size();
-  const auto cells = store.Cells();
+  const std::size_t np = store.reader().Effects().size();
+  const auto cells = store.reader().Cells();
   auto row = [&](int cell_index, std::size_t p, const std::vector<double>& values) {
     storage::StatsRow r;
     static_cast<storage::DafStatistics&>(r) = Summarise(values);
@@ -83,8 +83,8 @@ std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
     position[cells[c].cell_index] = c;
     for (std::size_t p = 0; p < np; ++p) rows.push_back(row(cells[c].cell_index, p, {}));
   }
-  store.ForEachCellSamples(
-      [&](int cell_index, const std::vector<storage::StudyStore::StoredSample>& samples) {
+  store.reader().ForEachCellSamples(
+      [&](int cell_index, const std::vector<storage::StudyReader::StoredSample>& samples) {
         const auto it = position.find(cell_index);
         if (it == position.end()) return;
         const storage::CellRow& cell = cells[it->second];
@@ -100,7 +100,7 @@ std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
 }
 
 void UpdateStatistics(storage::StudyStore& store) {
-  store.ReplaceStatistics(ComputeStatistics(store));
+  store.writer().ReplaceStatistics(ComputeStatistics(store));
 }
 
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
@@ -138,7 +138,7 @@ RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, lo
     msg << "the study file cannot be written: " << writer.error()
         << "\nno committed sample is lost; when the file is writable again, " << resume;
     try {
-      store.MarkState(StudyState::kInterrupted, writer.error());
+      store.writer().MarkState(StudyState::kInterrupted, writer.error());
     } catch (const storage::SqliteError&) {
       // The file is not writable: its state stays "running" with no lock holder, which status
       // and resume read as interrupted (lifecycle.hpp).
@@ -154,22 +154,23 @@ RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, lo
   // SIGTERM and SIGKILL (Open MPI's odls_base_sigkill_timeout), and the state must be in the file
   // by then; the statistics of an unfinished study are recomputed by the resume that ends it.
   try {
-    report.samples_run = store.SamplesDone() - done_before;
+    report.samples_run = store.reader().SamplesDone() - done_before;
     report.sims_per_s = wall > 0 ? writer.submitted() / wall : 0;
     if (!fault.empty()) {
       report.outcome = Outcome::kWorkerFault;
-      store.MarkState(StudyState::kInterrupted, fault);
+      store.writer().MarkState(StudyState::kInterrupted, fault);
       UpdateStatistics(store);
       msg << "the run failed: " << fault << "\nno committed sample is lost; " << resume;
     } else if (const int sig = PendingSignal(); sig != 0) {
       report.outcome = Outcome::kInterrupted;
-      store.MarkState(StudyState::kInterrupted, SignalReason(sig));
+      store.writer().MarkState(StudyState::kInterrupted, SignalReason(sig));
       UpdateStatistics(store);
-      msg << "interrupted: " << store.SamplesDone() << " samples are in the file; " << resume;
+      msg << "interrupted: " << store.reader().SamplesDone() << " samples are in the file; "
+          << resume;
     } else {
       report.outcome = Outcome::kComplete;
       UpdateStatistics(store);
-      store.MarkState(StudyState::kComplete);
+      store.writer().MarkState(StudyState::kComplete);
       msg << "study complete: " << report.samples_run << " samples stored in " << wall << " s ("
           << report.sims_per_s << " sims/s " << where << ")";
     }

@@ -35,7 +35,7 @@ ServiceResult Execute(StudyStore& store, const StudyConfig& config, const StudyP
   opt.tty = options.tty;
   opt.out = options.out;
   opt.resume_command = "bridgemc study resume --db " + db;
-  store.MarkRunning(getpid(), HostName());
+  store.writer().MarkRunning(getpid(), HostName());
   ServiceResult r;
   r.report =
       options.run ? options.run(store, config, plan, opt) : RunStudy(store, config, plan, opt);
@@ -121,7 +121,7 @@ ServiceResult RunNewStudy(const std::string& study_file, const std::string& db_a
     if (std::filesystem::exists(db, ec) && std::filesystem::file_size(db, ec) > 0) {
       std::string name;
       try {
-        name = StudyStore::Open(db, true)->Study().name;
+        name = StudyStore::Open(db, true)->reader().Study().name;
       } catch (const SqliteError& e) {
         return Result(Outcome::kFileError, std::string(e.what()) + "; not overwriting it");
       }
@@ -185,7 +185,7 @@ ServiceResult ResumeStudy(const std::string& db_arg, const ServiceOptions& optio
       if (auto r = Damaged(*store, db)) return *r;
     }
     if (ServiceResult r; Interrupted(&r)) return r;
-    const storage::StudyRow row = store->Study();
+    const storage::StudyRow row = store->reader().Study();
     if (row.state == StudyState::kComplete) {
       // A complete study of an older schema, just migrated: its statistics gain the new columns.
       if (store->migrated_from() > 0) {

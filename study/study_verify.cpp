@@ -24,18 +24,18 @@ std::string Where(const storage::StatsRow& r) {
 }  // namespace
 
 StudyConfig StoredStudyConfig(storage::StudyStore& store) {
-  const storage::StudyRow row = store.Study();
+  const storage::StudyRow row = store.reader().Study();
   try {
     return ParseStudyConfig(ParseJsonText(row.config_json, "config_json"));
   } catch (const ConfigError& e) {
-    throw storage::SqliteError(
-        SQLITE_CORRUPT, store.db().path() + ": its stored configuration is damaged: " + e.what());
+    throw storage::SqliteError(SQLITE_CORRUPT,
+                               store.path() + ": its stored configuration is damaged: " + e.what());
   }
 }
 
 std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const StudyConfig& config) {
   std::vector<std::string> problems;
-  const storage::StudyRow study = store.Study();
+  const storage::StudyRow study = store.reader().Study();
   if (study.name != config.name)
     problems.push_back("studies.name \"" + study.name + "\" is not its configuration's \"" +
                        config.name + "\"");
@@ -44,7 +44,7 @@ std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const Stu
                        " is not its configuration's " + std::to_string(config.master_seed));
   // The drawn parameters' names and units, in order.
   const auto names = StoredParameters(config.vehicle_parameters, config.TrafficVehicleCount());
-  const auto parameters = store.Parameters();
+  const auto parameters = store.reader().Parameters();
   bool same = names.size() == parameters.size();
   for (std::size_t i = 0; same && i < names.size(); ++i)
     same = names[i].name == parameters[i].name && names[i].unit == parameters[i].unit;
@@ -53,7 +53,7 @@ std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const Stu
                        std::to_string(parameters.size()) + " against " +
                        std::to_string(names.size()) + ")");
   const std::vector<Cell> cells = EnumerateCells(config);
-  const std::vector<storage::CellRow> rows = store.Cells();
+  const std::vector<storage::CellRow> rows = store.reader().Cells();
   if (rows.size() != cells.size()) {
     problems.push_back("the file has " + std::to_string(rows.size()) +
                        " cells, its configuration " + std::to_string(cells.size()));
@@ -79,7 +79,7 @@ std::vector<std::string> CompareWithConfig(storage::StudyStore& store, const Stu
     if (store.schema_version() == 1 && e.kind != EffectKind::kDeflection) continue;
     expected.push_back(DescribeEffect(e, static_cast<int>(expected.size())));
   }
-  const auto effects = store.Effects();
+  const auto effects = store.reader().Effects();
   if (effects.size() != expected.size()) {
     problems.push_back("the file has " + std::to_string(effects.size()) +
                        " effects, its configuration " + std::to_string(expected.size()));
@@ -100,13 +100,13 @@ std::vector<std::string> CompareStops(storage::StudyStore& store, const StudyCon
   // schema.hpp, invariant 7: the rule replayed on each cell's stored samples, in index order
   // (as a resume replays it), stops where the file says, or nowhere.
   std::vector<std::string> problems;
-  const std::vector<storage::CellRow> rows = store.Cells();
-  const int np = static_cast<int>(store.Effects().size());
+  const std::vector<storage::CellRow> rows = store.reader().Cells();
+  const int np = static_cast<int>(store.reader().Effects().size());
   std::vector<CellStopper> stoppers;
   for (const storage::CellRow& r : rows)
     stoppers.emplace_back(config.stopping, r.samples_budget, np);
-  store.ForEachCellSamples(
-      [&](int cell, const std::vector<storage::StudyStore::StoredSample>& samples) {
+  store.reader().ForEachCellSamples(
+      [&](int cell, const std::vector<storage::StudyReader::StoredSample>& samples) {
         if (cell < 0 || cell >= static_cast<int>(stoppers.size())) return;
         for (const auto& s : samples) stoppers[cell].Add(s.index, s.ok, s.daf);
       });
@@ -130,7 +130,7 @@ std::vector<std::string> CompareStops(storage::StudyStore& store, const StudyCon
 
 VerifyReport VerifyStudy(storage::StudyStore& store) {
   VerifyReport report;
-  report.problems = store.CheckInvariants();
+  report.problems = store.checks().CheckInvariants();
   // A configuration that cannot be read is the first thing to say (its digest differs too).
   StudyConfig config;
   try {
@@ -148,9 +148,9 @@ VerifyReport VerifyStudy(storage::StudyStore& store) {
   report.notes.push_back(config.stopping.enabled()
                              ? "every cell stopped where the stopping rule stops it on its samples"
                              : "no cell stopped (the study has no stopping rule)");
-  const storage::StudyRow row = store.Study();
+  const storage::StudyRow row = store.reader().Study();
   const auto computed = ComputeStatistics(store);
-  const auto stored = store.LoadStatistics();
+  const auto stored = store.queries().LoadStatistics();
   // An unfinished study's statistics are those of its last run's end: compared when they are
   // of the samples now in the file (every row's n), else from before its last commits (a run
   // that was killed) and recomputed when it next ends.
@@ -164,7 +164,7 @@ VerifyReport VerifyStudy(storage::StudyStore& store) {
       // n_used): a row from before the last commits of a cell that has not stopped summarises
       // no more samples than the cell holds now, of an effect and cell the samples have.
       std::vector<bool> stopped;
-      for (const storage::CellRow& c : store.Cells()) {
+      for (const storage::CellRow& c : store.reader().Cells()) {
         if (c.cell_index >= static_cast<int>(stopped.size())) stopped.resize(c.cell_index + 1);
         if (c.cell_index >= 0) stopped[c.cell_index] = c.n_used >= 0;
       }

@@ -1,4 +1,4 @@
-// Checks of a study file against itself: the storage invariants (StudyStore::CheckInvariants), its
+// Checks of a study file against itself: the storage invariants (StoreChecks::CheckInvariants), its
 // stored configuration against its cells and points, and its statistics recomputed from its
 // samples against the stored ones, bit for bit. `study verify` prints them; `study resume` refuses
 // a file whose configuration does not describe its cells.

@@ -38,7 +38,7 @@ inline bridgemc::study::RunReport RunInProcess(
       create ? bridgemc::storage::StudyStore::Create(
                    db, bridgemc::study::DescribeNewStudy(config, study.dump()), vfs)
              : bridgemc::storage::StudyStore::Open(db, false, vfs);
-  store->MarkRunning(1, "test");
+  store->writer().MarkRunning(1, "test");
   if (arm) arm();
   std::ostringstream out;
   bridgemc::study::RunOptions opt;
@@ -55,7 +55,7 @@ inline bridgemc::study::RunReport RunInProcess(
 inline std::vector<std::vector<double>> SampleEffects(const std::string& db,
                                                       const std::string& where = "1") {
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  auto s = store->db().Prepare(
+  auto s = store->Query(
       "SELECT c.cell_index, s.sample_index, e.effect_index, se.daf, se.dyn_max, se.dyn_min, "
       "se.sta_max, se.sta_min FROM sample_effects se JOIN samples s ON s.id = se.sample_id "
       "JOIN cells c ON c.id = s.cell_id JOIN effects e ON e.id = se.effect_id WHERE " +
@@ -73,7 +73,7 @@ inline std::vector<std::vector<double>> SampleEffects(const std::string& db,
 using StatsRow = std::vector<double>;
 inline std::vector<StatsRow> DafStats(const std::string& db) {
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  auto s = store->db().Prepare(
+  auto s = store->Query(
       "SELECT speed_kmh, vehicle_mass_kg, n, mean, std, ci95_low, ci95_high, p50, p90, p95, p99, "
       "max, road_class, "
       "load_path, point FROM daf_stats ORDER BY road_class, speed_kmh, load_path, vehicle_mass_kg, "
@@ -92,7 +92,7 @@ inline std::vector<StatsRow> DafStats(const std::string& db) {
 // Every stored result, (cell, sample, point, daf, w_dyn, w_sta) in that order, as numbers.
 inline std::vector<StatsRow> SamplePoints(const std::string& db) {
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  auto s = store->db().Prepare(
+  auto s = store->Query(
       "SELECT c.cell_index, s.sample_index, p.point_index, sp.daf, sp.w_dyn_max_abs, "
       "sp.w_sta_max_abs FROM sample_points sp JOIN samples s ON s.id = sp.sample_id JOIN cells c "
       "ON c.id = s.cell_id JOIN points p ON p.id = sp.point_id ORDER BY c.cell_index, "
@@ -128,6 +128,13 @@ inline bool SameOnOneAndTwoThreads(const testutil::TempDir& dir, const json& stu
           bridgemc::study::Outcome::kComplete &&
       RunInProcess(dir.File("two.sqlite"), study, 2).outcome == bridgemc::study::Outcome::kComplete;
   return done && Identical(DafStats(dir.File("one.sqlite")), DafStats(dir.File("two.sqlite")));
+}
+
+// A connection of its own to a study's file, to edit it as a hand from outside would (the store
+// hands out none; its next read sees the edit).
+inline std::unique_ptr<bridgemc::storage::Database> Edit(const bridgemc::storage::StudyStore& s) {
+  return std::make_unique<bridgemc::storage::Database>(
+      s.path(), bridgemc::storage::Database::Mode::kReadWrite);
 }
 
 }  // namespace studytest

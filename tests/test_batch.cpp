@@ -267,7 +267,7 @@ TEST_CASE("a sample's bits do not depend on the CPU's cache sizes", "[unit]") {
   std::filesystem::copy_file(testutil::Source("tests/data/study_v4.db"), dir.File("v4.db"));
   auto store = storage::StudyStore::Open(dir.File("v4.db"), true);
   const study::StudyConfig config = study::StoredStudyConfig(*store);
-  const std::optional<storage::SampleRecord> stored = store->LoadSample(0, 0);
+  const std::optional<storage::SampleRecord> stored = store->reader().LoadSample(0, 0);
   REQUIRE(stored);
   for (long l1 : {32 * 1024L, 64 * 1024L, 16 * 1024L}) {
     Eigen::setCpuCacheSizes(l1, 8 * l1, 512 * l1);

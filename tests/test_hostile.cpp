@@ -318,7 +318,7 @@ TEST_CASE("a study file removed while it runs is reported, not called complete",
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     try {
       running = bridgemc::study::RunLock::IsHeld(db) && Exists(db) &&
-                bridgemc::storage::StudyStore::Open(db, true)->SamplesDone() > 0;
+                bridgemc::storage::StudyStore::Open(db, true)->reader().SamplesDone() > 0;
     } catch (const bridgemc::storage::SqliteError&) {
     }
   }
@@ -389,7 +389,7 @@ TEST_CASE("study verify recomputes everything and finds a flipped bit", "[study]
   double p95 = 0;
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
-    auto s = store->db().Prepare("SELECT p95 FROM cell_point_stats LIMIT 1 OFFSET 7");
+    auto s = store->Query("SELECT p95 FROM cell_point_stats LIMIT 1 OFFSET 7");
     REQUIRE(s.Step());
     p95 = s.Double(0);
   }
@@ -443,13 +443,13 @@ TEST_CASE("a malformed record cannot reach the file", "[study]") {
       dir.File("m.sqlite"), bridgemc::study::DescribeNewStudy(config, s.dump()));
   bridgemc::storage::SampleRecord r;
   r.cell_index = 7;  // there is one cell
-  CHECK_THROWS_AS(store->CommitBatch({r}, {}), bridgemc::storage::SqliteError);
+  CHECK_THROWS_AS(store->writer().CommitBatch({r}, {}), bridgemc::storage::SqliteError);
   r.cell_index = 0;
   r.sample_index = 1;
   r.daf = {1.0};  // 58 effects
   r.dyn_max = r.dyn_min = r.sta_max = r.sta_min = {1.0};
-  CHECK_THROWS_AS(store->CommitBatch({r}, {}), bridgemc::storage::SqliteError);
-  CHECK(store->SamplesDone() == 0);
+  CHECK_THROWS_AS(store->writer().CommitBatch({r}, {}), bridgemc::storage::SqliteError);
+  CHECK(store->reader().SamplesDone() == 0);
 }
 
 TEST_CASE("the samples a run reports are the samples status counts", "[study][cli]") {

@@ -53,7 +53,7 @@ pid_t StartLongStudy(const testutil::TempDir& dir, const std::string& db) {
   for (int i = 0; i < 400; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     try {
-      if (Exists(db) && bridgemc::storage::StudyStore::Open(db, true)->SamplesDone() > 0)
+      if (Exists(db) && bridgemc::storage::StudyStore::Open(db, true)->reader().SamplesDone() > 0)
         return pid;
     } catch (const bridgemc::storage::SqliteError&) {
     }
@@ -66,16 +66,16 @@ pid_t StartLongStudy(const testutil::TempDir& dir, const std::string& db) {
 std::string Id(const std::string& db, int c, int i) {
   auto store = bridgemc::storage::StudyStore::Open(db, true);
   return std::to_string(
-      store->db()
-          .QueryInt("SELECT s.id FROM samples s JOIN cells c ON c.id = s.cell_id WHERE "
-                    "c.cell_index = " +
-                    std::to_string(c) + " AND s.sample_index = " + std::to_string(i))
+      store
+          ->QueryInt("SELECT s.id FROM samples s JOIN cells c ON c.id = s.cell_id WHERE "
+                     "c.cell_index = " +
+                     std::to_string(c) + " AND s.sample_index = " + std::to_string(i))
           .value());
 }
 std::string CellId(const std::string& db, int c) {
   auto store = bridgemc::storage::StudyStore::Open(db, true);
   return std::to_string(
-      store->db().QueryInt("SELECT id FROM cells WHERE cell_index = " + std::to_string(c)).value());
+      store->QueryInt("SELECT id FROM cells WHERE cell_index = " + std::to_string(c)).value());
 }
 
 void Stop(pid_t pid) {
@@ -222,7 +222,7 @@ TEST_CASE("a view replaced in a study file fools no reader and no verify", "[stu
   CHECK(Report(db) == report);
   // Through the store (what Python and every reader use): its own view's numbers.
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM daf_stats WHERE mean = 9.99").value() == 0);
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM daf_stats WHERE mean = 9.99").value() == 0);
   CHECK_FALSE(store->foreign_objects().empty());
   Expect(Run(Exe() + " study resume --db " + db), 3, "not bridgemc's");
 }
@@ -306,7 +306,7 @@ TEST_CASE("verify finds edits that keep every other invariant, down to one flipp
   std::int64_t id = 0;
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
-    auto s = store->db().Prepare(
+    auto s = store->Query(
         "SELECT sample_id, sta_max_0 FROM sample_results WHERE sta_max_0 > 0 AND sta_max_0 < "
         "-sta_min_0 LIMIT 1");
     REQUIRE(s.Step());
@@ -338,11 +338,11 @@ TEST_CASE("a removed study's -wal and -shm never reach a new study at its path",
   REQUIRE(Run(Exe() + " study run " + study + " --db " + fresh).exit_code == 0);
   auto keyed = [](const std::string& file) {
     auto store = bridgemc::storage::StudyStore::Open(file, true);
-    auto s = store->db().Prepare(
+    auto s = store->Query(
         "SELECT group_concat(printf('%.17g', daf)) FROM (SELECT daf FROM sample_effects "
         "ORDER BY sample_id, effect_id)");
     s.Step();
-    return s.Text(0) + "|" + std::to_string(store->SamplesDone());
+    return s.Text(0) + "|" + std::to_string(store->reader().SamplesDone());
   };
   CHECK(keyed(db) == keyed(fresh));
 }

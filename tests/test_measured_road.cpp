@@ -286,5 +286,5 @@ TEST_CASE("a study on a measured road holds its road: resumed and replayed witho
   }
   CHECK(testutil::Run(exe + " study verify --db " + db).exit_code == 0);
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->Cells()[0].road_class == "measured");
+  CHECK(store->reader().Cells()[0].road_class == "measured");
 }

@@ -18,7 +18,7 @@ json Reduced(const json& grid, int samples) {
 
 double Mean(storage::StudyStore& store, const std::string& road, double speed,
             const std::string& path, const std::string& point) {
-  auto q = store.db().Prepare(
+  auto q = store.Query(
       "SELECT mean FROM daf_stats WHERE road_class = ? AND speed_kmh = ? AND load_path = ? AND "
       "point = ?");
   q.Bind(1, road).Bind(2, speed).Bind(3, path).Bind(4, point);
@@ -59,7 +59,8 @@ TEST_CASE("paper finding: the DAF against speed has a local peak between 110 and
   const json s = Reduced({{"A_r", {0}}, {"speeds_kmh", speeds}, {"load_cases", {1, 3}}}, 50);
   REQUIRE(studytest::RunInProcess(dir.File("p.sqlite"), s, 2).outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("p.sqlite"), true);
-  CHECK(store->SamplesDone() == 2 * 71);  // the smooth road ran once per cell, not 50 times
+  CHECK(store->reader().SamplesDone() ==
+        2 * 71);  // the smooth road ran once per cell, not 50 times
   for (const std::string path : {"case 1", "case 3"}) {
     std::vector<double> daf;
     for (double v : speeds) daf.push_back(Mean(*store, "smooth", v, path, "S2G3"));

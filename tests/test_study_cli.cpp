@@ -119,8 +119,9 @@ TEST_CASE("SIGKILL at random moments, resumed each time: statistics identical to
   }
   CHECK(killed_mid_run >= 1);
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->Study().state == bridgemc::storage::StudyState::kComplete);
-  CHECK(store->SamplesDone() == 2400);  // every sample exactly once (and UNIQUE forbids twice)
+  CHECK(store->reader().Study().state == bridgemc::storage::StudyState::kComplete);
+  CHECK(store->reader().SamplesDone() ==
+        2400);  // every sample exactly once (and UNIQUE forbids twice)
   CHECK(studytest::Identical(studytest::DafStats(db), ref));
 }
 
@@ -170,12 +171,12 @@ TEST_CASE("SIGTERM finishes the samples in flight, commits, and says how to resu
   CHECK_THAT(text, Catch::Contains("progress: "));  // not a terminal: plain progress lines
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
-    CHECK(store->Study().state == bridgemc::storage::StudyState::kInterrupted);
-    CHECK(store->SamplesDone() > 0);
-    CHECK(store->SamplesDone() < 6000);
+    CHECK(store->reader().Study().state == bridgemc::storage::StudyState::kInterrupted);
+    CHECK(store->reader().SamplesDone() > 0);
+    CHECK(store->reader().SamplesDone() < 6000);
   }
   CHECK(Run(Exe() + " study resume --db " + db + " --threads 2").exit_code == 0);
-  CHECK(bridgemc::storage::StudyStore::Open(db, true)->SamplesDone() == 6000);
+  CHECK(bridgemc::storage::StudyStore::Open(db, true)->reader().SamplesDone() == 6000);
   const auto done = Run(Exe() + " study resume --db " + db);
   CHECK(done.exit_code == 0);
   CHECK_THAT(done.out, Catch::Contains("complete already"));
@@ -298,14 +299,13 @@ TEST_CASE(
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
     CHECK(store->schema_version() == 1);
-    const auto effects = store->Effects();
+    const auto effects = store->reader().Effects();
     REQUIRE(effects.size() == 15);
     CHECK(effects[7].label == "S2G3");
     CHECK(effects[7].kind == bridgemc::EffectKind::kDeflection);
     CHECK(*effects[7].x == 39.0);
-    CHECK(store->LoadStatistics().size() == 30);
-    CHECK(store->db().QueryInt("SELECT COUNT(*) FROM daf_stats WHERE effect = point").value() ==
-          30);
+    CHECK(store->queries().LoadStatistics().size() == 30);
+    CHECK(store->QueryInt("SELECT COUNT(*) FROM daf_stats WHERE effect = point").value() == 30);
   }
 
   const auto resume = Run(Exe() + " study resume --db " + db);
@@ -350,9 +350,9 @@ TEST_CASE(
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
     CHECK(store->schema_version() == 2);
-    CHECK(store->Parameters().empty());
-    CHECK(store->Cells()[1].traffic.empty());
-    CHECK(store->CheckInvariants().empty());
+    CHECK(store->reader().Parameters().empty());
+    CHECK(store->reader().Cells()[1].traffic.empty());
+    CHECK(store->checks().CheckInvariants().empty());
   }
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
   CHECK(bytes() == before);  // reading changed nothing
@@ -370,10 +370,9 @@ TEST_CASE(
   CHECK(resumed == studytest::SampleEffects(fresh));
   auto store = bridgemc::storage::StudyStore::Open(db, true);
   CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
-  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_parameters").value_or(-1) == 0);
-  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM daf_stats WHERE traffic = ''").value_or(0) ==
-        2 * 58);
-  CHECK(store->CheckInvariants().empty());
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM sample_parameters").value_or(-1) == 0);
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM daf_stats WHERE traffic = ''").value_or(0) == 2 * 58);
+  CHECK(store->checks().CheckInvariants().empty());
 }
 
 TEST_CASE("a schema-4 study file (bridgemc 0.5) reads as it is and resumes with packed results",
@@ -395,8 +394,8 @@ TEST_CASE("a schema-4 study file (bridgemc 0.5) reads as it is and resumes with 
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
     CHECK(store->schema_version() == 4);
-    CHECK(store->CheckInvariants().empty());
-    old_sample = store->LoadSample(1, 1);
+    CHECK(store->checks().CheckInvariants().empty());
+    old_sample = store->reader().LoadSample(1, 1);
     REQUIRE(old_sample);
     CHECK(old_sample->daf.size() == 58);
     CHECK(old_sample->parameters.size() == 3);
@@ -413,7 +412,7 @@ TEST_CASE("a schema-4 study file (bridgemc 0.5) reads as it is and resumes with 
   CHECK(studytest::Identical(studytest::DafStats(db), studytest::DafStats(fresh)));
   auto parameters = [](const std::string& file) {
     auto store = bridgemc::storage::StudyStore::Open(file, true);
-    auto s = store->db().Prepare(
+    auto s = store->Query(
         "SELECT cell_index, sample_index, name, value FROM sample_parameter_values ORDER BY 1, 2, "
         "3");
     std::vector<std::string> rows;
@@ -428,13 +427,13 @@ TEST_CASE("a schema-4 study file (bridgemc 0.5) reads as it is and resumes with 
   CHECK(parameters(db) == parameters(fresh));
   auto store = bridgemc::storage::StudyStore::Open(db, true);
   CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
-  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_results").value_or(0) == 12);
-  const auto migrated = store->LoadSample(1, 1);
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM sample_results").value_or(0) == 12);
+  const auto migrated = store->reader().LoadSample(1, 1);
   REQUIRE(migrated);
   CHECK(migrated->daf == old_sample->daf);
   CHECK(migrated->sta_min == old_sample->sta_min);
   CHECK(migrated->parameters == old_sample->parameters);
-  CHECK(store->CheckInvariants().empty());
+  CHECK(store->checks().CheckInvariants().empty());
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
 }
 
@@ -457,7 +456,7 @@ TEST_CASE("a schema-3 study file (bridgemc 0.3) reads as it is and gains the Gum
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
     CHECK(store->schema_version() == 3);
-    CHECK(store->CheckInvariants().empty());
+    CHECK(store->checks().CheckInvariants().empty());
   }
   CHECK(FileBytes(db) == before);
   const auto resume = Run(Exe() + " study resume --db " + db);
@@ -468,7 +467,7 @@ TEST_CASE("a schema-3 study file (bridgemc 0.3) reads as it is and gains the Gum
     auto store = bridgemc::storage::StudyStore::Open(file, true);
     CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
     std::vector<std::vector<double>> out;
-    for (const auto& c : store->CellStatistics()) {
+    for (const auto& c : store->queries().CellStatistics()) {
       const auto& t = c.stats;
       out.push_back({double(t.cell_index), double(t.effect_index), t.mean, t.p95, t.gumbel_loc,
                      t.gumbel_scale, t.gumbel_ad, t.gumbel_p999});
@@ -518,7 +517,7 @@ TEST_CASE("study replay reruns any stored sample to the file's bits, with its hi
   REQUIRE(r.exit_code == 0);
   const json out = json::parse(r.out);
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  const auto stored = store->LoadSample(1, 3);
+  const auto stored = store->reader().LoadSample(1, 3);
   REQUIRE(stored);
   REQUIRE(out["effects"].size() == stored->daf.size());
   for (std::size_t e = 0; e < stored->daf.size(); ++e) {
@@ -566,7 +565,7 @@ TEST_CASE("study report --json and --cells: every cell, and where each envelope 
   const json& envelope = out["roads"][0]["envelope"];
   REQUIRE(envelope.size() == 58);
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  auto view = store->db().Prepare(
+  auto view = store->Query(
       "SELECT max_mean, speed_at_max_mean, max_p95, speed_at_max_p95, max_daf, speed_at_max_daf "
       "FROM daf_envelope ORDER BY effect_index");
   int e = 0;
@@ -611,8 +610,8 @@ TEST_CASE(
   {
     auto store = bridgemc::storage::StudyStore::Open(db, true);
     CHECK(store->schema_version() == 5);
-    CHECK(store->Study().config_digest.empty());
-    CHECK(store->CheckInvariants().empty());
+    CHECK(store->reader().Study().config_digest.empty());
+    CHECK(store->checks().CheckInvariants().empty());
   }
   CHECK(FileBytes(db) == before);
   const auto old_effects = studytest::SampleEffects(db);
@@ -638,12 +637,11 @@ TEST_CASE(
   CHECK(studytest::Identical(studytest::DafStats(db), studytest::DafStats(fresh)));
   // Every sample has its checksum: the 8 old ones (computed at the migration) and the 4 new.
   auto store = bridgemc::storage::StudyStore::Open(db, true);
-  CHECK(store->db()
-            .QueryInt("SELECT COUNT(DISTINCT checksum) FROM samples WHERE checksum IS NOT NULL")
+  CHECK(store->QueryInt("SELECT COUNT(DISTINCT checksum) FROM samples WHERE checksum IS NOT NULL")
             .value() == 12);
   CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
-  CHECK(store->Study().config_digest ==
-        bridgemc::storage::ConfigDigest(store->Study().config_json));
-  CHECK(store->CheckInvariants().empty());
+  CHECK(store->reader().Study().config_digest ==
+        bridgemc::storage::ConfigDigest(store->reader().Study().config_json));
+  CHECK(store->checks().CheckInvariants().empty());
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
 }

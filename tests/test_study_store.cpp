@@ -19,7 +19,7 @@ namespace {
 // samples, and no (cell, sample) is there twice.
 void CheckInvariants(const std::string& db, long effects = 58) {
   auto store = storage::StudyStore::Open(db, true);
-  auto& sql = store->db();
+  auto& sql = *store;
   CHECK(sql.QueryInt("SELECT COUNT(*) FROM samples s WHERE s.status = 'ok' AND (SELECT COUNT(*) "
                      "FROM sample_effects "
                      "p WHERE p.sample_id = s.id) != " +
@@ -35,7 +35,7 @@ void CheckInvariants(const std::string& db, long effects = 58) {
       sql.QueryInt("SELECT COUNT(*) FROM (SELECT cell_id, sample_index FROM samples GROUP BY 1, 2 "
                    "HAVING COUNT(*) > 1)")
           .value() == 0);
-  const long done = store->SamplesDone();
+  const long done = store->reader().SamplesDone();
   const auto logged = sql.QueryInt("SELECT samples_done FROM commits ORDER BY rowid DESC LIMIT 1");
   CHECK(done == logged.value_or(0));
 }
@@ -48,16 +48,16 @@ TEST_CASE("daf_stats agrees with an independent computation from sample_effects"
   const auto r = studytest::RunInProcess(db, studytest::Study(41, {"B", "C"}, {80.0, 120.0}), 2);
   REQUIRE(r.outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(db, true);
-  auto& sql = store->db();
+  auto& sql = *store;
   // Independently: gather per (cell, point) with SQL, then nth_element quantiles, Welford std.
-  auto q = sql.Prepare(
+  auto q = sql.Query(
       "SELECT c.cell_index, e.label, se.daf FROM sample_effects se JOIN samples s ON s.id = "
       "se.sample_id "
       "JOIN cells c ON c.id = s.cell_id JOIN effects e ON e.id = se.effect_id ORDER BY "
       "s.sample_index DESC");
   std::map<std::pair<int, std::string>, std::vector<double>> values;
   while (q.Step()) values[{static_cast<int>(q.Int(0)), q.Text(1)}].push_back(q.Double(2));
-  auto stats = sql.Prepare(
+  auto stats = sql.Query(
       "SELECT c.cell_index, d.effect, d.n, d.mean, d.std, d.ci95_low, d.p50, d.p90, d.p95, d.p99, "
       "d.max FROM daf_stats d "
       "JOIN cells c ON c.road_class = d.road_class AND c.speed_kmh = d.speed_kmh");
@@ -136,7 +136,7 @@ TEST_CASE("a run that fails is stored as failed with its reason, and the study g
       studytest::RunInProcess(dir.File("f.sqlite"), s, 2, nullptr, true, {}, fail_second);
   REQUIRE(r.outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("f.sqlite"), true);
-  auto& sql = store->db();
+  auto& sql = *store;
   CHECK(
       sql.QueryInt(
              "SELECT COUNT(*) FROM samples WHERE status = 'failed' AND (error LIKE '%diverged%' OR "
@@ -158,11 +158,11 @@ TEST_CASE("the stopping rule stops cells at the same sample whatever the threads
   CHECK(studytest::SameOnOneAndTwoThreads(dir, s));
   auto store = storage::StudyStore::Open(dir.File("two.sqlite"), true);
   int stopped = 0;
-  for (const auto& c : store->Cells()) {
+  for (const auto& c : store->reader().Cells()) {
     if (c.n_used < 0) continue;
     ++stopped;
     CHECK((c.n_used - 16) % 8 == 0);
-    auto& sql = store->db();
+    auto& sql = *store;
     CHECK(sql.QueryInt("SELECT COUNT(*) FROM samples WHERE cell_id = " + std::to_string(c.id))
               .value() == c.n_used);
     CHECK(sql.QueryInt("SELECT MAX(sample_index) FROM samples WHERE cell_id = " +
@@ -176,8 +176,8 @@ TEST_CASE("the stopping rule stops cells at the same sample whatever the threads
   CHECK(stopped >= 1);  // class A converges within the budget
   // The commit log's count, kept from the rows inserted and deleted (the stopped cells' samples
   // beyond n_used), is the file's at the last commit.
-  CHECK(store->db().QueryInt("SELECT samples_done FROM commits ORDER BY rowid DESC LIMIT 1") ==
-        store->db().QueryInt("SELECT COUNT(*) FROM samples"));
+  CHECK(store->QueryInt("SELECT samples_done FROM commits ORDER BY rowid DESC LIMIT 1") ==
+        store->QueryInt("SELECT COUNT(*) FROM samples"));
 }
 
 TEST_CASE("with roads seeded by sample, a part of a grid is that part of the whole study",
@@ -209,7 +209,7 @@ TEST_CASE("log-uniform roughness stays within its ISO class", "[study]") {
   s["roughness"] = "log_uniform";
   REQUIRE(studytest::RunInProcess(dir.File("l.sqlite"), s, 2).outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("l.sqlite"), true);
-  auto q = store->db().Prepare("SELECT MIN(A_r), MAX(A_r), COUNT(DISTINCT A_r) FROM samples");
+  auto q = store->Query("SELECT MIN(A_r), MAX(A_r), COUNT(DISTINCT A_r) FROM samples");
   q.Step();
   const double gm = ArFromGd(256e-6);
   CHECK(q.Double(0) >= gm / 2);
@@ -268,9 +268,10 @@ TEST_CASE("a full disk or a read-only file stops the study, and nothing committe
   }
   REQUIRE(writes > 20);
   for (int code : {SQLITE_FULL, SQLITE_READONLY, SQLITE_IOERR_WRITE}) {
-    // The writer commits what has queued when it wakes, so the count varies from run to run by
-    // some tens of percent: the faults stay within the first half.
-    for (long after : {3L, writes / 6, writes / 3, writes / 2}) {
+    // The writer commits what has queued when it wakes, so the count varies from run to run:
+    // under a loaded machine it fell below half of the undisturbed count (a fault after
+    // writes / 2 then came after the end, 2026-12-17), so the faults stay within the first third.
+    for (long after : {3L, writes / 8, writes / 5, writes / 3}) {
       INFO("code " << code << ", failing after " << after << " writes");
       std::string name = "f";  // appended: GCC 12 warns falsely (-Wrestrict) on "f" + std::string&&
       name += std::to_string(code) + "_" + std::to_string(after) + ".sqlite";
@@ -337,12 +338,11 @@ TEST_CASE("a smooth road is deterministic: its cells run one sample", "[study]")
   CHECK(config.samples_budget() == 2 * 1 + 2 * 7);
   REQUIRE(studytest::RunInProcess(dir.File("d.sqlite"), s, 2).outcome == study::Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("d.sqlite"), true);
-  CHECK(store->SamplesDone() == 16);
-  for (const auto& c : store->Cells())
+  CHECK(store->reader().SamplesDone() == 16);
+  for (const auto& c : store->reader().Cells())
     CHECK(c.samples_budget == (c.road_class == "smooth" ? 1 : 7));
-  CHECK(store->db()
-            .QueryInt("SELECT COUNT(*) FROM daf_stats WHERE road_class = 'smooth' AND n = 1")
-            .value() == 2 * static_cast<long>(store->Effects().size()));
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM daf_stats WHERE road_class = 'smooth' AND n = 1")
+            .value() == 2 * static_cast<long>(store->reader().Effects().size()));
 }
 
 TEST_CASE("a process killed while it creates a study file leaves no file or a whole one",
@@ -438,18 +438,18 @@ TEST_CASE("a study of more effects than a results row holds stores each sample i
                                                       record(2, true), record(3, true)};
   {
     auto store = storage::StudyStore::Create(db, study);
-    store->CommitBatch(records, {});
+    store->writer().CommitBatch(records, {});
   }
   auto store = storage::StudyStore::Open(db, false);
-  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_results").value() == 3 * 3);
-  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_effects").value() == 3 * kEffects);
-  CHECK(store->db()
-            .QueryInt("SELECT COUNT(*) FROM sample_results WHERE part = 2 AND daf_49 IS "
-                      "NOT NULL AND daf_50 IS NULL AND sta_min_199 IS NULL")
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM sample_results").value() == 3 * 3);
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM sample_effects").value() == 3 * kEffects);
+  CHECK(store
+            ->QueryInt("SELECT COUNT(*) FROM sample_results WHERE part = 2 AND daf_49 IS "
+                       "NOT NULL AND daf_50 IS NULL AND sta_min_199 IS NULL")
             .value() == 3);
   for (const auto& r : records) {
     INFO("sample " << r.sample_index);
-    const auto back = store->LoadSample(0, r.sample_index);
+    const auto back = store->reader().LoadSample(0, r.sample_index);
     REQUIRE(back);
     CHECK(back->ok == r.ok);
     CHECK(back->daf == r.daf);
@@ -458,7 +458,7 @@ TEST_CASE("a study of more effects than a results row holds stores each sample i
     CHECK(back->sta_max == r.sta_max);
     CHECK(back->sta_min == r.sta_min);
     // Through the view, by effect index.
-    auto s = store->db().Prepare(
+    auto s = store->Query(
         "SELECT e.effect_index, se.daf, se.dyn_max, se.dyn_min, se.sta_max, se.sta_min FROM "
         "sample_effects se JOIN effects e ON e.id = se.effect_id JOIN samples s ON s.id = "
         "se.sample_id WHERE s.sample_index = ? ORDER BY 1");
@@ -476,51 +476,54 @@ TEST_CASE("a study of more effects than a results row holds stores each sample i
     CHECK(same);
   }
   std::vector<std::vector<double>> dafs;
-  store->ForEachCellSamples([&](int, const std::vector<storage::StudyStore::StoredSample>& c) {
-    for (const auto& s : c) dafs.push_back(s.daf);
-  });
+  store->reader().ForEachCellSamples(
+      [&](int, const std::vector<storage::StudyReader::StoredSample>& c) {
+        for (const auto& s : c) dafs.push_back(s.daf);
+      });
   REQUIRE(dafs.size() == 4);
   CHECK(dafs[0] == records[0].daf);
   CHECK(dafs[1].empty());
   CHECK(dafs[3] == records[3].daf);
-  CHECK(store->CheckInvariants().empty());
+  CHECK(store->checks().CheckInvariants().empty());
 
   // Effect 449 (part 2, j = 49) taken away: one short; a number past the last effect: refused.
   const std::string sample2 = "(SELECT id FROM samples WHERE sample_index = 2)";
-  store->db().Exec(
+  studytest::Edit(*store)->Exec(
       "UPDATE sample_results SET daf_49 = NULL, dyn_max_49 = NULL, dyn_min_49 = NULL, sta_max_49 "
       "= NULL, sta_min_49 = NULL WHERE part = 2 AND sample_id = " +
       sample2);
   // Each edit also breaks the sample's checksum (schema.hpp, invariant 10): the last line.
-  auto problems = store->CheckInvariants();
+  auto problems = store->checks().CheckInvariants();
   REQUIRE(problems.size() == 2);
   CHECK_THAT(problems[0], Catch::Contains("cell 0 sample 2: has 449 effects' results, not 450"));
   CHECK_THAT(problems[1], Catch::Contains("cell 0 sample 2: its numbers are not those it was "
                                           "stored with (its checksum differs)"));
-  CHECK_THROWS_WITH(store->ForEachCellSamples([](int, const auto&) {}),
+  CHECK_THROWS_WITH(store->reader().ForEachCellSamples([](int, const auto&) {}),
                     Catch::Contains("has 449 effects' results, not 450"));
-  store->db().Exec(
+  studytest::Edit(*store)->Exec(
       "UPDATE sample_results SET daf_49 = 1.5, dyn_max_49 = 1.0, dyn_min_49 = -1.0, "
       "sta_max_49 = 1.0, sta_min_49 = -1.0, daf_50 = 1.0 WHERE part = 2 AND "
       "sample_id = " +
       sample2);
-  problems = store->CheckInvariants();
+  problems = store->checks().CheckInvariants();
   REQUIRE(problems.size() == 3);
   CHECK_THAT(problems[0], Catch::Contains("1 results that are not finite numbers, or whose DAF "
                                           "is not the DAF rule"));
   CHECK_THAT(problems[1], Catch::Contains("numbers past its last effect"));
   CHECK_THAT(problems[2], Catch::Contains("checksum differs"));
-  CHECK_THROWS_WITH(store->ForEachCellSamples([](int, const auto&) {}),
+  CHECK_THROWS_WITH(store->reader().ForEachCellSamples([](int, const auto&) {}),
                     Catch::Contains("has a result past its last effect"));
   // A third part row twice is not possible (the primary key); a part 3 is out of place.
-  store->db().Exec("UPDATE sample_results SET daf_50 = NULL WHERE sample_id = " + sample2);
-  store->db().Exec("INSERT INTO sample_results (sample_id, part) VALUES (" + sample2 + ", 3)");
-  problems = store->CheckInvariants();
+  studytest::Edit(*store)->Exec("UPDATE sample_results SET daf_50 = NULL WHERE sample_id = " +
+                                sample2);
+  studytest::Edit(*store)->Exec("INSERT INTO sample_results (sample_id, part) VALUES (" + sample2 +
+                                ", 3)");
+  problems = store->checks().CheckInvariants();
   REQUIRE(problems.size() == 3);
   CHECK_THAT(problems[1], Catch::Contains("1 results rows of a part it cannot have"));
 
   // The cell stopped at 1: samples 1..3 deleted, their results rows by the cascade.
-  store->CommitBatch({}, {storage::StopDecision{0, 1}});
-  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM sample_results").value() == 3);
-  CHECK(store->db().QueryInt("SELECT COUNT(*) FROM samples").value() == 1);
+  store->writer().CommitBatch({}, {storage::StopDecision{0, 1}});
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM sample_results").value() == 3);
+  CHECK(store->QueryInt("SELECT COUNT(*) FROM samples").value() == 1);
 }

@@ -259,7 +259,7 @@ TEST_CASE("a study grid over traffic: each traffic's cells are that traffic's st
           study::Outcome::kComplete);
   auto rows = [](const std::string& db, const std::string& traffic) {
     auto store = storage::StudyStore::Open(db, true);
-    auto s = store->db().Prepare(
+    auto s = store->Query(
         "SELECT s.sample_index, e.effect_index, se.daf, se.dyn_max, se.sta_max FROM "
         "sample_effects se JOIN samples s ON s.id = se.sample_id JOIN cells c ON c.id = "
         "s.cell_id JOIN effects e ON e.id = se.effect_id WHERE c.traffic = ? ORDER BY 1, 2");

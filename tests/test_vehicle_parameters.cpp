@@ -279,7 +279,7 @@ TEST_CASE("a study with vehicle parameters stores every draw, whatever threads a
           Outcome::kComplete);
   auto rows = [&](const std::string& db, const std::string& sql, int columns) {
     auto store = storage::StudyStore::Open(db, true);
-    auto s = store->db().Prepare(sql);
+    auto s = store->Query(sql);
     std::vector<std::vector<double>> out;
     while (s.Step()) {
       std::vector<double> r;
@@ -319,7 +319,7 @@ TEST_CASE("a study with vehicle parameters stores every draw, whatever threads a
   for (std::size_t i = 1; i < corr.size(); ++i)
     CHECK(std::abs(corr[i][1]) > std::abs(corr[i - 1][1]));
   auto store = storage::StudyStore::Open(dir.File("a.db"), true);
-  CHECK(store->CheckInvariants().empty());
+  CHECK(store->checks().CheckInvariants().empty());
 }
 
 TEST_CASE("a study with a speed distribution runs each sample at its drawn speed", "[study]") {
@@ -330,7 +330,7 @@ TEST_CASE("a study with a speed distribution runs each sample at its drawn speed
       json::parse(R"({"speed_kmh": {"distribution": "uniform", "min": 60, "max": 100}})");
   REQUIRE(studytest::RunInProcess(dir.File("s.db"), j, 2).outcome == Outcome::kComplete);
   auto store = storage::StudyStore::Open(dir.File("s.db"), true);
-  auto s = store->db().Prepare(
+  auto s = store->Query(
       "SELECT v.value, s.steps FROM sample_parameter_values v JOIN samples s ON s.id = "
       "v.sample_id WHERE v.name = 'speed_kmh' ORDER BY v.sample_index");
   const auto config = ParseStudyConfig(j);
@@ -343,7 +343,7 @@ TEST_CASE("a study with a speed distribution runs each sample at its drawn speed
     CHECK(s.Int(1) == crossing->StepCount(v / 3.6));  // the run's length is its speed's
   }
   CHECK(i == 6);
-  CHECK(store->Cells()[0].speed_kmh == 80.0);  // the cell shows the distribution's centre
+  CHECK(store->reader().Cells()[0].speed_kmh == 80.0);  // the cell shows the distribution's centre
 }
 
 TEST_CASE("verify finds a drawn parameter missing or not a number", "[study]") {
@@ -361,7 +361,7 @@ TEST_CASE("verify finds a drawn parameter missing or not a number", "[study]") {
         "sample_parameters)");
   }
   auto store = storage::StudyStore::Open(db, true);
-  const auto problems = store->CheckInvariants();
+  const auto problems = store->checks().CheckInvariants();
   REQUIRE(!problems.empty());
   CHECK_THAT(problems[0], Catch::Contains("drawn parameters, not 2"));
 }

@@ -2,7 +2,9 @@
 
 #include <cmath>
 
+#include "bridgemc/config_error.hpp"
 #include "bridgemc/enum_names.hpp"
+#include "bridgemc/json_reader.hpp"
 #include "bridgemc/limits.hpp"
 #include "bridgemc/validation.hpp"
 
@@ -65,6 +67,46 @@ bool SolverConfig::IsValid(std::string* error) const {
       !AtMost(error, "solver.static_step", static_step, lim::kMaxStaticStep, "m"))
     return false;
   return true;
+}
+
+// Reading (every error a ConfigError naming the field).
+
+ContactConfig ReadContactConfig(ObjectReader r) {
+  ContactConfig c;
+  std::string model = "linear";
+  r.Optional("model", &model);
+  c.model = ContactModelFromName(model, r.Path("model"));
+  r.Optional("patch_length", &c.patch_length);
+  r.Finish();
+  return c;
+}
+
+SolverConfig ReadSolverConfig(ObjectReader r) {
+  SolverConfig s;
+  r.Optional("dt", &s.dt);
+  r.Optional("newmark_gamma", &s.newmark_gamma);
+  r.Optional("newmark_beta", &s.newmark_beta);
+  std::string coupling = "direct";
+  r.Optional("coupling", &coupling);
+  s.coupling = CouplingFromName(coupling, r.Path("coupling"));
+  r.Optional("tolerance", &s.tolerance);
+  r.Optional("max_iterations", &s.max_iterations);
+  r.Optional("tail", &s.tail);
+  if (r.Has("approach")) {
+    const Json& a = r.Raw("approach");
+    if (a.is_string()) {
+      if (a.get<std::string>() != "auto")
+        throw ConfigError(r.Path("approach"), "must be a length in m or \"auto\"");
+      s.approach_auto = true;
+    } else {
+      s.approach = r.Number("approach");
+      s.approach_auto = false;
+    }
+  }
+  r.Optional("static_step", &s.static_step);
+  r.Optional("static_correction", &s.static_correction);
+  r.Finish();
+  return s;
 }
 
 }  // namespace bridgemc

@@ -811,19 +811,13 @@ constexpr WidthLoop kWidthLoops[] = {{1, RunAtWidth<1>},
 
 }  // namespace internal
 
-void Crossing::RunBatch(double speed, std::span<const internal::RoadBatch* const> roads,
-                        internal::BatchWorkspace* ws, std::span<RunSummary> out,
-                        StepObserver* observer,
-                        std::span<const VehicleVariant* const> variants) const {
-  using internal::BatchWorkspace;
-  using internal::CrossingTables;
-  const auto start = std::chrono::steady_clock::now();
-  const CrossingTables& tab = *tables_;
+void Crossing::DescribeRuns(double speed, std::span<const VehicleVariant* const> variants,
+                            std::span<RunSummary> out) const {
+  const internal::CrossingTables& tab = *tables_;
   const int lanes = static_cast<int>(out.size());
   const int nc = tab.nc, no = tab.no;
   const bool each = !variants.empty();
   auto vehicles_of = [&](int l) -> const VehicleVariant& { return each ? *variants[l] : own_; };
-  // Stage 1: every lane's summary, described before the run (a refused batch returns these).
   for (int l = 0; l < lanes; ++l) {
     const StaticReference& ref = vehicles_of(l).statics;
     RunSummary& s = out[l];
@@ -847,73 +841,92 @@ void Crossing::RunBatch(double speed, std::span<const internal::RoadBatch* const
       s.wheels[j].static_N = vehicles_of(l).W[j];
     }
   }
-  auto fail_all = [&](const std::string& why) {
-    for (RunSummary& s : out) s.ok = false, s.error = why;
-  };
-  // Stage 2: what the batch must be to run.
-  if (static_cast<int>(roads.size()) != road_tracks()) {
-    fail_all("this crossing's traffic runs in " + std::to_string(road_tracks() / 2) +
-             " lanes: give every lane's two road tracks, not " + std::to_string(roads.size()));
-    return;
-  }
+}
+
+std::string Crossing::RefusalOf(double speed, std::span<const internal::RoadBatch* const> roads,
+                                int lanes, const StepObserver* observer,
+                                std::span<const VehicleVariant* const> variants) const {
+  const internal::CrossingTables& tab = *tables_;
+  const int nc = tab.nc;
+  const bool each = !variants.empty();
+  if (static_cast<int>(roads.size()) != road_tracks())
+    return ("this crossing's traffic runs in " + std::to_string(road_tracks() / 2) +
+            " lanes: give every lane's two road tracks, not " + std::to_string(roads.size()));
   const int width = roads[0]->lanes();
   bool widths = true;
   for (const internal::RoadBatch* r : roads) widths = widths && r->lanes() == width;
   if (lanes < 1 || lanes > width || !widths || (observer && lanes != 1) ||
-      (each && static_cast<int>(variants.size()) != lanes)) {
-    fail_all("a batch of " + std::to_string(lanes) + " lanes cannot run on roads of " +
-             std::to_string(width));
-    return;
-  }
-  if (!(speed > 0) || !std::isfinite(speed)) {
-    fail_all("speed must be > 0");
-    return;
-  }
-  if (traffic_.speed_dependent() && speed != traffic_.design_speed()) {
-    fail_all("this crossing's traffic was placed for " +
-             std::to_string(traffic_.design_speed() * 3.6) + " km/h, not " +
-             std::to_string(speed * 3.6));
-    return;
-  }
+      (each && static_cast<int>(variants.size()) != lanes))
+    return ("a batch of " + std::to_string(lanes) + " lanes cannot run on roads of " +
+            std::to_string(width));
+  if (!(speed > 0) || !std::isfinite(speed)) return "speed must be > 0";
+  if (traffic_.speed_dependent() && speed != traffic_.design_speed())
+    return ("this crossing's traffic was placed for " +
+            std::to_string(traffic_.design_speed() * 3.6) + " km/h, not " +
+            std::to_string(speed * 3.6));
   int stops = 0;
-  if (!traffic_.Leaves(speed, Approach(speed), tab.length, &stops)) {
-    fail_all("with an acceleration of " +
-             std::to_string(traffic_.vehicles()[stops].model.acceleration) +
-             " m/s^2 the vehicle stops before it has left the deck");
-    return;
-  }
+  if (!traffic_.Leaves(speed, Approach(speed), tab.length, &stops))
+    return ("with an acceleration of " +
+            std::to_string(traffic_.vehicles()[stops].model.acceleration) +
+            " m/s^2 the vehicle stops before it has left the deck");
   const long steps = StepCount(speed);
-  if (steps < 1) {
-    fail_all("a run at " + std::to_string(speed * 3.6) +
-             " km/h needs more time steps than the bound allows");
-    return;
-  }
+  if (steps < 1)
+    return ("a run at " + std::to_string(speed * 3.6) +
+            " km/h needs more time steps than the bound allows");
   for (const VehicleVariant* v : variants) {
     if (v->W.size() != static_cast<std::size_t>(nc) || v->statics.max.size() != effects_.size()) {
-      fail_all("a lane's vehicle variant was not made for this crossing");
-      return;
+      return "a lane's vehicle variant was not made for this crossing";
     }
   }
-  // Stage 3: the time loop at the batch's width.
+  return "";
+}
+
+void Crossing::RunBatch(double speed, std::span<const internal::RoadBatch* const> roads,
+                        internal::BatchWorkspace* ws, std::span<RunSummary> out,
+                        StepObserver* observer,
+                        std::span<const VehicleVariant* const> variants) const {
+  const auto start = std::chrono::steady_clock::now();
+  const int lanes = static_cast<int>(out.size());
+  // 1. Every run's summary, described before the run (a refused batch returns these).
+  DescribeRuns(speed, variants, out);
+  // 2. What the batch must be to run.
+  std::string refusal = RefusalOf(speed, roads, lanes, observer, variants);
+  const int width = refusal.empty() ? roads[0]->lanes() : 0;
   const internal::WidthLoop* loop = nullptr;
   for (const internal::WidthLoop& w : internal::kWidthLoops)
     if (w.width == width) loop = &w;
-  if (!loop) {
-    fail_all("a batch's width must be 1, 2, 4, 8 or 16, not " + std::to_string(width));
+  if (refusal.empty() && !loop)
+    refusal = "a batch's width must be 1, 2, 4, 8 or 16, not " + std::to_string(width);
+  if (!refusal.empty()) {
+    for (RunSummary& s : out) s.ok = false, s.error = refusal;
     return;
   }
-  ws->Prepare(tab, width, each);
-  if (observer) observer->Begin(steps + 1, no, nc);
+  // 3. The time loop at the batch's width.
+  const long steps = StepCount(speed);
+  ws->Prepare(*tables_, width, !variants.empty());
+  if (observer) observer->Begin(steps + 1, tables_->no, tables_->nc);
   loop->run(*this, *ws, speed, roads, lanes, observer, variants, steps);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // Stage 4: every lane's results. Contact statistics over t = 0 and the steps from the deck on
-  // (all of them without a run-up).
-  const double samples = static_cast<double>(ws->contact.measured_steps + 1);
+  // 4. Every run's results.
+  CollectResults(*ws, steps, width, wall, variants, out);
+}
+
+void Crossing::CollectResults(const internal::BatchWorkspace& ws, long steps, int width,
+                              double wall_s, std::span<const VehicleVariant* const> variants,
+                              std::span<RunSummary> out) const {
+  using internal::BatchWorkspace;
+  const internal::CrossingTables& tab = *tables_;
+  const int lanes = static_cast<int>(out.size());
+  const int nc = tab.nc, no = tab.no;
+  const bool each = !variants.empty();
+  auto vehicles_of = [&](int l) -> const VehicleVariant& { return each ? *variants[l] : own_; };
+  // Contact statistics over t = 0 and the steps from the deck on (all of them without a run-up).
+  const double samples = static_cast<double>(ws.contact.measured_steps + 1);
   for (int l = 0; l < lanes; ++l) {
     RunSummary& s = out[l];
     const std::vector<double>& static_loads = vehicles_of(l).W;
-    const BatchWorkspace::LaneStatus& st = ws->lanes[l];
+    const BatchWorkspace::LaneStatus& st = ws.lanes[l];
     s.steps = steps;
     s.ok = st.ok;
     s.error = st.error;
@@ -926,9 +939,9 @@ void Crossing::RunBatch(double speed, std::span<const internal::RoadBatch* const
     int point = 0;
     for (int e = 0; e < no; ++e) {
       EffectResult& r = s.effects[e];
-      r.dyn_max = ws->output.max(e, l);
-      r.dyn_min = ws->output.min(e, l);
-      r.t_at_max_abs = tab.is_deflection[e] ? ws->output.t_max(e, l) : 0.0;
+      r.dyn_max = ws.output.max(e, l);
+      r.dyn_min = ws.output.min(e, l);
+      r.t_at_max_abs = tab.is_deflection[e] ? ws.output.t_max(e, l) : 0.0;
       r.daf = EffectDaf(r.kind, r.dyn_max, r.dyn_min, r.sta_max, r.sta_min);
       if (s.ok && !std::isfinite(r.daf)) {
         s.ok = false;
@@ -936,25 +949,25 @@ void Crossing::RunBatch(double speed, std::span<const internal::RoadBatch* const
       }
       if (!tab.is_deflection[e]) continue;
       PointResult& p = s.points[point++];
-      p.w_dyn_max_abs = ws->output.max_abs(e, l);
+      p.w_dyn_max_abs = ws.output.max_abs(e, l);
       p.t_at_max = r.t_at_max_abs;
       p.daf = r.daf;
     }
     for (int j = 0; j < nc; ++j) {
       WheelResult& w = s.wheels[j];
-      w.max_N = ws->contact.p_max(j, l);
-      w.min_N = ws->contact.p_min(j, l);
-      const double mean = ws->contact.p_sum(j, l) / samples;
-      const double var = std::max(0.0, ws->contact.p_sum2(j, l) / samples - mean * mean);
+      w.max_N = ws.contact.p_max(j, l);
+      w.min_N = ws.contact.p_min(j, l);
+      const double mean = ws.contact.p_sum(j, l) / samples;
+      const double var = std::max(0.0, ws.contact.p_sum2(j, l) / samples - mean * mean);
       w.dlc = static_loads[j] > 0 ? std::sqrt(var) / static_loads[j] : 0.0;
-      w.lift_off_steps = ws->contact.lift[static_cast<std::size_t>(j) * width + l];
+      w.lift_off_steps = ws.contact.lift[static_cast<std::size_t>(j) * width + l];
     }
     if (!s.ok) {
       // A failed run carries its reason only: no number of it may be used.
       for (auto& p : s.points) p.daf = p.w_dyn_max_abs = 0;
       for (auto& e : s.effects) e.daf = e.dyn_max = e.dyn_min = 0;
     }
-    s.wall_s = wall / lanes;
+    s.wall_s = wall_s / lanes;
   }
 }
 

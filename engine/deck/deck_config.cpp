@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "bridgemc/config_error.hpp"
+#include "bridgemc/json_reader.hpp"
 #include "bridgemc/limits.hpp"
 #include "bridgemc/validation.hpp"
 
@@ -105,6 +107,47 @@ bool DeckConfig::IsValid(std::string* error) const {
                            std::to_string(basis.beam_modes * basis.transverse_terms) +
                            " (raise deck.basis.beam_modes or transverse_terms)");
   return true;
+}
+
+// Reading (every error a ConfigError naming the field).
+
+namespace {
+
+void ReadModes(ObjectReader r, ModeSelection* m) {
+  if (r.Has("count") && r.Has("fmax_hz"))
+    throw ConfigError(r.path(), "give either count or fmax_hz, not both");
+  r.Optional("count", &m->count);
+  r.Optional("fmax_hz", &m->fmax_hz);
+  r.Finish();
+}
+
+void ReadBasis(ObjectReader r, RitzBasis* b) {
+  r.Optional("beam_modes", &b->beam_modes);
+  r.Optional("transverse_terms", &b->transverse_terms);
+  r.Optional("elements_per_span", &b->elements_per_span);
+  r.Optional("static_transverse_terms", &b->static_transverse_terms);
+  r.Finish();
+}
+
+}  // namespace
+
+DeckConfig ReadDeckConfig(const Json& json, const std::string& path) {
+  ObjectReader r(json, path);
+  DeckConfig d;
+  d.spans = r.Numbers("spans");
+  d.width = r.Number("width");
+  d.thickness = r.Number("thickness");
+  d.density = r.Number("density");
+  d.D_x = r.Number("D_x");
+  d.D_y = r.Number("D_y");
+  d.D_xy = r.Number("D_xy");
+  d.nu_xy = r.Number("nu_xy");
+  r.Optional("damping_ratio", &d.damping_ratio);
+  if (r.Has("modes")) ReadModes(r.Object("modes"), &d.modes);
+  if (r.Has("basis")) ReadBasis(r.Object("basis"), &d.basis);
+  r.Finish();
+  RequireValidAt(d, "deck", path);
+  return d;
 }
 
 }  // namespace bridgemc

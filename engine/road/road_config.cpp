@@ -1,6 +1,8 @@
 #include "bridgemc/road_config.hpp"
 
+#include "bridgemc/config_error.hpp"
 #include "bridgemc/enum_names.hpp"
+#include "bridgemc/json_reader.hpp"
 
 #include <algorithm>
 
@@ -243,6 +245,85 @@ int RoadConfig::EffectiveTerms(double deck_length, double cover) const {
   if (terms > 0) return terms;
   // Smallest N with N / L_c >= n_max (a hair of tolerance keeps 2.83 * 156 from rounding up).
   return static_cast<int>(std::ceil(n_max * EffectivePeriod(deck_length, cover) - 1e-9));
+}
+
+// Reading (every error a ConfigError naming the field).
+
+namespace {
+
+MeasuredProfile ReadProfile(ObjectReader r) {
+  MeasuredProfile p;
+  p.x = r.Numbers("x");
+  // Fewer than 2 stations would make the road no profile at all (measured() false): a smooth
+  // road the user did not ask for.
+  if (p.x.size() < 2)
+    throw ConfigError(r.Path("x"), "needs at least 2 stations, got " + std::to_string(p.x.size()));
+  p.left = r.Numbers("left");
+  if (r.Has("right")) p.right = r.Numbers("right");
+  r.Optional("source", &p.source);
+  r.Optional("detrend", &p.detrend);
+  r.Finish();
+  return p;
+}
+
+}  // namespace
+
+RoadConfig ReadRoadConfig(ObjectReader r) {
+  RoadConfig road;
+  if (r.Has("profile")) {
+    // The random series' settings would be ignored beside a measured profile.
+    for (const char* key :
+         {"class", "A_r", "terms", "period", "seed", "phases", "tracks", "coherence"}) {
+      if (r.Has(key))
+        throw ConfigError(r.Path(key), "does not apply to a measured profile (road.profile)");
+    }
+  }
+  if (r.Has("class") && r.Has("A_r"))
+    throw ConfigError(r.path(), "give either class or A_r, not both");
+  r.Optional("class", &road.iso_class);
+  r.Optional("A_r", &road.A_r);
+  r.Optional("terms", &road.terms);
+  r.Optional("n_max", &road.n_max);
+  r.Optional("period", &road.period);
+  r.Optional("seed", &road.seed);
+  r.Optional("phases", &road.phases);
+  std::string tracks = "shared";
+  r.Optional("tracks", &tracks);
+  road.tracks = RoadTracksFromName(tracks, r.Path("tracks"));
+  if (r.Has("coherence")) {
+    const Json& a = r.Array("coherence");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string f = IndexPath(r.Path("coherence"), i);
+      if (!a[i].is_array() || a[i].size() != 2)
+        throw ConfigError(f, "must be a pair [n (cycles/m), gamma^2]");
+      road.coherence.push_back({AsNumber(a[i][0], f + "[0]"), AsNumber(a[i][1], f + "[1]")});
+    }
+  }
+  if (r.Has("profile")) {
+    const Json& p = r.Raw("profile");
+    if (!p.is_object())
+      throw ConfigError(r.Path("profile"),
+                        "must be the name of a CSV file (x,left[,right]) or {x, left, right}");
+    road.profile = ReadProfile(ObjectReader(p, r.Path("profile")));
+    road.tracks = road.profile.two_tracks() ? RoadTracks::kIndependent : RoadTracks::kShared;
+  }
+  if (r.Has("defects")) {
+    const Json& a = r.Array("defects");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ObjectReader d(a[i], IndexPath(r.Path("defects"), i));
+      RoadDefect defect;
+      defect.x = d.Number("x");
+      defect.height = d.Number("height");
+      defect.length = d.Number("length");
+      std::string shape = "cosine";
+      d.Optional("shape", &shape);
+      defect.shape = DefectShapeFromName(shape, d.Path("shape"));
+      d.Finish();
+      road.defects.push_back(defect);
+    }
+  }
+  r.Finish();
+  return road;
 }
 
 }  // namespace bridgemc

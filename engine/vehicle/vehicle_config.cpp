@@ -1,6 +1,10 @@
 #include "bridgemc/vehicle_config.hpp"
 
+#include "bridgemc/config_error.hpp"
 #include "bridgemc/enum_names.hpp"
+#include "bridgemc/input_file.hpp"
+#include "bridgemc/json_reader.hpp"
+#include "bridgemc/vehicle_library.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -374,6 +378,172 @@ VehicleConfig VehicleConfig::PaperTruck() {
   v.suspensions = {SuspensionConfig{0, front, 520000.0, 12194.0, {0}, {1.0}},
                    SuspensionConfig{0, tandem, 2348000.0, 40715.0, {1, 2}, {0.5, 0.5}}};
   return v;
+}
+
+// Reading (every error a ConfigError naming the field).
+
+namespace {
+
+AxleConfig ReadAxle(ObjectReader r) {
+  AxleConfig a;
+  a.x = r.Number("x");
+  a.track = r.Number("track");
+  a.mass = r.Number("mass");
+  a.k_tyre = r.Number("k_tyre");
+  a.c_tyre = r.Number("c_tyre");
+  r.Finish();
+  return a;
+}
+
+SuspensionConfig ReadSuspension(ObjectReader r) {
+  SuspensionConfig s;
+  r.Optional("body", &s.body);
+  s.x = r.Number("x");
+  s.k = r.Number("k");
+  s.c = r.Number("c");
+  const Json& axles = r.Array("axles");
+  s.axles.clear();
+  for (std::size_t i = 0; i < axles.size(); ++i)
+    s.axles.push_back(AsInteger(axles[i], IndexPath(r.Path("axles"), i)));
+  if (r.Has("shares")) {
+    s.shares = r.Numbers("shares");
+  } else {
+    s.shares.assign(s.axles.size(), s.axles.empty() ? 0.0 : 1.0 / s.axles.size());
+  }
+  r.Finish();
+  return s;
+}
+
+BodyConfig ReadBody(ObjectReader& r) {
+  BodyConfig b;
+  b.mass = r.Number("mass");
+  b.pitch_inertia = r.Number("pitch_inertia");
+  b.roll_inertia = r.Number("roll_inertia");
+  return b;
+}
+
+VehicleConfig ReadVehicleObject(const Json& json, const std::string& path) {
+  ObjectReader r(json, path);
+  VehicleConfig v;
+  std::string type = "rigid_chassis";
+  r.Optional("type", &type);
+  v.type = VehicleTypeFromName(type, r.Path("type"));
+  r.Optional("name", &v.name);
+  // Documentation of a library vehicle: where its numbers come from.
+  r.Optional("source", &v.source);
+  if (r.Has("notes")) {
+    const Json& notes = r.Array("notes");
+    for (std::size_t i = 0; i < notes.size(); ++i)
+      AsString(notes[i], IndexPath(r.Path("notes"), i));
+  }
+  r.Optional("gravity", &v.gravity);
+  r.Optional("acceleration_mps2", &v.acceleration);
+  switch (v.type) {
+    case VehicleType::kRigidChassis:
+    case VehicleType::kArticulated: {
+      ObjectReader body = r.Object("body");
+      v.body = ReadBody(body);
+      body.Finish();
+      r.Optional("scale_inertia_with_mass", &v.scale_inertia_with_mass);
+      if (v.type == VehicleType::kArticulated) {
+        const Json& trailers = r.Array("trailers");
+        for (std::size_t i = 0; i < trailers.size(); ++i) {
+          ObjectReader t(trailers[i], IndexPath(r.Path("trailers"), i));
+          TrailerConfig tc;
+          tc.body = ReadBody(t);
+          tc.x = t.Number("x");
+          tc.hitch_x = t.Number("hitch_x");
+          t.Optional("hitch_stiffness", &tc.hitch_stiffness);
+          t.Finish();
+          v.trailers.push_back(tc);
+        }
+      }
+      const Json& axles = r.Array("axles");
+      for (std::size_t i = 0; i < axles.size(); ++i)
+        v.axles.push_back(ReadAxle(ObjectReader(axles[i], IndexPath(r.Path("axles"), i))));
+      const Json& sus = r.Array("suspensions");
+      for (std::size_t i = 0; i < sus.size(); ++i)
+        v.suspensions.push_back(
+            ReadSuspension(ObjectReader(sus[i], IndexPath(r.Path("suspensions"), i))));
+      break;
+    }
+    case VehicleType::kSprungMass: {
+      v.name = "sprung mass";
+      r.Optional("name", &v.name);
+      ObjectReader s = r.Object("sprung");
+      v.sprung.mass = s.Number("mass");
+      v.sprung.k = s.Number("k");
+      s.Optional("c", &v.sprung.c);
+      s.Optional("y", &v.sprung.y);
+      s.Finish();
+      break;
+    }
+    case VehicleType::kMovingForce: {
+      v.name = "moving force";
+      r.Optional("name", &v.name);
+      const Json& loads = r.Array("loads");
+      for (std::size_t i = 0; i < loads.size(); ++i) {
+        ObjectReader l(loads[i], IndexPath(r.Path("loads"), i));
+        PointLoadConfig p;
+        l.Optional("x", &p.x);
+        l.Optional("y", &p.y);
+        p.force = l.Number("force");
+        l.Finish();
+        v.loads.push_back(p);
+      }
+      break;
+    }
+  }
+  r.Finish();
+  RequireValidAt(v, "vehicle", path);
+  return v;
+}
+
+}  // namespace
+
+VehicleConfig ReadVehicleConfig(const Json& json, const std::string& path) {
+  if (json.is_string()) return ReadVehicleConfig(ResolveVehicleJson(json, ".", path), path);
+  return ReadVehicleObject(json, path);
+}
+
+Json ResolveVehicleJson(const Json& value, const std::string& base_dir, const std::string& path) {
+  // A vehicle file may hold another reference (a string): followed from that file's folder, at
+  // most kMaxVehicleReferences deep, and never to a file already on the way (a file that names
+  // itself, or two that name each other, would loop for ever).
+  Json current = value;
+  std::string dir = base_dir;
+  std::vector<FileIdentity> seen;
+  for (int depth = 0; current.is_string(); ++depth) {
+    const std::string ref = current.get<std::string>();
+    if (depth == limits::kMaxVehicleReferences)
+      throw ConfigError(
+          path, "a chain of " + std::to_string(depth) + " vehicle references, must be <= " +
+                    std::to_string(limits::kMaxVehicleReferences) + " (at \"" + ref + "\")");
+    if (const char* text = LibraryVehicleJson(ref)) return ParseJsonText(text, "vehicle " + ref);
+    const bool is_path = ref.find('/') != std::string::npos ||
+                         (ref.size() > 5 && ref.compare(ref.size() - 5, 5, ".json") == 0);
+    if (!is_path)
+      throw ConfigError(path, "\"" + ref + "\" is not a library vehicle (" + LibraryVehicleNames() +
+                                  ") nor the path of a .json file");
+    std::filesystem::path p(ref);
+    if (p.is_relative()) p = std::filesystem::path(dir) / p;
+    FileIdentity id;
+    if (IdentityOf(p.string(), &id)) {
+      if (std::find(seen.begin(), seen.end(), id) != seen.end())
+        throw ConfigError(path, "\"" + p.string() +
+                                    "\" is reached again through its own references (a "
+                                    "vehicle file that names itself, or a cycle)");
+      seen.push_back(id);
+    }
+    try {
+      current = ReadJsonFile(p.string());
+    } catch (const ConfigError& e) {
+      throw ConfigError(path + ": " + e.what());
+    }
+    const std::string parent = p.parent_path().string();
+    dir = parent.empty() ? "." : parent;
+  }
+  return current;
 }
 
 }  // namespace bridgemc

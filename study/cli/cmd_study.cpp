@@ -26,6 +26,7 @@
 #include "history_recorder.hpp"
 #include "launcher.hpp"
 #include "lifecycle.hpp"
+#include "report.hpp"
 #include "run_lock.hpp"
 #include "study_service.hpp"
 #include "study_verify.hpp"
@@ -243,9 +244,9 @@ int Status(const std::vector<std::string>& args) {
     std::string path;
     bool held = false;
     auto store = OpenForReading(db, &path, true, &held);
-    const storage::StudyRow row = store->Study();
+    const storage::StudyRow row = store->reader().Study();
     const std::string state = study::DisplayedState(row.state, held);
-    const storage::ProgressRow p = store->Progress();
+    const storage::ProgressRow p = store->queries().Progress();
     const bool running = held;
     const double eta = running && p.rate > 0 ? (p.needed - p.done) / p.rate : -1;
     if (vm.count("json")) {
@@ -290,47 +291,6 @@ int Status(const std::vector<std::string>& args) {
   }
 }
 
-// A CSV field (RFC 4180): text always in quotes, a quote doubled.
-std::string Csv(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-// Where a cell is, for the report: its path, its mass and its traffic.
-std::string Where(const storage::CellStatsRow& c) {
-  char mass[32];
-  std::snprintf(mass, sizeof mass, "%g kg", c.vehicle_mass_kg);
-  return c.load_path + ", " + mass + (c.traffic.empty() ? "" : ", " + c.traffic);
-}
-
-Json AtJson(double value, const storage::CellStatsRow& c) {
-  return {{"value", value},
-          {"cell_index", c.cell_index},
-          {"speed_kmh", c.speed_kmh},
-          {"load_path", c.load_path},
-          {"vehicle_mass_kg", c.vehicle_mass_kg},
-          {"traffic", c.traffic}};
-}
-
-Json StatsJson(const storage::CellStatsRow& c) {
-  const storage::StatsRow& t = c.stats;
-  auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
-  Json j = {{"cell_index", c.cell_index},
-            {"road_class", c.road_class},
-            {"speed_kmh", c.speed_kmh},
-            {"load_path", c.load_path},
-            {"vehicle_mass_kg", c.vehicle_mass_kg},
-            {"traffic", c.traffic},
-            {"effect", c.effect},
-            {"kind", Info(c.kind).name},
-            {"unit", Info(c.kind).unit},
-            {"n", t.n}};
-  for (const storage::DafStatisticField& f : storage::kDafStatisticFields)
-    j[f.name] = num(t.*f.value);
-  return j;
-}
-
 int Report(const std::vector<std::string>& args) {
   po::options_description o("study report options");
   o.add_options()("db", po::value<std::string>()->required(), "SQLite study file")(
@@ -345,147 +305,14 @@ int Report(const std::vector<std::string>& args) {
   const std::string db = vm["db"].as<std::string>();
   try {
     std::string path;
-    bool held = false;
-    auto store = OpenForReading(db, &path, true, &held);
-    const storage::StudyRow row = store->Study();
-    const std::vector<storage::CellStatsRow> cells = store->CellStatistics();
-    const std::vector<storage::EnvelopeRow> envelope = StudyStore::Envelope(cells);
-    if (vm.count("csv") && vm.count("cells")) {
-      std::string header =
-          "cell_index,road_class,speed_kmh,load_path,vehicle_mass_kg,traffic,effect,kind,unit,n";
-      for (const storage::DafStatisticField& f : storage::kDafStatisticFields) {
-        header += ',';
-        header += f.name;
-      }
-      std::printf("%s\n", header.c_str());
-      for (const auto& c : cells) {
-        const storage::StatsRow& t = c.stats;
-        std::printf("%d,%s,%g,%s,%g,%s,%s,%s,%s,%ld", c.cell_index, Csv(c.road_class).c_str(),
-                    c.speed_kmh, Csv(c.load_path).c_str(), c.vehicle_mass_kg,
-                    Csv(c.traffic).c_str(), Csv(c.effect).c_str(), Csv(Info(c.kind).name).c_str(),
-                    Csv(Info(c.kind).unit).c_str(), t.n);
-        for (const storage::DafStatisticField& f : storage::kDafStatisticFields)
-          std::printf(",%.17g", t.*f.value);
-        std::printf("\n");
-      }
-      return kOk;
-    }
-    if (vm.count("csv")) {
-      std::printf(
-          "road_class,effect,kind,unit,max_mean,speed_at_max_mean_kmh,max_p95,"
-          "speed_at_max_p95_kmh,max_daf,speed_at_max_daf_kmh,load_path_at_max_p95,"
-          "vehicle_mass_kg_at_max_p95,traffic_at_max_p95\n");
-      for (const auto& e : envelope) {
-        std::printf("%s,%s,%s,%s,%.6f,%g,%.6f,%g,%.6f,%g,%s,%g,%s\n", Csv(e.road_class).c_str(),
-                    Csv(e.effect).c_str(), Csv(Info(e.kind).name).c_str(),
-                    Csv(Info(e.kind).unit).c_str(), e.max_mean, e.speed_at_max_mean, e.max_p95,
-                    e.speed_at_max_p95, e.max_daf, e.speed_at_max_daf,
-                    Csv(e.at_max_p95->load_path).c_str(), e.at_max_p95->vehicle_mass_kg,
-                    Csv(e.at_max_p95->traffic).c_str());
-      }
-      return kOk;
-    }
-    // The code allowances for this deck and vehicle; a damaged configuration costs only them.
-    std::vector<study::Allowance> allowances;
-    try {
-      allowances = study::DesignAllowances(study::StoredStudyConfig(*store).base);
-    } catch (const std::exception&) {
-    }
-    if (vm.count("json")) {
-      Json j;
-      j["study"] = {{"name", row.name},
-                    {"state", study::DisplayedState(row.state, held)},
-                    {"samples", store->SamplesDone()},
-                    {"schema_version", store->schema_version()},
-                    {"program_version", row.program_version}};
-      j["allowances"] = Json::array();
-      for (const auto& a : allowances)
-        j["allowances"].push_back({{"name", a.name}, {"daf", a.daf}});
-      j["roads"] = Json::array();
-      for (const auto& e : envelope) {
-        if (j["roads"].empty() || j["roads"].back()["road_class"] != e.road_class) {
-          const storage::RoadSummaryRow info = store->RoadSummary(e.road_class);
-          Json lift = Json::array();
-          for (const auto& [speed, share] : info.lift_off_by_speed)
-            lift.push_back({{"speed_kmh", speed}, {"share", share}});
-          j["roads"].push_back({{"road_class", e.road_class},
-                                {"A_r_nominal", info.A_r_nominal},
-                                {"samples_ok", info.samples_ok},
-                                {"samples_failed", info.samples_failed},
-                                {"lift_off_share", info.lift_off_share},
-                                {"lift_off_by_speed", lift},
-                                {"envelope", Json::array()}});
-        }
-        j["roads"].back()["envelope"].push_back(
-            {{"effect", e.effect},
-             {"kind", Info(e.kind).name},
-             {"unit", Info(e.kind).unit},
-             {"max_mean", AtJson(e.max_mean, *e.at_max_mean)},
-             {"max_p95", AtJson(e.max_p95, *e.at_max_p95)},
-             {"max_daf", AtJson(e.max_daf, *e.at_max_daf)},
-             {"above_first_allowance", !allowances.empty() && e.max_p95 > allowances[0].daf}});
-      }
-      j["cells"] = Json::array();
-      for (const auto& c : cells) j["cells"].push_back(StatsJson(c));
-      PrintJson(j);
-      return kOk;
-    }
-    std::printf("study \"%s\": %s, %ld samples in the file\n", row.name.c_str(),
-                study::DisplayedState(row.state, held).c_str(), store->SamplesDone());
-    if (store->schema_version() == 1)
-      std::printf("(a schema-1 file of bridgemc %s: deflections only)\n",
-                  row.program_version.c_str());
-    if (row.state != storage::StudyState::kComplete)
-      std::printf("(statistics as of the last commit of statistics; the study is not complete)\n");
-    if (vm.count("cells")) {
-      std::printf("  %-5s %-6s %7s %-10s %10s %-10s %5s %8s %8s %8s %8s  %s\n", "cell", "road",
-                  "km/h", "path", "mass kg", "effect", "n", "mean", "p95", "max", "ci95 +-",
-                  "traffic");
-      for (const auto& c : cells) {
-        const storage::StatsRow& t = c.stats;
-        std::printf("  %-5d %-6s %7g %-10s %10g %-10s %5ld %8.4f %8.4f %8.4f %8.4f  %s\n",
-                    c.cell_index, c.road_class.c_str(), c.speed_kmh, c.load_path.c_str(),
-                    c.vehicle_mass_kg, c.effect.c_str(), t.n, t.mean, t.p95, t.max,
-                    0.5 * (t.ci95_high - t.ci95_low), c.traffic.c_str());
-      }
-      return kOk;
-    }
-    if (!allowances.empty()) {
-      std::printf("design allowances (they apply to moments, shears and reactions):\n");
-      for (std::size_t i = 0; i < allowances.size(); ++i)
-        std::printf("  %-40s DAF %.3f%s\n", allowances[i].name.c_str(), allowances[i].daf,
-                    i ? "" : "  ('>' below: a max p95 above it)");
-    }
-    std::string current;
-    EffectKind kind = EffectKind::kDeflection;
-    for (const auto& e : envelope) {
-      if (e.road_class != current) {
-        current = e.road_class;
-        const storage::RoadSummaryRow info = store->RoadSummary(current);
-        std::printf(
-            "\nroad %s (A_r = %.3g m^3/cycle): %ld samples, %ld failed, wheel lift-off in %.1f %% "
-            "of them\n",
-            current.c_str(), info.A_r_nominal, info.samples_ok, info.samples_failed,
-            100 * info.lift_off_share);
-        std::printf("  lift-off share by speed:");
-        for (const auto& [speed, share] : info.lift_off_by_speed)
-          std::printf("  %g km/h %.0f %%", speed, 100 * share);
-        std::printf("\n");
-        kind = e.kind;
-        std::printf("  %-10s %10s %8s %10s %8s %10s %8s   %s (%s)\n", "effect", "max mean",
-                    "at km/h", "max p95", "at km/h", "max DAF", "at km/h", "max p95 at",
-                    Info(kind).name);
-      } else if (e.kind != kind) {
-        kind = e.kind;
-        std::printf("  %-10s %10s %8s %10s %8s %10s %8s   %s (%s)\n", "", "", "", "", "", "", "",
-                    "", Info(kind).name);
-      }
-      const bool above = !allowances.empty() && e.max_p95 > allowances.front().daf;
-      std::printf("  %-10s %10.4f %8g %9.4f%s %8g %10.4f %8g   %s\n", e.effect.c_str(), e.max_mean,
-                  e.speed_at_max_mean, e.max_p95, above ? ">" : " ", e.speed_at_max_p95, e.max_daf,
-                  e.speed_at_max_daf, Where(*e.at_max_p95).c_str());
-    }
-    if (current.empty()) std::printf("\nno statistics yet\n");
+    study::ReportRequest request;
+    request.format = vm.count("csv")    ? study::ReportFormat::kCsv
+                     : vm.count("json") ? study::ReportFormat::kJson
+                                        : study::ReportFormat::kText;
+    request.cells = vm.count("cells") > 0;
+    auto store = OpenForReading(db, &path, true, &request.held);
+    const std::string text = study::RenderReport(*store, request);
+    std::fwrite(text.data(), 1, text.size(), stdout);
     return kOk;
   } catch (const SqliteError& e) {
     return StorageFailure(e.what());
@@ -569,7 +396,8 @@ int Replay(const std::vector<std::string>& args) {
   study::StudyConfig config;
   try {
     store = OpenForReading(db, &path);
-    config = study::ParseStudyConfig(ParseJsonText(store->Study().config_json, "config_json"));
+    config =
+        study::ParseStudyConfig(ParseJsonText(store->reader().Study().config_json, "config_json"));
   } catch (const SqliteError& e) {
     return StorageFailure(e.what());
   } catch (const ConfigError& e) {
@@ -598,9 +426,9 @@ int Replay(const std::vector<std::string>& args) {
   std::vector<storage::ParameterRow> names;
   std::vector<storage::EffectRow> effects;
   try {
-    stored = store->LoadSample(cell_index, sample);
-    names = store->Parameters();
-    effects = store->Effects();
+    stored = store->reader().LoadSample(cell_index, sample);
+    names = store->reader().Parameters();
+    effects = store->reader().Effects();
   } catch (const SqliteError& e) {
     return StorageFailure(e.what());
   }

@@ -27,11 +27,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (unchecked->CheckInvariants().empty()) {
       (void)bridgemc::study::VerifyStudy(*unchecked);
       auto store = StudyStore::Open(path, true);
-      (void)store->Study();
-      (void)store->Progress();
-      (void)bridgemc::storage::StudyStore::Envelope(store->CellStatistics());
-      for (const auto& c : store->Cells()) (void)store->RoadSummary(c.road_class);
-      store->ForEachCellSamples([](int, const auto&) {});
+      (void)store->reader().Study();
+      (void)store->queries().Progress();
+      (void)bridgemc::storage::StudyQueries::Envelope(store->queries().CellStatistics());
+      for (const auto& c : store->reader().Cells())
+        (void)store->queries().RoadSummary(c.road_class);
+      store->reader().ForEachCellSamples([](int, const auto&) {});
       (void)bridgemc::study::ComputeStatistics(*store);
     }
   } catch (const SqliteError&) {

@@ -86,14 +86,9 @@ bool RunSizeIsValid(const CaseConfig& c, double speed_kmh, const std::string& fi
                     std::string* error);
 // A label of a point (or effect): printable, no commas or quotes, at most kMaxLabel long.
 
-// Reading: every error is a ConfigError naming the field.
-DeckConfig ReadDeckConfig(const Json& json, const std::string& path = "deck");
-// A vehicle: an object, or a string, the name of a library vehicle (examples/vehicles, built in)
-// or the path of a JSON file (relative to the working directory here).
-VehicleConfig ReadVehicleConfig(const Json& json, const std::string& path = "vehicle");
-// A vehicle value with a name or path replaced by the object it names (a path relative to
-// base_dir); an object as it is. `path` names the field in errors.
-Json ResolveVehicleJson(const Json& value, const std::string& base_dir, const std::string& path);
+// Reading: every error is a ConfigError naming the field. Each part's reader is beside its
+// IsValid (ReadDeckConfig in deck_config.hpp, ReadVehicleConfig in vehicle_config.hpp,
+// ReadRoadConfig, ReadContactConfig, ReadSolverConfig); the case's own parts are read here.
 // A case with every vehicle given by name or path replaced by its object (vehicle and
 // traffic[i].vehicle): what a study file stores, so that it never depends on another file.
 Json ResolveCaseJson(const Json& json, const std::string& base_dir);

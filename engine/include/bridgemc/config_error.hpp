@@ -31,4 +31,14 @@ void RequireValid(const Config& config, const std::string& prefix = "") {
   if (!config.IsValid(&error)) throw ConfigError(prefix + error);
 }
 
+// The same for a part whose IsValid() names its fields from `root` ("deck", "vehicle"), read at
+// `path`: the fields re-rooted there (a deck at "grid.decks[2]" names "grid.decks[2].width").
+template <typename Config>
+void RequireValidAt(const Config& config, const std::string& root, const std::string& path) {
+  std::string error;
+  if (config.IsValid(&error)) return;
+  if (path != root && error.rfind(root + ".", 0) == 0) error = path + error.substr(root.size());
+  throw ConfigError(error);
+}
+
 }  // namespace bridgemc

@@ -193,6 +193,16 @@ class Crossing {
                      double* w_contacts = nullptr, double* forces = nullptr) const;
 
  private:
+  // RunBatch's stages (crossing_batch.cpp): every run's summary described before the run; why a
+  // batch cannot run ("" when it can); every run's results from the workspace after the loop.
+  void DescribeRuns(double speed, std::span<const VehicleVariant* const> variants,
+                    std::span<RunSummary> out) const;
+  std::string RefusalOf(double speed, std::span<const internal::RoadBatch* const> roads, int lanes,
+                        const StepObserver* observer,
+                        std::span<const VehicleVariant* const> variants) const;
+  void CollectResults(const internal::BatchWorkspace& ws, long steps, int width, double wall_s,
+                      std::span<const VehicleVariant* const> variants,
+                      std::span<RunSummary> out) const;
   // The vehicle side of `vehicle` (the traffic's vehicles combined), static reference included
   // (`tabulated`: from TabulateStatics' table).
   VehicleVariant BuildVariant(const VehicleModel& vehicle, bool tabulated = false) const;

@@ -4,6 +4,7 @@
 
 #include <string>
 #include <vector>
+#include "bridgemc/json_reader.hpp"
 
 namespace bridgemc {
 
@@ -58,5 +59,8 @@ struct DeckConfig {
   double mass_per_area() const { return density * thickness; }
   bool IsValid(std::string* error) const;
 };
+
+// Reads a deck; every error is a ConfigError naming the field (from `path`).
+DeckConfig ReadDeckConfig(const Json& json, const std::string& path = "deck");
 
 }  // namespace bridgemc

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "bridgemc/json_reader.hpp"
 
 #include "bridgemc/measured_profile.hpp"
 
@@ -110,5 +111,8 @@ double GdFromAr(double A_r);
 void IsoClassArRange(const IsoClass& c, double* low, double* high);
 // The class whose range holds A_r ("smooth" for 0, "beyond H" above it).
 std::string ClassifyAr(double A_r);
+
+// Reads the road object `r` (ConfigError naming the field).
+RoadConfig ReadRoadConfig(ObjectReader r);
 
 }  // namespace bridgemc

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include "bridgemc/json_reader.hpp"
 
 namespace bridgemc {
 
@@ -56,5 +57,9 @@ std::string CouplingName(Coupling c);
 Coupling CouplingFromName(const std::string& name, const std::string& field);
 std::string ContactModelName(ContactModel m);
 ContactModel ContactModelFromName(const std::string& name, const std::string& field);
+
+// Read the contact and solver objects (ConfigError naming the field).
+ContactConfig ReadContactConfig(ObjectReader r);
+SolverConfig ReadSolverConfig(ObjectReader r);
 
 }  // namespace bridgemc

@@ -17,6 +17,7 @@
 
 #include <string>
 #include <vector>
+#include "bridgemc/json_reader.hpp"
 
 namespace bridgemc {
 
@@ -160,5 +161,13 @@ struct VehicleConfig {
 // One table of the kinds: JSON name and back (ConfigError at `field` for a name not in it).
 std::string VehicleTypeName(VehicleType type);
 VehicleType VehicleTypeFromName(const std::string& name, const std::string& field);
+
+// A vehicle: an object, or a string, the name of a library vehicle (examples/vehicles, built in)
+// or the path of a JSON file (relative to the working directory here). Every error is a
+// ConfigError naming the field (from `path`).
+VehicleConfig ReadVehicleConfig(const Json& json, const std::string& path = "vehicle");
+// A vehicle value with a name or path replaced by the object it names (a path relative to
+// base_dir); an object as it is. `path` names the field in errors.
+Json ResolveVehicleJson(const Json& value, const std::string& base_dir, const std::string& path);
 
 }  // namespace bridgemc
