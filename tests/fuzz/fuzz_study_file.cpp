@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using bridgemc::storage::StudyStore;
   try {
     auto unchecked = StudyStore::Open(path, true, nullptr, /*check=*/false);
-    if (unchecked->CheckInvariants().empty()) {
+    if (unchecked->checks().CheckInvariants().empty()) {
       (void)bridgemc::study::VerifyStudy(*unchecked);
       auto store = StudyStore::Open(path, true);
       (void)store->reader().Study();
