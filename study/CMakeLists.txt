@@ -39,9 +39,9 @@ if(BRIDGEMC_FUZZ)
   return()  # the fuzz build needs the libraries only
 endif()
 
-# The writer's and the wire's benchmarks (bench/): the program's `bench --writer`, apart from the
-# study service, which does not need them.
-add_library(bridgemc_benchmarks STATIC bench/writer_bench.cpp)
+# The benchmarks (bench/): the engine's, the writer's and the wire's, which the program's `bench`
+# runs and prints; apart from the study service, which does not need them.
+add_library(bridgemc_benchmarks STATIC bench/engine_bench.cpp bench/writer_bench.cpp)
 add_library(bridgemc::benchmarks ALIAS bridgemc_benchmarks)
 target_link_libraries(bridgemc_benchmarks PUBLIC bridgemc::study)
 

@@ -28,6 +28,7 @@
 
 #include <filesystem>
 
+#include "bench/engine_bench.hpp"
 #include "bench/writer_bench.hpp"
 #include "bridgemc/case_runner.hpp"
 #include "bridgemc/limits.hpp"
@@ -37,17 +38,6 @@
 namespace bridgemc::cli {
 
 namespace {
-
-CaseConfig DefaultBenchCase() {
-  CaseConfig c;  // the struct defaults are the paper's deck and truck
-  c.road.iso_class = "C";
-  c.deck.modes.count = 25;
-  c.run.speed_kmh = 100;
-  c.run.load_case = 3;
-  c.solver.approach_auto = false;  // the paper's start, as every bench figure since issue 9
-  c.ApplyDefaults();
-  return c;
-}
 
 int RunWriterBench(int effects, long samples, int writer_batch, bool wire_format, bool json) {
   const study::WriterBenchResult m =
@@ -134,94 +124,23 @@ int RunBench(const std::vector<std::string>& args) {
       throw UsageError("--sims: must be from 1 to 1e8, got " + std::to_string(sims));
   }
 
-  CaseConfig config =
-      vm.count("config") ? LoadCaseConfig(vm["config"].as<std::string>()) : DefaultBenchCase();
+  CaseConfig config = vm.count("config") ? LoadCaseConfig(vm["config"].as<std::string>())
+                                         : study::DefaultBenchCase();
   if (vm.count("deflections-only")) {
-    config.ApplyDefaults();
-    std::vector<EffectConfig> deflections;
-    for (const EffectConfig& e : config.effects)
-      if (e.kind == EffectKind::kDeflection) deflections.push_back(e);
-    if (deflections.empty()) throw UsageError("--deflections-only: the case has no deflection");
-    config.effects = std::move(deflections);
-    config.effects_given = true;
-    config.ApplyDefaults();
-  }
-  RequireMemory(PlannedMemoryBytes(config, threads, 0), "--threads");
-  const auto t0 = std::chrono::steady_clock::now();
-  const CaseRunner runner(config);
-  std::vector<std::string> warnings = runner.warnings();
-  for (auto& w :
-       runner.CheckSpeed(config.run.speed_kmh, config.road.EffectiveAr() > 0, "run.speed_kmh"))
-    warnings.push_back(std::move(w));
-  PrintWarnings("bench", warnings);
-  const auto crossing = runner.MakeCrossingFor(0, config.load_paths[config.run.load_case - 1].y,
-                                               config.run.speed_kmh);
-  const double setup_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double A_r = config.road.EffectiveAr();
-
-  // Calibrate on one batch, then size the measurement for the requested duration.
-  auto roads_of = [&](long first, std::vector<RoadSample>* roads) {
-    for (int l = 0; l < batch; ++l)
-      (*roads)[l] = runner.DrawRoad(
-          A_r, SampleRandom(config.road.seed, 0, static_cast<std::uint32_t>(first + l)),
-          crossing->road_tracks() / 2);
-  };
-  std::vector<RoadSample> probe(batch);
-  std::vector<RunSummary> probe_out(batch);
-  RunWorkspace probe_ws;
-  roads_of(0, &probe);
-  runner.RunBatch(*crossing, config.run.speed_kmh, probe, &probe_ws, probe_out);
-  if (!probe_out[0].ok) throw std::runtime_error("the benchmark case fails: " + probe_out[0].error);
-  const double per_run = probe_out[0].wall_s;  // the batch's time per run
-  const long batches =
-      sims > 0
-          ? (sims + batch - 1) / batch
-          : std::max<long>(2L * threads, static_cast<long>(seconds * threads / (per_run * batch)));
-  const long total = sims > 0 ? sims : batches * batch;
-
-  // The road of one run alone, as a run builds it: its phases drawn and its tracks' grids
-  // built by FFT (a measured road's from its series, the same in every run).
-  double road_s = 0;
-  {
-    RunWorkspace ws;
-    const int n = 200;
-    const auto t = std::chrono::steady_clock::now();
-    for (int i = 0; i < n; ++i) {
-      const RoadSample r =
-          runner.DrawRoad(A_r, SampleRandom(config.road.seed, 1, i), crossing->road_tracks() / 2);
-      runner.BuildRoads(*crossing, {&r, 1}, 1, &ws);
-    }
-    road_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() / n;
-  }
-
-  long steps = 0, failed = 0;
-  const auto start = std::chrono::steady_clock::now();
-#pragma omp parallel num_threads(threads) reduction(+ : steps, failed)
-  {
-    RunWorkspace ws;
-    std::vector<RoadSample> roads(batch);
-    std::vector<RunSummary> out(batch);
-#pragma omp for schedule(dynamic)
-    for (long b = 0; b < batches; ++b) {
-      const int count = static_cast<int>(std::min<long>(batch, total - b * batch));
-      roads_of(b * batch, &roads);
-      runner.RunBatch(*crossing, config.run.speed_kmh,
-                      std::span<const RoadSample>(roads).first(count), &ws,
-                      std::span<RunSummary>(out).first(count));
-      for (int i = 0; i < count; ++i) {
-        steps += out[i].steps;
-        failed += out[i].ok ? 0 : 1;
-      }
+    try {
+      config = study::DeflectionsOnly(std::move(config));
+    } catch (const ConfigError& e) {
+      throw UsageError(std::string(e.what()));
     }
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double sims_per_s = total / wall;
-  // Time per step of one run on one thread: the wall time of all threads over all runs' steps.
-  const double ns_per_step = 1e9 * wall * threads / steps;
-  const double road_share = road_s * sims_per_s / threads;
-
+  study::EngineBenchOptions options{
+      config,  threads, batch,
+      seconds, sims,    [](const std::vector<std::string>& w) {
+                                      PrintWarnings("bench", w); }};
+  const study::EngineBenchResult m = study::MeasureEngine(options);
+  const double sims_per_s = m.sims_per_s, ns_per_step = m.ns_per_step, road_s = m.road_s,
+               road_share = m.road_share, setup_s = m.setup_s, wall = m.wall_s, A_r = m.A_r;
+  const long total = m.sims, failed = m.failed, steps = m.steps;
   if (vm.count("json")) {
     PrintJson({{"sims_per_s", sims_per_s},
                {"ns_per_step", ns_per_step},
@@ -232,16 +151,16 @@ int RunBench(const std::vector<std::string>& args) {
                {"sims", total},
                {"failed", failed},
                {"steps_per_sim", static_cast<double>(steps) / total},
-               {"modes", runner.modes()->count()},
-               {"effects", crossing->effects().size()},
+               {"modes", m.modes},
+               {"effects", m.effects},
                {"wall_s", wall},
                {"setup_s", setup_s}});
   } else {
     std::printf(
         "case: %s, %.0f km/h, load path y = %.4f m, %d modes, dt = %g s, A_r = %.3g, %zu "
         "effects\n",
-        crossing->vehicle().name.c_str(), config.run.speed_kmh, crossing->path_y(),
-        runner.modes()->count(), config.solver.dt, A_r, crossing->effects().size());
+        m.vehicle.c_str(), config.run.speed_kmh, m.path_y, m.modes, config.solver.dt, A_r,
+        m.effects);
     std::printf("threads: %d, batch: %d, sims: %ld (%ld failed), %.0f steps each, setup %.3f s\n",
                 threads, batch, total, failed, static_cast<double>(steps) / total, setup_s);
     std::printf("road of one run (phases and FFT): %.1f us, %.1f %% of a run\n", 1e6 * road_s,
