@@ -197,10 +197,23 @@ void StoreChecks::CheckResultsTable(std::vector<std::string>* problems) {
 
 std::vector<std::string> StoreChecks::CheckInvariants() {
   std::vector<std::string> problems = c_.foreign;  // invariant 9
+  CheckFile(&problems);
+  CheckStructure(&problems);
+  if (!problems.empty()) return problems;
+  CheckDigest(&problems);
+  CheckSamples(&problems);
+  CheckParameters(&problems);
+  CheckCompleteness(&problems);
+  return problems;
+}
+
+// The file as SQLite sees it, the ground the numbered invariants stand on: its integrity check
+// and every foreign key.
+void StoreChecks::CheckFile(std::vector<std::string>* problems) {
   {
     Statement s = c_.db.Prepare("PRAGMA integrity_check");
     while (s.Step()) {
-      if (s.Text(0) != "ok") problems.push_back("integrity_check: " + s.Text(0));
+      if (s.Text(0) != "ok") problems->push_back("integrity_check: " + s.Text(0));
     }
   }
   {
@@ -211,22 +224,26 @@ std::vector<std::string> StoreChecks::CheckInvariants() {
       if (n++ == 0) first = s.Text(0) + " row " + std::to_string(s.Int(1)) + " -> " + s.Text(2);
     }
     if (n)
-      problems.push_back("foreign keys: " + std::to_string(n) + " rows refer to nothing (" + first +
-                         ")");
+      problems->push_back("foreign keys: " + std::to_string(n) + " rows refer to nothing (" +
+                          first + ")");
   }
-  CheckStructure(&problems);
-  if (!problems.empty()) return problems;
+}
+
+void StoreChecks::CheckDigest(std::vector<std::string>* problems) {
   // Invariant 10: the configuration's digest (a file of version 6; older ones have none).
-  const bool checksums = c_.version >= kSchemaVersion;
-  if (checksums) {
+  if (c_.version >= kSchemaVersion) {
     Statement d = c_.db.Prepare("SELECT config_digest, config_json FROM studies WHERE id = ?");
     d.Bind(1, c_.study_id);
     d.Step();
     if (d.IsNull(0) || d.Text(0) != ConfigDigest(d.Text(1)))
-      problems.push_back(
+      problems->push_back(
           "studies.config_json is not the configuration its samples were computed from (its "
           "digest is not config_digest): the configuration, or the digest, was edited");
   }
+}
+
+void StoreChecks::CheckSamples(std::vector<std::string>* problems) {
+  const bool checksums = c_.version >= kSchemaVersion;  // invariant 10 (version 6 on)
   // Every sample: its status, its error, its results' rows, and every number a finite REAL, with
   // the DAF exactly the rule applied to the stored extremes (a flipped bit shows here), written
   // out here as the README states it, not taken from the engine: for a deflection
@@ -247,7 +264,7 @@ std::vector<std::string> StoreChecks::CheckInvariants() {
   };
   long bad = 0;
   auto report = [&](const std::string& what) {
-    if (bad++ < 20) problems.push_back(what);
+    if (bad++ < 20) problems->push_back(what);
   };
   const std::size_t nparameters = c_.parameter_id.size();
   reader_.ForEachStoredSample([&](const StudyReader::StoredRows& x) {
@@ -286,8 +303,11 @@ std::vector<std::string> StoreChecks::CheckInvariants() {
              "its numbers are not those it was stored with (its checksum differs): a value "
              "of it, its place, or the configuration was edited");
   });
-  if (bad > 20) problems.push_back(std::to_string(bad - 20) + " more problems with samples");
-  // Every drawn parameter a finite number.
+  if (bad > 20) problems->push_back(std::to_string(bad - 20) + " more problems with samples");
+}
+
+// Invariant 4: every drawn parameter a finite number (their count per sample: CheckSamples).
+void StoreChecks::CheckParameters(std::vector<std::string>* problems) {
   {
     const char* const finite = " BETWEEN -1.7976931348623157e308 AND 1.7976931348623157e308";
     Statement p = c_.db.Prepare(
@@ -296,16 +316,20 @@ std::vector<std::string> StoreChecks::CheckInvariants() {
         "'integer') AND sp.value" +
         std::string(finite) + ") ORDER BY c.cell_index, s.sample_index LIMIT 20");
     while (p.Step())
-      problems.push_back("cell " + std::to_string(p.Int(0)) + " sample " +
-                         std::to_string(p.Int(1)) +
-                         ": a drawn parameter that is not a finite "
-                         "number");
+      problems->push_back("cell " + std::to_string(p.Int(0)) + " sample " +
+                          std::to_string(p.Int(1)) +
+                          ": a drawn parameter that is not a finite "
+                          "number");
   }
+}
+
+// Samples of no cell; invariant 7: a complete study holds every sample its cells need.
+void StoreChecks::CheckCompleteness(std::vector<std::string>* problems) {
   const auto orphans =
       c_.db.QueryInt("SELECT COUNT(*) FROM samples WHERE cell_id NOT IN (SELECT id FROM cells)")
           .value_or(0);
-  if (orphans) problems.push_back(std::to_string(orphans) + " samples of cells that are not there");
-  // Invariant 7: a complete study holds every sample its cells need.
+  if (orphans)
+    problems->push_back(std::to_string(orphans) + " samples of cells that are not there");
   if (reader_.Study().state == StudyState::kComplete) {
     Statement c = c_.db.Prepare(
         "SELECT c.cell_index, COALESCE(c.n_used, c.samples_budget), (SELECT COUNT(*) FROM samples "
@@ -314,11 +338,10 @@ std::vector<std::string> StoreChecks::CheckInvariants() {
     c.Bind(1, c_.study_id);
     while (c.Step()) {
       if (c.Int(2) != c.Int(1))
-        problems.push_back("cell " + std::to_string(c.Int(0)) + ": " + std::to_string(c.Int(2)) +
-                           " of its " + std::to_string(c.Int(1)) +
-                           " samples in a study marked complete (samples were deleted)");
+        problems->push_back("cell " + std::to_string(c.Int(0)) + ": " + std::to_string(c.Int(2)) +
+                            " of its " + std::to_string(c.Int(1)) +
+                            " samples in a study marked complete (samples were deleted)");
     }
   }
-  return problems;
 }
 }  // namespace bridgemc::storage

@@ -24,6 +24,12 @@ class StoreChecks {
   std::vector<std::string> CheckInvariants();
 
  private:
+  // CheckInvariants' parts, in its order, each appending to *problems.
+  void CheckFile(std::vector<std::string>* problems);
+  void CheckDigest(std::vector<std::string>* problems);        // invariant 10
+  void CheckSamples(std::vector<std::string>* problems);       // invariants 3, 4, 5, 10
+  void CheckParameters(std::vector<std::string>* problems);    // invariant 4
+  void CheckCompleteness(std::vector<std::string>* problems);  // invariant 7
   StudyContext& c_;
   StudyReader& reader_;
 };
