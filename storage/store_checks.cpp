@@ -46,21 +46,24 @@ const char* const kRequiredColumns[] = {
 }  // namespace
 
 void StoreChecks::CheckStructure(std::vector<std::string>* all) {
-  // Problems of this check alone (*all may hold others already).
+  // Problems of this check alone (*all may hold others already); each part says whether the
+  // next can be asked of the file.
   std::vector<std::string> found;
-  std::vector<std::string>* problems = &found;
-  struct Append {
-    std::vector<std::string>* from;
-    std::vector<std::string>* to;
-    ~Append() { to->insert(to->end(), from->begin(), from->end()); }
-  } append{&found, all};
+  const bool ok =
+      MakeViews(&found) && CheckTables(&found) && CheckStudyRow(&found) && CheckNumbering(&found);
+  if (ok) CheckCells(&found);
+  all->insert(all->end(), found.begin(), found.end());
+}
+
+// The views this connection reads an older or a read-only file through (invariant 9).
+bool StoreChecks::MakeViews(std::vector<std::string>* problems) {
   if (c_.version == 1 && !c_.v1_views) {
     try {
       c_.db.Exec(Version1ViewsSql());
       c_.v1_views = true;
     } catch (const SqliteError& e) {
       problems->push_back(std::string("a version-1 file without its tables (") + e.what() + ")");
-      return;
+      return false;
     }
   }
   if (c_.version < kSchemaVersion && !c_.old_views) {
@@ -81,29 +84,39 @@ void StoreChecks::CheckStructure(std::vector<std::string>* all) {
     } catch (const SqliteError& e) {
       problems->push_back(std::string("its views cannot be made over its tables (") + e.what() +
                           ")");
-      return;
+      return false;
     }
   }
+  return true;
+}
+
+// The packed results' table and every table and view with the columns this program reads.
+bool StoreChecks::CheckTables(std::vector<std::string>* problems) {
   // The packed results' columns first: the views over them read them.
   try {
     CheckResultsTable(problems);
   } catch (const SqliteError&) {
     // no effects table: said below
   }
-  if (!problems->empty()) return;
+  if (!problems->empty()) return false;
   for (const char* sql : kRequiredColumns) {
     try {
       c_.db.Prepare(std::string(sql) + " LIMIT 0");
     } catch (const SqliteError& e) {
       problems->push_back(std::string("the schema lacks what \"") + std::string(sql).substr(0, 40) +
                           "...\" reads (" + e.what() + ")");
-      return;  // nothing below can be asked of such a file
+      return false;  // nothing below can be asked of such a file
     }
   }
+  return true;
+}
+
+// Exactly one study, of a known state, its configuration text (invariant 1's file).
+bool StoreChecks::CheckStudyRow(std::vector<std::string>* problems) {
   const auto studies = c_.db.QueryInt("SELECT COUNT(*) FROM studies").value_or(0);
   if (studies != 1) {
     problems->push_back("it holds " + std::to_string(studies) + " studies, not one");
-    return;
+    return false;
   }
   {
     Statement s = c_.db.Prepare("SELECT id, state, typeof(config_json) FROM studies");
@@ -113,7 +126,11 @@ void StoreChecks::CheckStructure(std::vector<std::string>* all) {
       problems->push_back("studies.state is \"" + s.Text(1) + "\", not a state");
     if (s.Text(2) != "text") problems->push_back("studies.config_json is not text");
   }
-  // Cells and effects numbered 0..n-1, each once, all of this study.
+  return true;
+}
+
+// Cells and effects numbered 0..n-1, each once, all of this study.
+bool StoreChecks::CheckNumbering(std::vector<std::string>* problems) {
   const struct {
     const char* table;
     const char* column;
@@ -137,9 +154,13 @@ void StoreChecks::CheckStructure(std::vector<std::string>* all) {
     }
     if (s.Int(4) != 0) problems->push_back(std::string(t.table) + " of another study");
   }
-  if (!problems->empty()) return;
-  // Per cell: its budget, its stop, and the range of its sample indices (by the index on
-  // (cell_id, sample_index): cheap however many samples there are).
+  return problems->empty();
+}
+
+// Per cell: its budget, its stop and the range of its sample indices (invariant 7: no sample at or
+// past a stopped cell's n_used); the study's budget their sum.
+void StoreChecks::CheckCells(std::vector<std::string>* problems) {
+  // By the index on (cell_id, sample_index): cheap however many samples there are.
   Statement c = c_.db.Prepare(
       "SELECT c.cell_index, c.samples_budget, c.state, c.n_used, "
       "(SELECT MIN(sample_index) FROM samples WHERE cell_id = c.id), "

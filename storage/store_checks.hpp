@@ -24,6 +24,13 @@ class StoreChecks {
   std::vector<std::string> CheckInvariants();
 
  private:
+  // CheckStructure's parts, in its order: each appends to *problems and says whether the next
+  // can be asked of the file.
+  bool MakeViews(std::vector<std::string>* problems);
+  bool CheckTables(std::vector<std::string>* problems);
+  bool CheckStudyRow(std::vector<std::string>* problems);
+  bool CheckNumbering(std::vector<std::string>* problems);
+  void CheckCells(std::vector<std::string>* problems);
   // CheckInvariants' parts, in its order, each appending to *problems.
   void CheckFile(std::vector<std::string>* problems);
   void CheckDigest(std::vector<std::string>* problems);        // invariant 10

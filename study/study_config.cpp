@@ -313,16 +313,10 @@ Json ResolveStudyJson(const Json& study, const std::string& base_dir) {
   return resolved;
 }
 
-StudyConfig ParseStudyConfig(const Json& resolved) {
-  ObjectReader r(resolved, "");
-  StudyConfig c;
-  r.Optional("name", &c.name);
-  try {
-    c.base = ReadCaseConfig(r.Raw("base"));
-  } catch (const ConfigError& e) {
-    throw ConfigError("base." + std::string(e.what()));
-  }
-  ObjectReader g = r.Object("grid");
+namespace {
+
+// The grid's roads: ISO classes and A_r values, or the base's measured road as the one road.
+void ReadGridRoads(ObjectReader& g, StudyConfig* c) {
   if (g.Has("road_classes")) {
     const Json& a = g.Array("road_classes");
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -331,7 +325,7 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
       if (!iso)
         throw ConfigError(IndexPath(g.Path("road_classes"), i),
                           "must be one of A, B, C, D, E, F, G, H");
-      c.roads.push_back({std::string(1, iso->name), ArFromGd(iso->gd_0_1), iso->name});
+      c->roads.push_back({std::string(1, iso->name), ArFromGd(iso->gd_0_1), iso->name});
     }
   }
   if (g.Has("A_r")) {
@@ -342,10 +336,10 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
       if (!AtMost(&why, IndexPath(g.Path("A_r"), i), ars[i], limits::kMaxAr, "m^3/cycle",
                   "beyond ISO 8608 class H"))
         throw ConfigError(why);
-      c.roads.push_back({ArLabel(ars[i]), ars[i], 0});
+      c->roads.push_back({ArLabel(ars[i]), ars[i], 0});
     }
   }
-  if (c.base.road.measured()) {
+  if (c->base.road.measured()) {
     // A measured road is the study's one road: a grid of roads would be ignored.
     for (const char* key : {"road_classes", "A_r"}) {
       if (g.Has(key))
@@ -353,40 +347,39 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
                           "the base road is a measured profile (base.road.profile); "
                           "a grid of roads would be ignored");
     }
-    const MeasuredProfile& p = c.base.road.profile;
+    const MeasuredProfile& p = c->base.road.profile;
     const double A_r =
-        p.IsValid(nullptr) ? EstimateRoughness(p.x, p.left, c.base.road.n_max).A_r : 0.0;
-    c.roads.push_back({"measured", A_r, 0});
+        p.IsValid(nullptr) ? EstimateRoughness(p.x, p.left, c->base.road.n_max).A_r : 0.0;
+    c->roads.push_back({"measured", A_r, 0});
   }
-  if (r.Has("vehicle_parameters"))
-    c.vehicle_parameters = ReadVehicleParameters(r.Object("vehicle_parameters"));
-  if (const auto& v = c.vehicle_parameters.speed_kmh) {
+}
+
+// The grid's speeds, or a speed distribution's centre; and the base's run speed, which sets the
+// road's default period, made the fastest of them.
+void ReadGridSpeeds(ObjectReader& g, StudyConfig* c) {
+  if (const auto& v = c->vehicle_parameters.speed_kmh) {
     // A speed distribution replaces the grid's speeds: one speed "cell", at its centre (each
     // sample's speed is stored with it).
     if (g.Has("speeds_kmh"))
       throw ConfigError(g.Path("speeds_kmh"),
                         "give either grid.speeds_kmh or vehicle_parameters.speed_kmh, not both");
-    c.speeds_kmh = {v->Centre()};
+    c->speeds_kmh = {v->Centre()};
   } else {
-    c.speeds_kmh = g.Numbers("speeds_kmh");
+    c->speeds_kmh = g.Numbers("speeds_kmh");
   }
   // The base's own run.speed_kmh plays no part in a study (the grid's speeds do) but for one
   // thing: the road's default period covers what the vehicle drives at it, run-up included
   // (RoadCover). So it is the grid's fastest speed (a distribution's max), and every cell's road
   // covers its run.
-  if (!c.speeds_kmh.empty()) {
-    double top = *std::max_element(c.speeds_kmh.begin(), c.speeds_kmh.end());
-    if (c.vehicle_parameters.speed_kmh) top = std::max(top, c.vehicle_parameters.speed_kmh->max);
-    if (top > 0 && top <= limits::kMaxSpeedKmh) c.base.run.speed_kmh = top;  // else refused
+  if (!c->speeds_kmh.empty()) {
+    double top = *std::max_element(c->speeds_kmh.begin(), c->speeds_kmh.end());
+    if (c->vehicle_parameters.speed_kmh) top = std::max(top, c->vehicle_parameters.speed_kmh->max);
+    if (top > 0 && top <= limits::kMaxSpeedKmh) c->base.run.speed_kmh = top;  // else refused
   }
-  if (g.Has("load_cases")) {
-    const Json& a = g.Array("load_cases");
-    for (std::size_t i = 0; i < a.size(); ++i)
-      c.load_cases.push_back(AsInteger(a[i], IndexPath(g.Path("load_cases"), i)));
-  } else {
-    c.load_cases = {c.base.run.load_case};
-  }
-  g.Optional("vehicle_masses_kg", &c.vehicle_masses_kg);
+}
+
+// The grid's traffic alternatives, each read as the base case with that traffic.
+void ReadGridTraffic(ObjectReader& g, const Json& base, StudyConfig* c) {
   if (g.Has("traffic")) {
     // Each alternative's vehicles read as a case reads its traffic: the base case's JSON with
     // this traffic, so that every field is checked where it is.
@@ -397,7 +390,7 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
       ObjectReader t(a[i], f);
       TrafficAlternative alt;
       alt.label = t.String("label");
-      Json with = r.Raw("base");
+      Json with = base;
       with["traffic"] = t.Raw("traffic");
       try {
         alt.traffic = ReadCaseConfig(with).traffic;
@@ -405,23 +398,88 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
         throw ConfigError(f + "." + std::string(e.what()));
       }
       t.Finish();
-      c.traffics.push_back(std::move(alt));
+      c->traffics.push_back(std::move(alt));
     }
   }
-  g.Finish();
-  // One road for every traffic of the grid: its default period covers the longest of them.
-  if (!c.traffics.empty() && c.base.road.period == 0 && !c.base.road.measured()) {
+}
+
+// One road for every traffic of the grid: its default period covers the longest of them.
+void CoverEveryTraffic(StudyConfig* c) {
+  if (!c->traffics.empty() && c->base.road.period == 0 && !c->base.road.measured()) {
     double period = 0;
-    for (int t = 0; t < static_cast<int>(c.traffics.size()); ++t) {
-      const CaseConfig alt = c.CaseFor(t);
+    for (int t = 0; t < static_cast<int>(c->traffics.size()); ++t) {
+      const CaseConfig alt = c->CaseFor(t);
       try {
         period = std::max(period, alt.road.EffectivePeriod(alt.deck.length(), RoadCover(alt)));
       } catch (const ConfigError& e) {
         throw ConfigError("grid.traffic[" + std::to_string(t) + "]." + std::string(e.what()));
       }
     }
-    c.base.road.period = period;
+    c->base.road.period = period;
   }
+}
+
+void ReadStopping(ObjectReader& r, StudyConfig* c) {
+  if (r.Has("stopping")) {
+    ObjectReader s = r.Object("stopping");
+    if (!s.Has("ci95_half_width") && !s.Has("p95_ci_width"))
+      throw ConfigError(s.path(), "needs ci95_half_width, p95_ci_width or both");
+    s.Optional("ci95_half_width", &c->stopping.ci95_half_width);
+    s.Optional("p95_ci_width", &c->stopping.p95_ci_width);
+    // A width given is watched: 0 (which would mean "not watched", silently) is refused.
+    for (const auto& [key, value] :
+         {std::pair<const char*, double>{"ci95_half_width", c->stopping.ci95_half_width},
+          {"p95_ci_width", c->stopping.p95_ci_width}}) {
+      if (s.Has(key) && !(value > 0))
+        throw ConfigError(s.Path(key),
+                          "must be > 0 (leave the key out not to watch it), got " + Num(value));
+    }
+    s.Optional("min_samples", &c->stopping.min_samples);
+    s.Optional("check_every", &c->stopping.check_every);
+    s.Finish();
+  }
+}
+
+void ReadWriter(ObjectReader& r, StudyConfig* c) {
+  if (r.Has("writer")) {
+    ObjectReader w = r.Object("writer");
+    w.Optional("batch_samples", &c->writer.batch_samples);
+    w.Optional("batch_seconds", &c->writer.batch_seconds);
+    w.Finish();
+  }
+}
+
+}  // namespace
+
+// In stages, in the order of the errors a study reports first: the study's own fields and its
+// base case; the grid (roads, drawn parameters, speeds, load cases, masses, traffic); what the
+// grid derives (the base's run speed, one road period for every traffic); the run's settings
+// (samples, seeds, roughness, seeding, stopping, writer); then the whole checked (IsValid).
+StudyConfig ParseStudyConfig(const Json& resolved) {
+  ObjectReader r(resolved, "");
+  StudyConfig c;
+  r.Optional("name", &c.name);
+  try {
+    c.base = ReadCaseConfig(r.Raw("base"));
+  } catch (const ConfigError& e) {
+    throw ConfigError("base." + std::string(e.what()));
+  }
+  ObjectReader g = r.Object("grid");
+  ReadGridRoads(g, &c);
+  if (r.Has("vehicle_parameters"))
+    c.vehicle_parameters = ReadVehicleParameters(r.Object("vehicle_parameters"));
+  ReadGridSpeeds(g, &c);
+  if (g.Has("load_cases")) {
+    const Json& a = g.Array("load_cases");
+    for (std::size_t i = 0; i < a.size(); ++i)
+      c.load_cases.push_back(AsInteger(a[i], IndexPath(g.Path("load_cases"), i)));
+  } else {
+    c.load_cases = {c.base.run.load_case};
+  }
+  g.Optional("vehicle_masses_kg", &c.vehicle_masses_kg);
+  ReadGridTraffic(g, r.Raw("base"), &c);
+  g.Finish();
+  CoverEveryTraffic(&c);
   c.samples_per_cell = r.Integer("samples_per_cell");
   r.Optional("master_seed", &c.master_seed);
   std::string roughness = "class_mean";
@@ -430,30 +488,8 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
   if (r.Has("road_seeding")) {
     c.seeding = RoadSeedingFromName(r.String("road_seeding"), r.Path("road_seeding"));
   }
-  if (r.Has("stopping")) {
-    ObjectReader s = r.Object("stopping");
-    if (!s.Has("ci95_half_width") && !s.Has("p95_ci_width"))
-      throw ConfigError(s.path(), "needs ci95_half_width, p95_ci_width or both");
-    s.Optional("ci95_half_width", &c.stopping.ci95_half_width);
-    s.Optional("p95_ci_width", &c.stopping.p95_ci_width);
-    // A width given is watched: 0 (which would mean "not watched", silently) is refused.
-    for (const auto& [key, value] :
-         {std::pair<const char*, double>{"ci95_half_width", c.stopping.ci95_half_width},
-          {"p95_ci_width", c.stopping.p95_ci_width}}) {
-      if (s.Has(key) && !(value > 0))
-        throw ConfigError(s.Path(key),
-                          "must be > 0 (leave the key out not to watch it), got " + Num(value));
-    }
-    s.Optional("min_samples", &c.stopping.min_samples);
-    s.Optional("check_every", &c.stopping.check_every);
-    s.Finish();
-  }
-  if (r.Has("writer")) {
-    ObjectReader w = r.Object("writer");
-    w.Optional("batch_samples", &c.writer.batch_samples);
-    w.Optional("batch_seconds", &c.writer.batch_seconds);
-    w.Finish();
-  }
+  ReadStopping(r, &c);
+  ReadWriter(r, &c);
   r.Finish();
   RequireValid(c);
   return c;
