@@ -12,7 +12,7 @@
 namespace bridgemc::study {
 
 CaseConfig DefaultBenchCase() {
-  CaseConfig c;  // the struct defaults are the paper's deck and truck
+  CaseConfig c;                     // the struct defaults are the paper's deck and truck
   c.road.iso_class.assign(1, 'C');  // (not = "C": GCC 12 warns falsely, -Wrestrict)
   c.deck.modes.count = 25;
   c.run.speed_kmh = 100;
