@@ -131,8 +131,7 @@ void Database::Exec(const std::string& sql) {
   }
 }
 
-std::optional<std::int64_t> Database::QueryInt(const std::string& sql) {
-  Statement s = Prepare(sql);
+std::optional<std::int64_t> Database::FirstInt(Statement s) {
   if (!s.Step() || s.IsNull(0)) return std::nullopt;
   return s.Int(0);
 }

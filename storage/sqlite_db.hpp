@@ -84,7 +84,9 @@ class Database {
   void Exec(const std::string& sql);
   Statement Prepare(const std::string& sql) { return Statement(db_, sql); }
   // The single value of a one-row query, or nullopt when there is no row.
-  std::optional<std::int64_t> QueryInt(const std::string& sql);
+  std::optional<std::int64_t> QueryInt(const std::string& sql) { return FirstInt(Prepare(sql)); }
+  // The first column of a statement's first row, as an integer (nothing: no row, or NULL).
+  static std::optional<std::int64_t> FirstInt(Statement s);
   std::int64_t LastInsertId() const { return sqlite3_last_insert_rowid(db_); }
   sqlite3* handle() const { return db_; }
   bool read_only() const { return sqlite3_db_readonly(db_, "main") == 1; }

@@ -270,9 +270,7 @@ Statement StudyStore::Query(const std::string& sql) {
 }
 
 std::optional<std::int64_t> StudyStore::QueryInt(const std::string& sql) {
-  Statement s = Query(sql);
-  if (!s.Step() || s.IsNull(0)) return std::nullopt;
-  return s.Int(0);
+  return Database::FirstInt(Query(sql));
 }
 
 StudyStore::StudyStore(std::unique_ptr<Database> db)

@@ -807,6 +807,13 @@ constexpr WidthLoop kWidthLoops[] = {{1, RunAtWidth<1>},
                                      {8, RunAtWidth<8>},
                                      {16, RunAtWidth<16>}};
 
+// The loop of a batch `width` wide, or nullptr for a width there is none of.
+const WidthLoop* LoopFor(int width) {
+  for (const WidthLoop& w : kWidthLoops)
+    if (w.width == width) return &w;
+  return nullptr;
+}
+
 }  // namespace
 
 }  // namespace internal
@@ -845,7 +852,8 @@ void Crossing::DescribeRuns(double speed, std::span<const VehicleVariant* const>
 
 std::string Crossing::RefusalOf(double speed, std::span<const internal::RoadBatch* const> roads,
                                 int lanes, const StepObserver* observer,
-                                std::span<const VehicleVariant* const> variants) const {
+                                std::span<const VehicleVariant* const> variants,
+                                long* steps) const {
   const internal::CrossingTables& tab = *tables_;
   const int nc = tab.nc;
   const bool each = !variants.empty();
@@ -869,8 +877,8 @@ std::string Crossing::RefusalOf(double speed, std::span<const internal::RoadBatc
     return ("with an acceleration of " +
             std::to_string(traffic_.vehicles()[stops].model.acceleration) +
             " m/s^2 the vehicle stops before it has left the deck");
-  const long steps = StepCount(speed);
-  if (steps < 1)
+  *steps = StepCount(speed);
+  if (*steps < 1)
     return ("a run at " + std::to_string(speed * 3.6) +
             " km/h needs more time steps than the bound allows");
   for (const VehicleVariant* v : variants) {
@@ -878,6 +886,8 @@ std::string Crossing::RefusalOf(double speed, std::span<const internal::RoadBatc
       return "a lane's vehicle variant was not made for this crossing";
     }
   }
+  if (!internal::LoopFor(width))
+    return "a batch's width must be 1, 2, 4, 8 or 16, not " + std::to_string(width);
   return "";
 }
 
@@ -889,23 +899,18 @@ void Crossing::RunBatch(double speed, std::span<const internal::RoadBatch* const
   const int lanes = static_cast<int>(out.size());
   // 1. Every run's summary, described before the run (a refused batch returns these).
   DescribeRuns(speed, variants, out);
-  // 2. What the batch must be to run.
-  std::string refusal = RefusalOf(speed, roads, lanes, observer, variants);
-  const int width = refusal.empty() ? roads[0]->lanes() : 0;
-  const internal::WidthLoop* loop = nullptr;
-  for (const internal::WidthLoop& w : internal::kWidthLoops)
-    if (w.width == width) loop = &w;
-  if (refusal.empty() && !loop)
-    refusal = "a batch's width must be 1, 2, 4, 8 or 16, not " + std::to_string(width);
-  if (!refusal.empty()) {
-    for (RunSummary& s : out) s.ok = false, s.error = refusal;
+  // 2. What the batch must be to run (its step count found on the way).
+  long steps = 0;
+  if (const std::string why = RefusalOf(speed, roads, lanes, observer, variants, &steps);
+      !why.empty()) {
+    for (RunSummary& s : out) s.ok = false, s.error = why;
     return;
   }
   // 3. The time loop at the batch's width.
-  const long steps = StepCount(speed);
+  const int width = roads[0]->lanes();
   ws->Prepare(*tables_, width, !variants.empty());
   if (observer) observer->Begin(steps + 1, tables_->no, tables_->nc);
-  loop->run(*this, *ws, speed, roads, lanes, observer, variants, steps);
+  internal::LoopFor(width)->run(*this, *ws, speed, roads, lanes, observer, variants, steps);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // 4. Every run's results.

@@ -1,38 +1,18 @@
-// bridgemc bench [CONFIG] [--threads N] [--batch B] [--seconds S] [--json]
+// bridgemc bench [CONFIG] [--threads N] [--batch B] [--seconds S | --sims N] [--json]
 // bridgemc bench --writer [--effects E] [--samples M] [--writer-batch B] [--wire] [--json]
 //
-// Runs the default paper case (100 km/h, load case 3, ISO class C, 25 modes, dt = 1 ms) or the
-// given case over and over, each run on a new random road as a study would, in batches of B runs
-// in lockstep (the study's default unless given), and reports the throughput. Setup (modes,
-// static reference) is timed apart: a study pays it once. The road's FFT is timed apart too, as
-// a share of a run.
-//
-// --writer measures the other end: how many samples a second the study's one writer
-// (ResultWriter on a StudyStore) takes and commits, fed by a synthetic producer that submits
-// ready records of E effects (no engine) into a new study file in a temporary directory, as
-// fast as it can. The time runs from the first Submit to Finish (everything committed). With
-// --wire the records come as a study on MPI sends them (wire_format.hpp: messages of 64,
-// encoded by a producer thread in a worker's place) and rank 0's work is timed with them: each
-// message decoded, each record through the RecordGate, then submitted.
-#include <omp.h>
-
-#include <chrono>
-#include <condition_variable>
+// The command line of the benchmarks: its options parsed and checked, the measurement made by
+// the benchmarks target (bench/engine_bench.hpp: the engine's throughput on random roads, setup
+// and the road's FFT timed apart; bench/writer_bench.hpp: the study writer's, with --wire
+// through the wire format and rank 0's gate), and the result printed.
 #include <cstdio>
-#include <deque>
-#include <iostream>
-#include <mutex>
-#include <thread>
-
-#include <unistd.h>
-
-#include <filesystem>
 
 #include "bench/engine_bench.hpp"
 #include "bench/writer_bench.hpp"
 #include "bridgemc/case_runner.hpp"
 #include "bridgemc/limits.hpp"
 #include "cli_common.hpp"
+#include "result_writer.hpp"
 #include "study_config.hpp"
 
 namespace bridgemc::cli {

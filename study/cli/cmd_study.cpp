@@ -10,14 +10,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <optional>
 
-#include "allowances.hpp"
 #if BRIDGEMC_HAVE_MPI
 #include "cluster_runner.hpp"
 #endif

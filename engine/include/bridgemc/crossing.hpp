@@ -194,12 +194,13 @@ class Crossing {
 
  private:
   // RunBatch's stages (crossing_batch.cpp): every run's summary described before the run; why a
-  // batch cannot run ("" when it can); every run's results from the workspace after the loop.
+  // batch cannot run ("" when it can, *steps then its step count); every run's results from the
+  // workspace after the loop.
   void DescribeRuns(double speed, std::span<const VehicleVariant* const> variants,
                     std::span<RunSummary> out) const;
   std::string RefusalOf(double speed, std::span<const internal::RoadBatch* const> roads, int lanes,
                         const StepObserver* observer,
-                        std::span<const VehicleVariant* const> variants) const;
+                        std::span<const VehicleVariant* const> variants, long* steps) const;
   void CollectResults(const internal::BatchWorkspace& ws, long steps, int width, double wall_s,
                       std::span<const VehicleVariant* const> variants,
                       std::span<RunSummary> out) const;
