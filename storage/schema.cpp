@@ -201,6 +201,37 @@ CREATE INDEX commits_by_study ON commits (study_id, at_unix);
 
 namespace {
 
+// The DAF envelope of a road class and effect: the largest mean, p95 and DAF over the class's
+// cells with n > 0, each at the lower speed of a tie, then the lower cell index (version 7; 5 and
+// 6 tied on the speed only, and had no cell columns: their view is kept as they made it).
+std::string EnvelopeQuery(int version) {
+  const bool cells = version >= kEnvelopeCellsVersion;
+  const std::string tie = cells ? ", speed_kmh, cell_index)" : ", speed_kmh)";
+  auto rank = [&](const char* statistic, const char* name) {
+    return std::string(
+               "    ROW_NUMBER() OVER (PARTITION BY study_id, road_class, effect ORDER BY ") +
+           statistic + " DESC" + tie + " AS " + name;
+  };
+  return "WITH ranked AS (\n  SELECT *,\n" + rank("mean", "r_mean") + ",\n" + rank("p95", "r_p95") +
+         ",\n" + rank("max", "r_max") + R"sql(
+  FROM daf_stats WHERE n > 0
+)
+SELECT m.study_id, m.road_class, m.point,
+       m.mean AS max_mean, m.speed_kmh AS speed_at_max_mean,
+       q.p95 AS max_p95, q.speed_kmh AS speed_at_max_p95,
+       x.max AS max_daf, x.speed_kmh AS speed_at_max_daf,
+       m.effect, m.kind, m.unit, m.effect_index)sql" +
+         std::string(cells ? R"sql(,
+       m.cell_index AS cell_at_max_mean, q.cell_index AS cell_at_max_p95,
+       x.cell_index AS cell_at_max_daf)sql"
+                           : "") +
+         R"sql(
+FROM ranked m
+JOIN ranked q ON q.study_id = m.study_id AND q.road_class = m.road_class AND q.effect = m.effect AND q.r_p95 = 1
+JOIN ranked x ON x.study_id = m.study_id AND x.road_class = m.road_class AND x.effect = m.effect AND x.r_max = 1
+WHERE m.r_mean = 1)sql";
+}
+
 std::vector<ViewDefinition> MakeViewList(int version) {
   return {
       {"daf_stats", R"sql(CREATE VIEW daf_stats AS
@@ -213,23 +244,7 @@ SELECT c.study_id, c.road_class, c.speed_kmh, c.load_path, c.vehicle_mass_kg,
 FROM cell_effect_stats s
 JOIN cells c ON c.id = s.cell_id
 JOIN effects e ON e.id = s.effect_id)sql"},
-      {"daf_envelope", R"sql(CREATE VIEW daf_envelope AS
-WITH ranked AS (
-  SELECT *,
-    ROW_NUMBER() OVER (PARTITION BY study_id, road_class, effect ORDER BY mean DESC, speed_kmh) AS r_mean,
-    ROW_NUMBER() OVER (PARTITION BY study_id, road_class, effect ORDER BY p95 DESC, speed_kmh) AS r_p95,
-    ROW_NUMBER() OVER (PARTITION BY study_id, road_class, effect ORDER BY max DESC, speed_kmh) AS r_max
-  FROM daf_stats WHERE n > 0
-)
-SELECT m.study_id, m.road_class, m.point,
-       m.mean AS max_mean, m.speed_kmh AS speed_at_max_mean,
-       q.p95 AS max_p95, q.speed_kmh AS speed_at_max_p95,
-       x.max AS max_daf, x.speed_kmh AS speed_at_max_daf,
-       m.effect, m.kind, m.unit, m.effect_index
-FROM ranked m
-JOIN ranked q ON q.study_id = m.study_id AND q.road_class = m.road_class AND q.effect = m.effect AND q.r_p95 = 1
-JOIN ranked x ON x.study_id = m.study_id AND x.road_class = m.road_class AND x.effect = m.effect AND x.r_max = 1
-WHERE m.r_mean = 1)sql"},
+      {"daf_envelope", "CREATE VIEW daf_envelope AS\n" + EnvelopeQuery(version)},
       // Schema 1's tables, as views over the deflection effects: queries written for version 1 keep
       // working (point_index counts the deflections in effect order).
       {"points", R"sql(CREATE VIEW points AS

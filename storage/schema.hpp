@@ -28,8 +28,13 @@
 // for writing gains them, computed from the file as it is then (after `study verify`'s checks
 // passed: study_service.cpp).
 //
+// Version 7 (bridgemc 0.7) changes a view only: daf_envelope breaks a tie of two cells at one
+// speed by the lower cell index (version 6 left it to SQLite's row order) and names the cells of
+// its maxima; it is the one envelope there is (the report reads it: study_queries.hpp). A file
+// of version 6 opened for writing has its views made again; read, it is shown through them.
+//
 // Invariants (cited by number in the code that keeps them and in the tests that check them):
-//  1. application_id = 'BRMC' and user_version = kSchemaVersion (1 to 5 read as older versions);
+//  1. application_id = 'BRMC' and user_version = kSchemaVersion (1 to 6 read as older versions);
 //     any other file is refused;
 //  2. WAL journal, foreign keys on, synchronous FULL: a committed sample survives a crash;
 //  3. a successful sample has ResultParts(effects) sample_results rows, every effect's five
@@ -61,7 +66,12 @@
 
 namespace bridgemc::storage {
 
-constexpr int kSchemaVersion = 6;
+constexpr int kSchemaVersion = 7;
+// The first version with studies.config_digest and samples.checksum (invariant 10).
+constexpr int kChecksumVersion = 6;
+// The first version whose daf_envelope ties on the speed, then the cell index, and names the
+// cells of its maxima (cell_at_max_mean, cell_at_max_p95, cell_at_max_daf).
+constexpr int kEnvelopeCellsVersion = 7;
 // The first version that packs a sample's results in sample_results rows.
 constexpr int kPackedResultsVersion = 5;
 constexpr int kApplicationId = 0x42524D43;  // "BRMC"
@@ -110,7 +120,7 @@ std::string ViewsSql(int version = kSchemaVersion);
 // which shadows the file's own for this connection (invariant 9), but those named in `skip` (an
 // old file's tables of those names, or its shims'). Drops a temporary view of the name first.
 std::string TemporaryViewsSql(int effects, const std::vector<std::string>& skip);
-// Brings a version-2 to -5 file's other tables to version 6, a step per version: (from 2)
+// Brings a version-2 to -6 file's other tables to version 7, a step per version: (from 2)
 // cells.traffic (''), the p95's bounds, the parameters tables (empty); (from 2 or 3) the Gumbel
 // fit's columns (NULL until the statistics are recomputed); (all) the columns of the digest and
 // the checksums, NULL, any statistic added since (daf_statistics_fields.hpp), and the views made

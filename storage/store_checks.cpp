@@ -252,7 +252,7 @@ void StoreChecks::CheckFile(std::vector<std::string>* problems) {
 
 void StoreChecks::CheckDigest(std::vector<std::string>* problems) {
   // Invariant 10: the configuration's digest (a file of version 6; older ones have none).
-  if (c_.version >= kSchemaVersion) {
+  if (c_.version >= kChecksumVersion) {
     Statement d = c_.db.Prepare("SELECT config_digest, config_json FROM studies WHERE id = ?");
     d.Bind(1, c_.study_id);
     d.Step();
@@ -264,7 +264,7 @@ void StoreChecks::CheckDigest(std::vector<std::string>* problems) {
 }
 
 void StoreChecks::CheckSamples(std::vector<std::string>* problems) {
-  const bool checksums = c_.version >= kSchemaVersion;  // invariant 10 (version 6 on)
+  const bool checksums = c_.version >= kChecksumVersion;  // invariant 10
   // Every sample: its status, its error, its results' rows, and every number a finite REAL, with
   // the DAF exactly the rule applied to the stored extremes (a flipped bit shows here), written
   // out here as the README states it, not taken from the engine: for a deflection

@@ -1,7 +1,7 @@
 #include "study_queries.hpp"
 
-#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "schema.hpp"
 
@@ -74,42 +74,39 @@ std::vector<CellStatsRow> StudyQueries::CellStatistics() {
 }
 
 std::vector<EnvelopeRow> StudyQueries::Envelope(const std::vector<CellStatsRow>& cells) {
-  // Road classes in the order of their first cell, effects in effect order; cells without
-  // samples (n = 0) take no part, as in daf_envelope.
-  std::vector<std::string> roads;
-  int effects = 0;
-  for (const CellStatsRow& c : cells) {
-    if (std::find(roads.begin(), roads.end(), c.road_class) == roads.end())
-      roads.push_back(c.road_class);
-    effects = std::max(effects, c.effect_index + 1);
-  }
-  auto better = [](double v, const CellStatsRow& c, double best, const CellStatsRow* at) {
-    if (!at) return true;
-    if (v != best) return v > best;
-    if (c.speed_kmh != at->speed_kmh) return c.speed_kmh < at->speed_kmh;
-    return c.cell_index < at->cell_index;
-  };
+  // The view daf_envelope is the one envelope and its tie rule (schema.hpp, version 7; an older
+  // file read is shown through the current views, invariant 9); here its rows in report order,
+  // road classes in the order of their first cell, effects in effect order, each maximum's cell
+  // found among `cells`.
+  std::map<std::pair<int, int>, const CellStatsRow*> by_index;
+  for (const CellStatsRow& c : cells) by_index[{c.cell_index, c.effect_index}] = &c;
+  Statement s = c_.db.Prepare(
+      "SELECT e.road_class, e.effect_index, e.max_mean, e.speed_at_max_mean, e.max_p95, "
+      "e.speed_at_max_p95, e.max_daf, e.speed_at_max_daf, e.cell_at_max_mean, e.cell_at_max_p95, "
+      "e.cell_at_max_daf FROM daf_envelope e WHERE e.study_id = ? ORDER BY (SELECT "
+      "MIN(c.cell_index) "
+      "FROM cells c WHERE c.study_id = e.study_id AND c.road_class = e.road_class), "
+      "e.effect_index");
+  s.Bind(1, c_.study_id);
   std::vector<EnvelopeRow> rows;
-  for (const std::string& road : roads) {
-    for (int e = 0; e < effects; ++e) {
-      EnvelopeRow r;
-      r.road_class = road;
-      for (const CellStatsRow& c : cells) {
-        if (c.road_class != road || c.effect_index != e || c.stats.n <= 0) continue;
-        r.effect = c.effect, r.kind = c.kind;
-        if (better(c.stats.mean, c, r.max_mean, r.at_max_mean))
-          r.max_mean = c.stats.mean, r.at_max_mean = &c;
-        if (better(c.stats.p95, c, r.max_p95, r.at_max_p95))
-          r.max_p95 = c.stats.p95, r.at_max_p95 = &c;
-        if (better(c.stats.max, c, r.max_daf, r.at_max_daf))
-          r.max_daf = c.stats.max, r.at_max_daf = &c;
-      }
-      if (!r.at_max_mean) continue;
-      r.speed_at_max_mean = r.at_max_mean->speed_kmh;
-      r.speed_at_max_p95 = r.at_max_p95->speed_kmh;
-      r.speed_at_max_daf = r.at_max_daf->speed_kmh;
-      rows.push_back(r);
-    }
+  while (s.Step()) {
+    EnvelopeRow r;
+    r.road_class = s.Text(0);
+    const int effect = static_cast<int>(s.Int(1));
+    auto at = [&](int column) {
+      const auto c = by_index.find({static_cast<int>(s.Int(column)), effect});
+      if (c == by_index.end())
+        throw SqliteError(SQLITE_CORRUPT, "daf_envelope names cell " + s.Text(column) +
+                                              " for effect " + std::to_string(effect) +
+                                              ", which has no statistics");
+      return c->second;
+    };
+    r.max_mean = s.Double(2), r.speed_at_max_mean = s.Double(3);
+    r.max_p95 = s.Double(4), r.speed_at_max_p95 = s.Double(5);
+    r.max_daf = s.Double(6), r.speed_at_max_daf = s.Double(7);
+    r.at_max_mean = at(8), r.at_max_p95 = at(9), r.at_max_daf = at(10);
+    r.effect = r.at_max_mean->effect, r.kind = r.at_max_mean->kind;
+    rows.push_back(std::move(r));
   }
   return rows;
 }

@@ -30,7 +30,7 @@ struct CellStatsRow {
 
 // One row of the DAF envelope of a road class and effect, in report order: the largest mean, p95
 // and DAF over the class's cells (speeds, paths, masses, traffic), each with the cell where it
-// occurs (ties: the lower speed, then the lower cell index; daf_envelope's values).
+// occurs (ties: the lower speed, then the lower cell index): a row of the view daf_envelope.
 struct EnvelopeRow {
   std::string road_class, effect;
   EffectKind kind = EffectKind::kDeflection;
@@ -57,8 +57,9 @@ class StudyQueries {
   std::vector<CellStatsRow> CellStatistics();
   // cell_effect_stats as stored, by (cell index, effect index); NaN for NULL.
   std::vector<StatsRow> LoadStatistics();
-  // The envelope of `cells` (CellStatistics()); its rows point into `cells`.
-  static std::vector<EnvelopeRow> Envelope(const std::vector<CellStatsRow>& cells);
+  // The view daf_envelope of this study, in report order; its rows point into `cells`
+  // (CellStatistics()).
+  std::vector<EnvelopeRow> Envelope(const std::vector<CellStatsRow>& cells);
   RoadSummaryRow RoadSummary(const std::string& road_class);
 
  private:

@@ -13,7 +13,7 @@ StudyRow StudyReader::Study() {
       "SELECT id, name, config_json, master_seed, program_version, state, samples_budget, "
       "created_at, "
       "started_at, finished_at, runner_pid, runner_host, last_error" +
-      std::string(c_.version >= kSchemaVersion ? ", config_digest" : "") +
+      std::string(c_.version >= kChecksumVersion ? ", config_digest" : "") +
       " FROM studies WHERE id = ?");
   s.Bind(1, c_.study_id);
   if (!s.Step())
@@ -37,7 +37,7 @@ StudyRow StudyReader::Study() {
   r.runner_pid = s.Int(10);
   r.runner_host = s.Text(11);
   r.last_error = s.Text(12);
-  if (c_.version >= kSchemaVersion) r.config_digest = s.Text(13);
+  if (c_.version >= kChecksumVersion) r.config_digest = s.Text(13);
   return r;
 }
 
@@ -267,7 +267,7 @@ void StudyReader::ForEachStoredSample(const std::function<void(const StoredRows&
   const int ne = c_.effect_count();
   const PackedLayout layout(ne);
   const int parts = layout.parts();
-  const bool has_checksum = c_.version >= kSchemaVersion;
+  const bool has_checksum = c_.version >= kChecksumVersion;
   Statement s = c_.db.Prepare(
       "SELECT s.id, c.cell_index, s.sample_index, s.status, s.error, s.steps, typeof(s.A_r), "
       "s.A_r, s.lift_off_steps, s.max_contact_N, s.w_max_abs_deck, s.wall_s, " +

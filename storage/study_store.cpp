@@ -203,14 +203,15 @@ std::unique_ptr<StudyStore> StudyStore::Open(const std::string& path, bool read_
     // neither a traffic grid nor drawn parameters) gains them, '' and empty; version 4 the Gumbel
     // columns, NULL until the statistics are recomputed; version 5 packs the results; version 6
     // the digest and the checksums (invariant 10), of the file as it is (the service verified
-    // it first). The views are made again, and the file is a version-6 file from then on (its
-    // pages keep their size). One transaction: a file that fails its checks is left as it was.
+    // it first); version 7 the envelope's tie rule. The views are made again, and the file is of
+    // the current version from then on (its pages keep their size). One transaction: a file that
+    // fails its checks is left as it was.
     Transaction tx(*store->db_);
     MigrateSchema(store->context_);
     store->checks_.CheckStructure(&problems);
     if (!problems.empty()) refuse();
     store->LoadIds();
-    AddChecksums(store->context_, store->reader_);
+    if (version < kChecksumVersion) AddChecksums(store->context_, store->reader_);
     tx.Commit();
   } else {
     store->checks_.CheckStructure(&problems);
@@ -254,7 +255,7 @@ void StudyStore::LoadIds() {
     c.cell_budget.push_back(static_cast<int>(cells.Int(2)));
   }
   for (const ParameterRow& p : reader_.Parameters()) c.parameter_id.push_back(p.id);
-  if (c.version >= kSchemaVersion)
+  if (c.version >= kChecksumVersion)
     c.digest = reader_.Study().config_digest;  // NULL (a migration's, until AddChecksums): ""
   for (const EffectRow& e : reader_.Effects()) {
     c.effect_id.push_back(e.id);

@@ -235,7 +235,7 @@ std::string ReportText(const ReportContext& r, const std::vector<storage::CellSt
 std::string RenderReport(storage::StudyStore& store, const ReportRequest& request) {
   const storage::StudyRow row = store.reader().Study();
   const std::vector<storage::CellStatsRow> cells = store.queries().CellStatistics();
-  const std::vector<storage::EnvelopeRow> envelope = storage::StudyQueries::Envelope(cells);
+  const std::vector<storage::EnvelopeRow> envelope = store.queries().Envelope(cells);
   if (request.format == ReportFormat::kCsv)
     return request.cells ? CellsCsv(cells) : EnvelopeCsv(envelope);
   // The code allowances for this deck and vehicle; a damaged configuration costs only them.

@@ -594,6 +594,81 @@ TEST_CASE("study report --json and --cells: every cell, and where each envelope 
 }
 
 TEST_CASE(
+    "the envelope's ties go to the lower speed, then the lower cell index, in the view and the "
+    "report alike (schema 7)",
+    "[study][cli]") {
+  // One road class, two speeds, two load paths: four cells. Effect 0's mean, p95 and max are set
+  // equal in chosen cells and larger than in the others; daf_envelope (schema.hpp, version 7)
+  // must name the cell the rule names, and `study report --json` the same cell (the report reads
+  // the view: one envelope). Version 6 broke a tie of one speed by SQLite's row order.
+  testutil::TempDir dir;
+  json j;
+  j["name"] = "ties";
+  j["base"] = testutil::Source("examples/paper.json");
+  j["grid"] = {{"road_classes", {"B"}}, {"speeds_kmh", {70, 100}}, {"load_cases", {1, 3}}};
+  j["samples_per_cell"] = 4;
+  j["master_seed"] = 5;
+  testutil::WriteJson(dir.File("study.json"), j);
+  const std::string db = dir.File("s.db");
+  REQUIRE(Run(Exe() + " study run " + dir.File("study.json") + " --db " + db).exit_code == 0);
+  bridgemc::storage::Database d(db, bridgemc::storage::Database::Mode::kReadWrite);
+  auto cells_at = [&](double speed) {
+    std::vector<int> cells;
+    auto s = d.Prepare("SELECT cell_index FROM cells WHERE speed_kmh = ? ORDER BY cell_index");
+    s.Bind(1, speed);
+    while (s.Step()) cells.push_back(static_cast<int>(s.Int(0)));
+    return cells;
+  };
+  const std::vector<int> slow = cells_at(70), fast = cells_at(100);
+  REQUIRE(slow.size() == 2);
+  REQUIRE(fast.size() == 2);
+  auto tie = [&](const std::vector<int>& cells) {
+    d.Exec(
+        "UPDATE cell_effect_stats SET mean = 1.01, p95 = 1.02, max = 1.03 WHERE effect_id = "
+        "(SELECT id FROM effects WHERE effect_index = 0)");
+    for (int c : cells)
+      d.Exec(
+          "UPDATE cell_effect_stats SET mean = 1.5, p95 = 1.6, max = 1.7 WHERE effect_id = "
+          "(SELECT id FROM effects WHERE effect_index = 0) AND cell_id = (SELECT id FROM cells "
+          "WHERE cell_index = " +
+          std::to_string(c) + ")");
+  };
+  auto check_view = [&](int expected) {
+    auto s = d.Prepare(
+        "SELECT cell_at_max_mean, cell_at_max_p95, cell_at_max_daf, max_p95 FROM daf_envelope "
+        "WHERE effect_index = 0");
+    REQUIRE(s.Step());
+    CHECK(s.Int(0) == expected);
+    CHECK(s.Int(1) == expected);
+    CHECK(s.Int(2) == expected);
+    CHECK(s.Double(3) == 1.6);
+  };
+  auto check = [&](int expected) {
+    check_view(expected);
+    const auto r = Run(Exe() + " study report --db " + db + " --json");
+    REQUIRE(r.exit_code == 0);
+    const json out = json::parse(r.out);
+    const json& e = out["roads"][0]["envelope"][0];
+    for (const char* k : {"max_mean", "max_p95", "max_daf"}) CHECK(e[k]["cell_index"] == expected);
+  };
+  // Equal at both fast cells and at the second slow one: the slow one (lower speed) wins.
+  tie({fast[0], fast[1], slow[1]});
+  check(slow[1]);
+  // Equal at the two fast cells only, in either order of the rows: the lower cell index.
+  tie({fast[1], fast[0]});
+  check(fast[0]);
+  // The two fast cells' indexes swapped, so that the lower index is the later row: the view
+  // still names the lower index (row order alone would name the other). The file no longer
+  // matches its grid, so only the view is asked.
+  d.Exec("UPDATE cells SET cell_index = -1 WHERE cell_index = " + std::to_string(fast[0]) +
+         "; UPDATE cells SET cell_index = " + std::to_string(fast[0]) +
+         " WHERE cell_index = " + std::to_string(fast[1]) +
+         "; UPDATE cells SET cell_index = " + std::to_string(fast[1]) + " WHERE cell_index = -1");
+  tie({fast[0], fast[1]});
+  check_view(fast[0]);
+}
+
+TEST_CASE(
     "a schema-5 study file (bridgemc 0.6) is verified, then gains its checksums, and resumes to "
     "the bits of a new run",
     "[study][cli]") {
@@ -643,5 +718,53 @@ TEST_CASE(
   CHECK(store->reader().Study().config_digest ==
         bridgemc::storage::ConfigDigest(store->reader().Study().config_json));
   CHECK(store->checks().CheckInvariants().empty());
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
+}
+
+TEST_CASE(
+    "a schema-6 study file (bridgemc 0.7 before the envelope's tie rule) is read as it is, and "
+    "opened for writing gains the views of schema 7 with its numbers unchanged",
+    "[study][cli]") {
+  // tests/data/study_v6.json run by f9d984a (schema 6: daf_envelope tied on the speed only and
+  // named no cells). Read-only it reads through the current views (invariant 9) and changes no
+  // byte; `study resume` of the complete file verifies it as it is, makes its views again
+  // (schema 7) and recomputes its statistics to the same bits; the checksums stay those it had.
+  testutil::TempDir dir;
+  const std::string db = CopyFixture(dir, "tests/data/study_v6.db");
+  const std::string before = FileBytes(db);
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
+  const auto report = Run(Exe() + " study report --db " + db + " --json");
+  REQUIRE(report.exit_code == 0);
+  const auto old_stats = studytest::DafStats(db);
+  std::vector<std::int64_t> old_sums;
+  {
+    auto store = bridgemc::storage::StudyStore::Open(db, true);
+    CHECK(store->schema_version() == 6);
+    CHECK(store->checks().CheckInvariants().empty());
+    auto s = store->Query("SELECT checksum FROM samples ORDER BY id");
+    while (s.Step()) old_sums.push_back(s.Int(0));
+  }
+  CHECK(old_sums.size() == 12);
+  CHECK(FileBytes(db) == before);
+  const auto resume = Run(Exe() + " study resume --db " + db);
+  CHECK(resume.exit_code == 0);
+  CHECK_THAT(resume.out, Catch::Contains("brought from schema 6 to 7"));
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  CHECK(store->schema_version() == bridgemc::storage::kSchemaVersion);
+  CHECK(store->checks().CheckInvariants().empty());
+  CHECK(studytest::Identical(studytest::DafStats(db), old_stats));
+  std::vector<std::int64_t> sums;
+  auto s = store->Query("SELECT checksum FROM samples ORDER BY id");
+  while (s.Step()) sums.push_back(s.Int(0));
+  CHECK(sums == old_sums);
+  // The file's own view is now version 7's: it names the cells of its maxima.
+  bridgemc::storage::Database d(db, bridgemc::storage::Database::Mode::kReadOnly);
+  CHECK(d.QueryInt("SELECT COUNT(*) FROM daf_envelope WHERE cell_at_max_p95 IS NOT NULL").value() ==
+        2 * 58);  // two road classes
+  const std::string fresh = FreshRunOf(dir, "tests/data/study_v6.json");
+  CHECK(studytest::SampleEffects(db) == studytest::SampleEffects(fresh));
+  CHECK(studytest::Identical(studytest::DafStats(db), studytest::DafStats(fresh)));
+  const auto after = Run(Exe() + " study report --db " + db + " --json");
+  CHECK(json::parse(after.out)["roads"] == json::parse(report.out)["roads"]);
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
 }

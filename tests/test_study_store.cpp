@@ -234,10 +234,10 @@ TEST_CASE("files that are not bridgemc studies of this schema are refused", "[st
           study::Outcome::kComplete);
   {
     storage::Database db(dir.File("v.sqlite"), storage::Database::Mode::kReadWrite);
-    db.Exec("PRAGMA user_version = 7");
+    db.Exec("PRAGMA user_version = 8");
   }
   CHECK_THROWS_WITH(storage::StudyStore::Open(dir.File("v.sqlite"), false),
-                    Catch::Contains("schema version 7"));
+                    Catch::Contains("schema version 8"));
 }
 
 TEST_CASE("a full disk or a read-only file stops the study, and nothing committed is lost",

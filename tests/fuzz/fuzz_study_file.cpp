@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       auto store = StudyStore::Open(path, true);
       (void)store->reader().Study();
       (void)store->queries().Progress();
-      (void)bridgemc::storage::StudyQueries::Envelope(store->queries().CellStatistics());
+      (void)store->queries().Envelope(store->queries().CellStatistics());
       for (const auto& c : store->reader().Cells())
         (void)store->queries().RoadSummary(c.road_class);
       store->reader().ForEachCellSamples([](int, const auto&) {});
