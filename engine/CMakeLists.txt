@@ -8,6 +8,7 @@
 #   bridgemc::engine_internals  the engine's own folders on the include path too: for the tests of
 #                               its parts (tests/), nothing else.
 add_library(bridgemc_engine STATIC
+  config/accuracy.cpp
   config/case_config.cpp
   config/input_file.cpp
   config/json_reader.cpp

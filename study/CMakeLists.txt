@@ -51,6 +51,7 @@ add_executable(bridgemc
   cli/cmd_modes.cpp
   cli/cmd_vehicles.cpp
   cli/cmd_simulate.cpp
+  cli/cmd_converge.cpp
   cli/cmd_bench.cpp
   cli/cmd_study.cpp
   cli/run_overrides.cpp

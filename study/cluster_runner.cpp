@@ -614,7 +614,7 @@ WorkerResult ServeAsWorker(MpiWorld& world, int threads) {
       throw ConfigError("rank 0 runs bridgemc " + setup.program_version + ", this rank " +
                         BRIDGEMC_VERSION);
     config = std::make_unique<StudyConfig>(
-        ParseStudyConfig(ParseJsonText(setup.config_json, "the configuration from rank 0")));
+        ParseStoredStudyConfig(setup.config_json, "the configuration from rank 0"));
     plan = std::make_unique<StudyPlan>(*config);
     RequireMemory(PlannedMemoryBytes(config->base, threads, 0), "--threads");
     ready.cells = static_cast<int>(plan->cells().size());

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "allowances.hpp"
+#include "bridgemc/validation.hpp"
 #include "lifecycle.hpp"
 #include "study_verify.hpp"
 
@@ -119,7 +120,43 @@ struct ReportContext {
   const storage::StudyRow& row;
   bool held;
   const std::vector<Allowance>& allowances;
+  const nlohmann::json& settings;  // SettingsOf(); null for a damaged configuration
 };
+
+// The modes and the step the study ran with, whether each was chosen from its DAF tolerance or
+// stated, and what the tolerance needs at the grid's top speed (accuracy.hpp).
+nlohmann::json SettingsOf(const StudyConfig& c) {
+  const ModeSelection& m = c.base.deck.modes;
+  const AccuracyChoice& a = c.accuracy;
+  nlohmann::json j = {{"daf_tolerance", a.daf_tolerance},
+                      {"modes_chosen", a.modes_chosen},
+                      {"dt_s", c.base.solver.dt},
+                      {"dt_chosen", a.dt_chosen},
+                      {"needed_modes_to_hz", a.needed_fmax_hz},
+                      {"needed_dt_s", a.needed_dt},
+                      {"top_speed_kmh", a.top_speed_kmh},
+                      {"road_content_hz", a.road_hz},
+                      {"reason", a.reason}};
+  if (m.fmax_hz > 0)
+    j["modes_to_hz"] = m.fmax_hz;
+  else
+    j["modes"] = m.count;
+  return j;
+}
+
+std::string SettingsText(const nlohmann::json& s) {
+  if (s.is_null()) return "";
+  const std::string modes = s.contains("modes_to_hz")
+                                ? "modes to " + Num(s["modes_to_hz"].get<double>()) + " Hz"
+                                : std::to_string(s["modes"].get<int>()) + " modes";
+  return "settings: " + modes + (s["modes_chosen"].get<bool>() ? " (chosen)" : " (stated)") +
+         ", dt = " + Num(s["dt_s"].get<double>()) + " s" +
+         (s["dt_chosen"].get<bool>() ? " (chosen)" : " (stated)") + "; a " +
+         Num(100 * s["daf_tolerance"].get<double>()) + " % DAF tolerance needs modes to " +
+         Num(s["needed_modes_to_hz"].get<double>()) +
+         " Hz and dt <= " + Num(s["needed_dt_s"].get<double>()) + " s at " +
+         Num(s["top_speed_kmh"].get<double>()) + " km/h\n";
+}
 
 // One JSON object: the study, its allowances, every road class's summary and envelope, every
 // cell's statistics.
@@ -134,6 +171,7 @@ std::string ReportJson(const ReportContext& r, const std::vector<storage::CellSt
                 {"samples", store.reader().SamplesDone()},
                 {"schema_version", store.schema_version()},
                 {"program_version", row.program_version}};
+  j["settings"] = r.settings;
   j["allowances"] = nlohmann::json::array();
   for (const auto& a : allowances) j["allowances"].push_back({{"name", a.name}, {"daf", a.daf}});
   j["roads"] = nlohmann::json::array();
@@ -179,6 +217,7 @@ std::string ReportText(const ReportContext& r, const std::vector<storage::CellSt
             row.program_version.c_str());
   if (row.state != storage::StudyState::kComplete)
     Appendf(&out, "(statistics as of the last commit of statistics; the study is not complete)\n");
+  out += SettingsText(r.settings);
   if (show_cells) {
     Appendf(&out, "  %-5s %-6s %7s %-10s %10s %-10s %5s %8s %8s %8s %8s  %s\n", "cell", "road",
             "km/h", "path", "mass kg", "effect", "n", "mean", "p95", "max", "ci95 +-", "traffic");
@@ -240,11 +279,14 @@ std::string RenderReport(storage::StudyStore& store, const ReportRequest& reques
     return request.cells ? CellsCsv(cells) : EnvelopeCsv(envelope);
   // The code allowances for this deck and vehicle; a damaged configuration costs only them.
   std::vector<Allowance> allowances;
+  nlohmann::json settings;
   try {
-    allowances = DesignAllowances(StoredStudyConfig(store).base);
+    const StudyConfig config = StoredStudyConfig(store);
+    allowances = DesignAllowances(config.base);
+    settings = SettingsOf(config);
   } catch (const std::exception&) {
   }
-  const ReportContext context{store, row, request.held, allowances};
+  const ReportContext context{store, row, request.held, allowances, settings};
   if (request.format == ReportFormat::kJson) return ReportJson(context, cells, envelope);
   return ReportText(context, cells, envelope, request.cells);
 }

@@ -404,6 +404,18 @@ void ReadGridTraffic(ObjectReader& g, const Json& base, StudyConfig* c) {
 }
 
 // One road for every traffic of the grid: its default period covers the longest of them.
+// The modes and the time step the base leaves out, chosen once for every cell: at the grid's
+// top speed (a traffic's own speeds included) and for its roughest road (accuracy.hpp).
+void ChooseStudySettings(StudyConfig* c) {
+  // The grid's roads replace the base's (a measured base road is the grid's one road).
+  bool rough = c->base.road.measured();
+  for (const RoadEntry& r : c->roads) rough = rough || r.A_r > 0;
+  double top = TopSpeedKmh(c->base);
+  for (int t = 0; t < static_cast<int>(c->traffics.size()); ++t)
+    top = std::max(top, TopSpeedKmh(c->CaseFor(t)));
+  c->accuracy = ChooseSettings(&c->base, top, rough);
+}
+
 void CoverEveryTraffic(StudyConfig* c) {
   if (!c->traffics.empty() && c->base.road.period == 0 && !c->base.road.measured()) {
     double period = 0;
@@ -491,8 +503,37 @@ StudyConfig ParseStudyConfig(const Json& resolved) {
   ReadStopping(r, &c);
   ReadWriter(r, &c);
   r.Finish();
+  RequireValid(c);  // a step left to the tolerance is checked once chosen
+  ChooseStudySettings(&c);
   RequireValid(c);
   return c;
+}
+
+Json WithChosenSettings(const StudyConfig& config, const Json& resolved) {
+  // What was chosen, written out, so that the stored configuration states it (accuracy.hpp, 4):
+  // the file's samples stay those of its settings whatever a later rule would choose.
+  Json j = resolved;
+  Json& base = j["base"];
+  if (config.accuracy.modes_chosen && config.base.deck.modes.count == 0)
+    base["deck"]["modes"] = Json{{"fmax_hz", config.base.deck.modes.fmax_hz}};
+  if (config.accuracy.dt_chosen) base["solver"]["dt"] = config.base.solver.dt;
+  if (!config.base.accuracy.chosen.empty())
+    base["accuracy"]["chosen"] = config.base.accuracy.chosen;
+  return j;
+}
+
+StudyConfig ParseStoredStudyConfig(const std::string& config_json, const std::string& what) {
+  // A file written before settings were chosen (bridgemc 0.7 and older) ran with 25 modes and a
+  // 1 ms step where its configuration states none: those are what it states.
+  Json j = ParseJsonText(config_json, what);
+  if (j.is_object() && j.contains("base") && j["base"].is_object()) {
+    Json& base = j["base"];
+    if (base.contains("deck") && base["deck"].is_object() && !base["deck"].contains("modes"))
+      base["deck"]["modes"] = Json{{"count", 25}};
+    if (!base.contains("solver")) base["solver"] = Json::object();
+    if (base["solver"].is_object() && !base["solver"].contains("dt")) base["solver"]["dt"] = 1e-3;
+  }
+  return ParseStudyConfig(j);
 }
 
 StudyConfig LoadStudyConfig(const std::string& filename, Json* resolved) {
@@ -502,7 +543,9 @@ StudyConfig LoadStudyConfig(const std::string& filename, Json* resolved) {
   const std::string dir = std::filesystem::path(filename).parent_path().string();
   try {
     *resolved = ResolveStudyJson(raw, dir.empty() ? "." : dir);
-    return ParseStudyConfig(*resolved);
+    StudyConfig config = ParseStudyConfig(*resolved);
+    *resolved = WithChosenSettings(config, *resolved);
+    return config;
   } catch (const ConfigError& e) {
     throw ConfigError(filename + ": " + e.what());
   }

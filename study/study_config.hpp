@@ -82,7 +82,10 @@ struct StudyConfig {
   // A name for reports.
   std::string name = "study";
   // The base case every cell varies; its road section only contributes N, L_c and the tracks.
+  // The modes and the time step it leaves out are chosen for the whole study, from the grid's
+  // top speed and roughest road (accuracy.hpp): one deck and one step for every cell.
   CaseConfig base;
+  AccuracyChoice accuracy;
   // The grid; the cells are its product, in this order: road, speed, load path, mass, traffic.
   std::vector<RoadEntry> roads;
   std::vector<double> speeds_kmh;
@@ -146,5 +149,12 @@ Json ResolveStudyJson(const Json& study, const std::string& base_dir);
 StudyConfig ParseStudyConfig(const Json& resolved);
 // Reads, resolves and parses a study file; *resolved receives the full configuration.
 StudyConfig LoadStudyConfig(const std::string& filename, Json* resolved);
+// `resolved` with the settings `config` chose written into its base (deck.modes.fmax_hz,
+// solver.dt, accuracy.chosen): the configuration a study file stores.
+Json WithChosenSettings(const StudyConfig& config, const Json& resolved);
+// A study file's stored configuration (config_json; `what` names it in errors), a file of
+// bridgemc 0.7 or older read with the 25 modes and the 1 ms step it ran with where it states
+// none.
+StudyConfig ParseStoredStudyConfig(const std::string& config_json, const std::string& what);
 
 }  // namespace bridgemc::study

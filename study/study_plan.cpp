@@ -5,7 +5,7 @@
 namespace bridgemc::study {
 
 StudyPlan::StudyPlan(const StudyConfig& config)
-    : runner_(config.base), cells_(EnumerateCells(config)) {
+    : runner_(config.base, nullptr, &config.accuracy), cells_(EnumerateCells(config)) {
   warnings_ = runner_.warnings();
   bool rough = false;
   for (const RoadEntry& r : config.roads) rough = rough || r.A_r > 0;
@@ -25,7 +25,8 @@ StudyPlan::StudyPlan(const StudyConfig& config)
   }
   // A traffic axis: a runner per traffic, on the same deck modes.
   for (int t = 0; t < static_cast<int>(config.traffics.size()); ++t)
-    traffic_runners_.push_back(std::make_unique<CaseRunner>(config.CaseFor(t), runner_.modes()));
+    traffic_runners_.push_back(
+        std::make_unique<CaseRunner>(config.CaseFor(t), runner_.modes(), &config.accuracy));
   // A traffic placed by time gaps or own speeds is placed for each speed: one crossing per cell's
   // speed then, else one for every speed. Whether it is, once per traffic.
   std::vector<char> per_speed;

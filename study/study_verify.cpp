@@ -26,7 +26,7 @@ std::string Where(const storage::StatsRow& r) {
 StudyConfig StoredStudyConfig(storage::StudyStore& store) {
   const storage::StudyRow row = store.reader().Study();
   try {
-    return ParseStudyConfig(ParseJsonText(row.config_json, "config_json"));
+    return ParseStoredStudyConfig(row.config_json, "config_json");
   } catch (const ConfigError& e) {
     throw storage::SqliteError(SQLITE_CORRUPT,
                                store.path() + ": its stored configuration is damaged: " + e.what());

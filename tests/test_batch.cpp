@@ -176,7 +176,7 @@ TEST_CASE("simulate --phases of a study sample's phases prints that sample's num
                                " --road-class C --speed 100 --load-case 3 --json --phases " +
                                dir.File("phases.json"));
   REQUIRE(r.exit_code == 0);
-  const json j = json::parse(r.out);
+  const json j = json::parse(r.std_out);
   int matched = 0;
   for (const auto& row : stored) {
     if (row[0] != 0 || row[1] != sample) continue;

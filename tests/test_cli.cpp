@@ -15,14 +15,14 @@ TEST_CASE("bridgemc modes prints a table and ascending JSON frequencies", "[cli]
   CHECK_THAT(table.out, Catch::Contains("bending") && Catch::Contains("torsion"));
   const auto js = Run(Exe() + " modes " + cfg + " --json --modes 12");
   REQUIRE(js.exit_code == 0);
-  const json j = json::parse(js.out);
+  const json j = json::parse(js.std_out);
   const auto f = j["frequencies_hz"].get<std::vector<double>>();
   REQUIRE(f.size() == 12);
   CHECK(std::is_sorted(f.begin(), f.end()));
   CHECK(f[0] == Approx(4.1212).epsilon(1e-4));
   CHECK(j["modes"][1]["kind"] == "torsion");
   CHECK(j["modes"][0]["longitudinal_half_waves"] == 3);
-  const auto fmax = json::parse(Run(Exe() + " modes " + cfg + " --json --fmax 30").out);
+  const auto fmax = json::parse(Run(Exe() + " modes " + cfg + " --json --fmax 30").std_out);
   CHECK(fmax["frequencies_hz"].size() == 25);
 }
 
@@ -46,7 +46,7 @@ TEST_CASE("bridgemc simulate --json carries the documented fields", "[cli]") {
   const auto r =
       Run(Exe() + " simulate " + cfg + " --json --speed 90 --load-case 1 --road-class B --seed 4");
   REQUIRE(r.exit_code == 0);
-  const json j = json::parse(r.out);
+  const json j = json::parse(r.std_out);
   for (const char* key : {"points", "wheels", "lift_off_steps", "steps", "wall_s"})
     CHECK(j.contains(key));
   REQUIRE(j["points"].size() == 15);
@@ -61,7 +61,7 @@ TEST_CASE("bridgemc simulate --json carries the documented fields", "[cli]") {
   // Same inputs, same numbers.
   const json again = json::parse(
       Run(Exe() + " simulate " + cfg + " --json --speed 90 --load-case 1 --road-class B --seed 4")
-          .out);
+          .std_out);
   CHECK(again["points"] == j["points"]);
 }
 
@@ -99,7 +99,7 @@ TEST_CASE("bridgemc simulate --history writes every step, --phases replays a roa
   CHECK(rows == 3042);  // t = 0 and 3041 steps
   // The history is the run the summary describes: its pier-moment extremes are the summary's
   // (the CSV holds 9 significant digits).
-  const json js = json::parse(Run(Exe() + " simulate " + cfg + " --json").out);
+  const json js = json::parse(Run(Exe() + " simulate " + cfg + " --json").std_out);
   for (const auto& e : js["effects"])
     if (e["label"] == "M:P2") {
       CHECK(pier_max == Approx(e["dyn_max"].get<double>()).epsilon(1e-8));
@@ -115,7 +115,7 @@ TEST_CASE("bridgemc simulate --history writes every step, --phases replays a roa
   const auto b = Run(Exe() + " simulate " + cfg + " --json --phases " + dir.File("phases.json") +
                      " --seed 99");
   REQUIRE(a.exit_code == 0);
-  const json ja = json::parse(a.out), jb = json::parse(b.out);
+  const json ja = json::parse(a.std_out), jb = json::parse(b.std_out);
   CHECK(ja["road_terms"] == 120);
   CHECK(ja["points"] == jb["points"]);  // explicit phases make the seed irrelevant
 }
@@ -134,7 +134,7 @@ TEST_CASE("bridgemc simulate refuses bad input with exit code 2 and names it", "
   check("--coupling fast", "--coupling: must be \"direct\" or \"iterative\"");
   check("--path 20", "--path: must be on the deck");
   check("--path 0.2", "wheel 4 runs at y = -0.7 m, off the deck");
-  check("--dt 0", "solver.dt: must be > 0");
+  check("--dt 0", "--dt: must be > 0");
   check("--damping 1.5", "deck.damping_ratio: must be in [0, 1)");
   check("--ar 1e-4 --road-class C", "--ar and --road-class exclude each other");
   check("--terms 10 --phases /nonexistent.json", "/nonexistent.json: cannot open file");
@@ -150,7 +150,7 @@ TEST_CASE("a run that fails exits 1 and prints no number for it", "[cli]") {
   testutil::WriteJson(dir.File("strict.json"), c);
   const auto r = Run(Exe() + " simulate " + dir.File("strict.json") + " --json");
   CHECK(r.exit_code == 1);
-  const json j = json::parse(r.out);
+  const json j = json::parse(r.std_out);
   CHECK(j["ok"] == false);
   CHECK_THAT(j["error"].get<std::string>(), Catch::Contains("did not converge"));
   CHECK(j["points"][0]["daf"].is_null());
@@ -159,7 +159,7 @@ TEST_CASE("a run that fails exits 1 and prints no number for it", "[cli]") {
 TEST_CASE("bridgemc bench reports sims/s and ns per step", "[cli]") {
   const auto r = Run(Exe() + " bench --seconds 0.3 --json");
   REQUIRE(r.exit_code == 0);
-  const json j = json::parse(r.out);
+  const json j = json::parse(r.std_out);
   CHECK(j["sims_per_s"].get<double>() > 0);
   CHECK(j["ns_per_step"].get<double>() > 0);
   CHECK(j["modes"] == 25);
@@ -168,11 +168,11 @@ TEST_CASE("bridgemc bench reports sims/s and ns per step", "[cli]") {
   CHECK(j["effects"] == 58);
   const auto d = Run(Exe() + " bench --sims 16 --deflections-only --json");
   REQUIRE(d.exit_code == 0);
-  CHECK(json::parse(d.out)["effects"] == 15);
+  CHECK(json::parse(d.std_out)["effects"] == 15);
   // The writer's benchmark (a measurement, not a timed test): it commits every record it makes.
   const auto w = Run(Exe() + " bench --writer --effects 7 --samples 2000 --json");
   REQUIRE(w.exit_code == 0);
-  const json wj = json::parse(w.out);
+  const json wj = json::parse(w.std_out);
   CHECK(wj["samples"] == 2000);
   CHECK(wj["effects"] == 7);
   CHECK(wj["samples_per_s"].get<double>() > 0);
@@ -180,8 +180,8 @@ TEST_CASE("bridgemc bench reports sims/s and ns per step", "[cli]") {
   // The same through the wire format and rank 0's gate: every record decoded and accepted.
   const auto ww = Run(Exe() + " bench --writer --wire --effects 7 --samples 2000 --json");
   REQUIRE(ww.exit_code == 0);
-  CHECK(json::parse(ww.out)["samples"] == 2000);
-  CHECK(json::parse(ww.out)["wire"] == true);
+  CHECK(json::parse(ww.std_out)["samples"] == 2000);
+  CHECK(json::parse(ww.std_out)["wire"] == true);
   CHECK(Run(Exe() + " bench --wire --sims 5").exit_code == 2);
 }
 
@@ -193,7 +193,7 @@ TEST_CASE("a braking vehicle: its run is longer, and one that would stop on the 
   testutil::WriteJson(dir.File("braking.json"), braking);
   const auto r = Run(Exe() + " simulate " + dir.File("braking.json") + " --json --ar 0");
   REQUIRE(r.exit_code == 0);
-  const json j = json::parse(r.out);
+  const json j = json::parse(r.std_out);
   CHECK(j["acceleration_mps2"] == -2.0);
   // 84.45 m from 27.78 m/s at -2 m/s^2: t = (27.78 - sqrt(27.78^2 - 2 * 2 * 84.45)) / 2 = 3.33 s.
   const double v0 = 100 / 3.6, d = 78 + 6.45;
@@ -224,7 +224,7 @@ TEST_CASE("solver.approach takes metres or \"auto\", nothing else", "[cli]") {
   const auto run_up = Run(Exe() + " simulate " + dir.File("auto.json") + " --json --ar 0");
   REQUIRE(run_up.exit_code == 0);
   // 6.17 s of run-up at 100 km/h before the 84.45 m the paper's start drives.
-  CHECK(json::parse(run_up.out)["steps"].get<long>() > 9000);
+  CHECK(json::parse(run_up.std_out)["steps"].get<long>() > 9000);
 }
 
 TEST_CASE("bad vehicles and traffic stop simulate with exit code 2 and their field", "[cli]") {
@@ -268,4 +268,45 @@ TEST_CASE("bad vehicles and traffic stop simulate with exit code 2 and their fie
   json named = base;
   named["vehicle"] = "type_3s2";
   CHECK(run(named).exit_code == 0);
+}
+
+TEST_CASE(
+    "bridgemc converge: the paper's stated 25 modes fall short on a rough road, the chosen "
+    "settings do not, and it says which refinement moves what",
+    "[cli]") {
+  // Paired runs on common roads (docs/accuracy.md): 25 modes and 1 ms against modes to 1.5 x
+  // their reach, dt / 2 and ten more static terms. The pier's reaction moves by more than the
+  // tolerance when the modes are refined (measured 4-9 %: its dynamic part above 29 Hz); with
+  // the settings chosen it moves by less than half of it.
+  testutil::TempDir dir;
+  json j = testutil::PaperJson();
+  const auto stated = Run(Exe() + " converge " + testutil::Source("examples/paper.json") +
+                          " --roads 3 --effects S2G3,R:P2 --json");
+  CHECK(stated.exit_code == 1);  // not within the tolerance
+  const json s = json::parse(stated.std_out);
+  CHECK(s["within_tolerance"] == false);
+  CHECK(s["roads"] == 3);
+  REQUIRE(s["effects"].size() == 2);
+  CHECK(s["effects"][1]["effect"] == "R:P2");
+  CHECK(std::abs(s["effects"][1]["modes"]["mean_change"].get<double>()) > 0.01);
+  CHECK(s["settings"]["modes"] == 25);
+  CHECK(s["settings"]["modes_chosen"] == false);
+  j["deck"].erase("modes");
+  j["solver"].erase("dt");
+  testutil::WriteJson(dir.File("auto.json"), j);
+  const auto chosen = Run(Exe() + " converge " + dir.File("auto.json") +
+                          " --roads 3 --effects R:P2,V:P2,M:P2 --json");
+  const json c = json::parse(chosen.std_out);
+  CHECK(c["settings"]["modes_chosen"] == true);
+  CHECK(c["settings"]["dt_chosen"] == true);
+  for (const json& e : c["effects"]) {
+    for (const char* r : {"modes", "dt", "static_terms"}) {
+      INFO(e["effect"] << " " << r << ": " << e[r].dump());
+      CHECK(std::abs(e[r]["mean_change"].get<double>()) < 0.005);
+    }
+  }
+  CHECK(chosen.exit_code == 0);
+  CHECK(Run(Exe() + " converge " + dir.File("auto.json") + " --roads 1").exit_code == 2);
+  CHECK_THAT(Run(Exe() + " converge " + dir.File("auto.json") + " --effects X:Y").out,
+             Catch::Contains("--effects: the case has no effect \"X:Y\""));
 }

@@ -14,6 +14,7 @@ namespace {
 DeckConfig SingleSpan(double a, double b, double Dx, double Dy, double Dxy, double nu,
                       double rho_h) {
   DeckConfig c;
+  c.modes.count = 25;
   c.spans = {a};
   c.width = b;
   c.thickness = 1.0;

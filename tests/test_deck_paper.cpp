@@ -41,13 +41,20 @@ struct Quadrature {
 
 }  // namespace
 
+// The paper's deck with its 25 modes (a deck alone has no speed or road to choose them from).
+inline DeckConfig PaperDeck() {
+  DeckConfig c;
+  c.modes.count = 25;
+  return c;
+}
+
 TEST_CASE("paper deck: first ten frequencies against the published list", "[physics]") {
   // Published (Rezaiguia & Laefer 2009), the sixth read as 8.77 Hz (docs/model.md). Modes 1-9 agree
   // within 1.5 %. Mode 10 (three longitudinal nodal lines) converges to 14.83 Hz, 1.58 % below
   // the published 15.07 Hz: the published list is a Ritz upper bound of a coarser transverse basis
   // (ours gives 15.36 Hz with 6 Legendre terms and 14.836 Hz with 8), so it is held to 1.6 %.
   const double published[] = {4.13, 5.45, 6.30, 7.59, 7.75, 8.77, 9.08, 11.26, 11.97, 15.07};
-  const RitzPlate modes{DeckConfig{}};
+  const RitzPlate modes{PaperDeck()};
   const Eigen::VectorXd f = modes.frequencies_hz();
   for (int i = 0; i < 9; ++i) {
     INFO("mode " << i + 1 << ": " << f(i) << " Hz, published " << published[i]);
@@ -58,11 +65,11 @@ TEST_CASE("paper deck: first ten frequencies against the published list", "[phys
 }
 
 TEST_CASE("paper deck: the default basis is converged to 0.05 %", "[physics]") {
-  DeckConfig fine;
+  DeckConfig fine = PaperDeck();
   fine.basis.beam_modes = 60;
   fine.basis.transverse_terms = 16;
   fine.basis.elements_per_span = 80;
-  const Eigen::VectorXd f = RitzPlate(DeckConfig{}).frequencies_hz();
+  const Eigen::VectorXd f = RitzPlate(PaperDeck()).frequencies_hz();
   const Eigen::VectorXd g = RitzPlate(fine).frequencies_hz();
   for (int i = 0; i < 10; ++i) {
     INFO("mode " << i + 1 << ": default " << f(i) << " Hz, refined " << g(i) << " Hz");
@@ -112,7 +119,7 @@ TEST_CASE("paper deck: shapes are mass-orthonormal and stiffness-orthogonal by q
   // rho h int phi_m phi_n = delta_mn and int (strain energy form) = omega_m^2 delta_mn. The second
   // catches shapes that disagree with their frequencies (a sign convention applied to the
   // nodal values but not to the Gram matrices, for instance).
-  const RitzPlate modes{DeckConfig{}};
+  const RitzPlate modes{PaperDeck()};
   const Quadrature q(modes);
   const int n = modes.count();
   const DeckConfig& c = modes.config();
@@ -154,7 +161,7 @@ TEST_CASE("paper deck: shapes are mass-orthonormal and stiffness-orthogonal by q
 }
 
 TEST_CASE("paper deck: every mode vanishes on every support line", "[physics]") {
-  const RitzPlate modes{DeckConfig{}};
+  const RitzPlate modes{PaperDeck()};
   double scale = 0;
   for (int m = 0; m < modes.count(); ++m)
     for (double x = 0.5; x < 78; x += 1.0)
@@ -168,7 +175,7 @@ TEST_CASE("paper deck: every mode vanishes on every support line", "[physics]") 
 }
 
 TEST_CASE("a wheel track gives the same values and slopes as the general evaluation", "[unit]") {
-  const RitzPlate modes{DeckConfig{}};
+  const RitzPlate modes{PaperDeck()};
   const ModeTrack track = modes.Track(5.9575);
   const int n = modes.count();
   std::vector<double> a(n), ax(n), b(n), bx(n);

@@ -132,7 +132,7 @@ TEST_CASE("a run that cannot mean anything is refused, a legitimate one is not",
                              }) +
                         " --json 2>/dev/null)");
   REQUIRE(near.exit_code == 0);
-  const json r = json::parse(near.out);
+  const json r = json::parse(near.std_out);
   CHECK(r["ok"] == true);
   CHECK(r["points"][0]["daf"].get<double>() == Approx(1.0).margin(0.1));
   CHECK(r["points"][0]["w_sta_max_abs"].get<double>() > 0);
@@ -465,7 +465,7 @@ TEST_CASE("the samples a run reports are the samples status counts", "[study][cl
             }) +
       " --db " + db + " --threads 2");
   REQUIRE(r.exit_code == 0);
-  const json status = json::parse(Run(Exe() + " study status --json --db " + db).out);
+  const json status = json::parse(Run(Exe() + " study status --json --db " + db).std_out);
   CHECK(status["cells_stopped"].get<long>() >= 1);
   CHECK_THAT(r.out, Catch::Contains(
                         "study complete: " + std::to_string(status["samples_done"].get<long>()) +

@@ -546,7 +546,7 @@ TEST_CASE("bench runs exactly --sims runs, on a measured road too", "[cli]") {
   Expect(Run(Exe() + " bench --sims 5 --seconds 1"), 2, "give one");
   const auto r = Run(Exe() + " bench --sims 5 --batch 4 --json");
   REQUIRE(r.exit_code == 0);
-  const json j = json::parse(r.out);
+  const json j = json::parse(r.std_out);
   CHECK(j["sims"] == 5);
   CHECK(j["steps_per_sim"].get<double>() > 1000);
   // 0.6.0: SIGSEGV on any case with road.profile.

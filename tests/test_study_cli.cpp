@@ -141,14 +141,14 @@ TEST_CASE("a second run or resume of a running study is refused", "[study][cli]"
   // status works meanwhile, from this other process
   const auto status = Run(Exe() + " study status --db " + db + " --json");
   REQUIRE(status.exit_code == 0);
-  const json j = json::parse(status.out);
+  const json j = json::parse(status.std_out);
   CHECK(j["state"] == "running");
   CHECK(j["running"] == true);
   CHECK(j["samples_needed"] == 8000);
   CHECK(j["samples_done"].get<long>() < 8000);
   kill(pid, SIGKILL);
   testutil::Wait(pid);
-  const json after = json::parse(Run(Exe() + " study status --db " + db + " --json").out);
+  const json after = json::parse(Run(Exe() + " study status --db " + db + " --json").std_out);
   CHECK(after["running"] == false);
   CHECK_THAT(after["state"].get<std::string>(), Catch::StartsWith("interrupted (stale"));
 }
@@ -449,7 +449,7 @@ TEST_CASE("a schema-3 study file (bridgemc 0.3) reads as it is and gains the Gum
   CHECK(Run(Exe() + " study status --db " + db).exit_code == 0);
   const auto report = Run(Exe() + " study report --db " + db + " --json");
   REQUIRE(report.exit_code == 0);
-  const json old_cells = json::parse(report.out)["cells"];
+  const json old_cells = json::parse(report.std_out)["cells"];
   REQUIRE(old_cells.size() == 2 * 58);
   CHECK(old_cells[0]["gumbel_ad"].is_null());
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
@@ -506,7 +506,7 @@ TEST_CASE("study replay reruns any stored sample to the file's bits, with its hi
       const auto r = Run(Exe() + " study replay --db " + db + " --cell " + std::to_string(cell) +
                          " --sample " + std::to_string(sample) + " --json");
       REQUIRE(r.exit_code == 0);
-      const json out = json::parse(r.out);
+      const json out = json::parse(r.std_out);
       CHECK(out["replay"]["matches"] == true);
       CHECK(out["replay"]["parameters"].size() == 6);  // 2 x (two factors and the gross mass)
     }
@@ -515,7 +515,7 @@ TEST_CASE("study replay reruns any stored sample to the file's bits, with its hi
   const auto r = Run(Exe() + " study replay --db " + db + " --cell 1 --sample 3 --json --history " +
                      dir.File("h.csv"));
   REQUIRE(r.exit_code == 0);
-  const json out = json::parse(r.out);
+  const json out = json::parse(r.std_out);
   auto store = bridgemc::storage::StudyStore::Open(db, true);
   const auto stored = store->reader().LoadSample(1, 3);
   REQUIRE(stored);
@@ -531,7 +531,7 @@ TEST_CASE("study replay reruns any stored sample to the file's bits, with its hi
   CHECK(lines == stored->steps + 2);  // the header, t = 0 and every step
   // The same keys as simulate --json.
   const json sim = json::parse(
-      Run(Exe() + " simulate " + testutil::Source("examples/paper.json") + " --json").out);
+      Run(Exe() + " simulate " + testutil::Source("examples/paper.json") + " --json").std_out);
   for (const auto& [key, value] : sim.items()) CHECK(out.contains(key));
   // A cell or sample outside the study: exit 2 with the field.
   const auto bad = Run(Exe() + " study replay --db " + db + " --cell 0 --sample 5");
@@ -559,7 +559,7 @@ TEST_CASE("study report --json and --cells: every cell, and where each envelope 
               .exit_code == 0);
   const auto r = Run(Exe() + " study report --db " + db + " --json");
   REQUIRE(r.exit_code == 0);
-  const json out = json::parse(r.out);
+  const json out = json::parse(r.std_out);
   CHECK(out["cells"].size() == 8 * 58);
   REQUIRE(out["roads"].size() == 1);
   const json& envelope = out["roads"][0]["envelope"];
@@ -647,7 +647,7 @@ TEST_CASE(
     check_view(expected);
     const auto r = Run(Exe() + " study report --db " + db + " --json");
     REQUIRE(r.exit_code == 0);
-    const json out = json::parse(r.out);
+    const json out = json::parse(r.std_out);
     const json& e = out["roads"][0]["envelope"][0];
     for (const char* k : {"max_mean", "max_p95", "max_daf"}) CHECK(e[k]["cell_index"] == expected);
   };
@@ -765,6 +765,6 @@ TEST_CASE(
   CHECK(studytest::SampleEffects(db) == studytest::SampleEffects(fresh));
   CHECK(studytest::Identical(studytest::DafStats(db), studytest::DafStats(fresh)));
   const auto after = Run(Exe() + " study report --db " + db + " --json");
-  CHECK(json::parse(after.out)["roads"] == json::parse(report.out)["roads"]);
+  CHECK(json::parse(after.std_out)["roads"] == json::parse(report.std_out)["roads"]);
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
 }

@@ -527,3 +527,49 @@ TEST_CASE("a study of more effects than a results row holds stores each sample i
   CHECK(store->QueryInt("SELECT COUNT(*) FROM sample_results").value() == 3);
   CHECK(store->QueryInt("SELECT COUNT(*) FROM samples").value() == 1);
 }
+
+TEST_CASE(
+    "a study chooses its modes and step once, at its grid's top speed and roughest road, and "
+    "stores them, and a stored configuration of 0.7 that states neither is read as it ran",
+    "[unit]") {
+  // accuracy.hpp, 4: the stored configuration states what was chosen, so a later rule cannot
+  // change a file's samples; a file of bridgemc 0.7 or older whose configuration states no
+  // modes and no step ran with 25 modes and 1 ms, and is read with them.
+  testutil::TempDir dir;
+  json s = studytest::Study(2, {"A", "C"}, {60.0, 100.0});
+  s["base"]["deck"].erase("modes");
+  s["base"]["solver"].erase("dt");
+  testutil::WriteJson(dir.File("study.json"), s);
+  json resolved;
+  const auto config = study::LoadStudyConfig(dir.File("study.json"), &resolved);
+  // At 100 km/h on class C (the roughest): modes to 1.25 x 27.8 m/s x 2.83 /m, dt 0.44 ms.
+  CHECK(config.base.deck.modes.fmax_hz == Approx(1.25 * 100 / 3.6 * 2.83));
+  CHECK(config.base.solver.dt == 0.00044);
+  CHECK(config.accuracy.modes_chosen);
+  CHECK(config.accuracy.dt_chosen);
+  CHECK(resolved["base"]["deck"]["modes"]["fmax_hz"].get<double>() ==
+        config.base.deck.modes.fmax_hz);
+  CHECK(resolved["base"]["solver"]["dt"].get<double>() == config.base.solver.dt);
+  CHECK(resolved["base"]["accuracy"]["chosen"] == json::array({"dt", "modes"}));
+  // Read back as a study file holds it: the same settings, still counted as chosen.
+  const auto stored = study::ParseStoredStudyConfig(resolved.dump(), "config_json");
+  CHECK(stored.base.deck.modes.fmax_hz == config.base.deck.modes.fmax_hz);
+  CHECK(stored.base.solver.dt == config.base.solver.dt);
+  CHECK(stored.accuracy.modes_chosen);
+  CHECK(stored.accuracy.dt_chosen);
+  // A smooth grid needs only the floor: modes to 30 Hz, 1 ms.
+  json smooth = s;
+  smooth["grid"].erase("road_classes");
+  smooth["grid"]["A_r"] = {0};
+  const auto quiet = study::ParseStudyConfig(study::ResolveStudyJson(smooth, "."));
+  CHECK(quiet.base.deck.modes.fmax_hz == 30.0);
+  CHECK(quiet.base.solver.dt == 1e-3);
+  // The configuration as 0.7 stored it (no modes, no step, no accuracy): 25 modes and 1 ms.
+  const json old = study::ResolveStudyJson(s, ".");
+  const auto legacy = study::ParseStoredStudyConfig(old.dump(), "config_json");
+  CHECK(legacy.base.deck.modes.count == 25);
+  CHECK(legacy.base.deck.modes.fmax_hz == 0);
+  CHECK(legacy.base.solver.dt == 1e-3);
+  CHECK_FALSE(legacy.accuracy.modes_chosen);
+  CHECK_FALSE(legacy.accuracy.dt_chosen);
+}

@@ -21,19 +21,29 @@ namespace testutil {
 
 struct CommandResult {
   int exit_code = -1;
-  std::string out;  // stdout and stderr together
+  std::string out;      // stderr, then stdout
+  std::string std_out;  // stdout alone: what --json prints, without the warnings before it
 };
 
-// Runs a shell command; stderr is merged into the captured output.
+// Runs a shell command (through sh), capturing its stdout and its stderr apart.
 inline CommandResult Run(const std::string& command) {
   CommandResult r;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  char err_path[] = "/tmp/bridgemc_test_stderr_XXXXXX";
+  const int fd = mkstemp(err_path);
+  if (fd < 0) return r;
+  close(fd);
+  FILE* p = popen(("{ " + command + " ; } 2>" + err_path).c_str(), "r");
+  if (p) {
+    std::array<char, 4096> buf;
+    std::size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.std_out.append(buf.data(), n);
+    const int status = pclose(p);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::ifstream err(err_path, std::ios::binary);
+  r.out.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
+  std::remove(err_path);
+  r.out += r.std_out;
   return r;
 }
 

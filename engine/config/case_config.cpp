@@ -195,6 +195,8 @@ bool RunSizeIsValid(const CaseConfig& c, double speed_kmh, const std::string& fi
   } catch (const ConfigError& e) {
     return Fail(error, field + ": " + e.what());
   }
+  // A time step left to the tolerance is checked once it is chosen (ChooseSettings).
+  if (c.solver.dt == 0) return true;
   const double steps = t.Steps(v, approach, c.deck.length(), c.solver.dt, c.solver.tail);
   if (!(steps <= lim::kMaxSteps))
     return Fail(error, field + ": " + Num(speed_kmh) +
@@ -243,6 +245,7 @@ bool CaseConfig::IsValid(std::string* error) const {
   if (!road.IsValid(error)) return false;
   if (!contact.IsValid(error)) return false;
   if (!solver.IsValid(error)) return false;
+  if (!accuracy.IsValid(error)) return false;
   if (!run.IsValid(error)) return false;
   // The road's default period covers what the vehicle drives (its run-up included).
   double cover = 0;
@@ -376,6 +379,7 @@ CaseConfig ReadCaseConfig(const Json& json) {
   if (r.Has("road")) c.road = ReadRoadConfig(r.Object("road"));
   if (r.Has("contact")) c.contact = ReadContactConfig(r.Object("contact"));
   if (r.Has("solver")) c.solver = ReadSolverConfig(r.Object("solver"));
+  if (r.Has("accuracy")) c.accuracy = ReadAccuracyConfig(r.Object("accuracy"));
   if (r.Has("points") && r.Has("effects"))
     throw ConfigError("points",
                       "give the deflection points as effects of kind \"deflection\" "

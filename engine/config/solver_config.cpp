@@ -37,10 +37,10 @@ bool ContactConfig::IsValid(std::string* error) const {
 
 bool SolverConfig::IsValid(std::string* error) const {
   namespace lim = limits;
-  if (!std::isfinite(dt) || dt <= 0) return Fail(error, "solver.dt: must be > 0");
+  if (!std::isfinite(dt) || dt < 0) return Fail(error, "solver.dt: must be > 0");
   if (dt > lim::kMaxDt)
     return Fail(error, "solver.dt: must be <= 0.05 s to follow a vehicle crossing");
-  if (!AtLeast(error, "solver.dt", dt, lim::kMinDt, "s")) return false;
+  if (dt != 0 && !AtLeast(error, "solver.dt", dt, lim::kMinDt, "s")) return false;
   if (!std::isfinite(newmark_gamma) || newmark_gamma < 0.5)
     return Fail(error, "solver.newmark_gamma: must be >= 0.5");
   if (!AtMost(error, "solver.newmark_gamma", newmark_gamma, 1.0)) return false;
@@ -84,6 +84,7 @@ ContactConfig ReadContactConfig(ObjectReader r) {
 SolverConfig ReadSolverConfig(ObjectReader r) {
   SolverConfig s;
   r.Optional("dt", &s.dt);
+  if (r.Has("dt") && !(s.dt > 0)) throw ConfigError(r.Path("dt"), "must be > 0");
   r.Optional("newmark_gamma", &s.newmark_gamma);
   r.Optional("newmark_beta", &s.newmark_beta);
   std::string coupling = "direct";

@@ -61,12 +61,23 @@ void CheckPeriod(double f_hz, double dt, const std::string& what,
 
 }  // namespace
 
-CaseRunner::CaseRunner(const CaseConfig& config) : CaseRunner(config, MakeDeck(config.deck)) {}
+CaseRunner::CaseRunner(const CaseConfig& config) : CaseRunner(config, nullptr) {}
 
-CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const Deck> modes)
+CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const Deck> modes,
+                       const AccuracyChoice* needs)
     : config_(config), modes_(std::move(modes)) {
   config_.ApplyDefaults();  // effects derived from the points follow them
   RequireValid(config_);
+  // The settings left to the tolerance, then the checks that need them.
+  const bool left = config_.deck.modes.count == 0 && config_.deck.modes.fmax_hz == 0;
+  if ((modes_ || needs) && (left || config_.solver.dt == 0))
+    throw ConfigError("deck.modes",
+                      "shared deck modes or a study's needs for a case that leaves "
+                      "its settings to its DAF tolerance: choose them first "
+                      "(ChooseSettings)");
+  accuracy_ = needs ? *needs : ChooseSettings(&config_, TopSpeedKmh(config_), RoadIsRough(config_));
+  RequireValid(config_);
+  if (!modes_) modes_ = MakeDeck(config_.deck);
   ResolveShearSides();
   CheckMomentResolution();
   const double cover = RoadCover(config_);
@@ -80,8 +91,16 @@ CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const Deck> mod
       roughness_[side] = EstimateRoughness(p.x, side == 0 ? p.left : p.right, config_.road.n_max);
   }
   const double dt = config_.solver.dt;
-  CheckPeriod(modes_->frequencies_hz()(modes_->count() - 1), dt, "the highest kept deck mode",
-              &warnings_);
+  const double kept_hz = modes_->frequencies_hz()(modes_->count() - 1);
+  CheckPeriod(kept_hz, dt, "the highest kept deck mode", &warnings_);
+  for (auto& w : CoarserThanNeeded(config_, accuracy_, kept_hz)) warnings_.push_back(std::move(w));
+  // Chosen modes fall short only when the basis has none beyond them.
+  if (accuracy_.modes_chosen && modes_->count() == modes_->all_frequencies_hz().size() &&
+      kept_hz < 0.99 * accuracy_.needed_fmax_hz)
+    warnings_.push_back("deck.basis: the tolerance needs modes to " +
+                        Num(accuracy_.needed_fmax_hz) + " Hz and the Ritz basis gives them to " +
+                        Num(kept_hz) +
+                        " Hz only (raise deck.basis.beam_modes or transverse_terms)");
   for (auto& w : CheckVehicle(config_.vehicle, "vehicle")) warnings_.push_back(std::move(w));
   // Rigidities far apart make the Ritz stiffness ill-conditioned: the eigen-solver and the
   // static solves lose digits in proportion (measured on the paper's deck with nu_xy 0: a

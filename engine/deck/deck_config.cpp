@@ -16,7 +16,7 @@ namespace lim = limits;
 bool ModeSelection::IsValid(std::string* error) const {
   if (!(fmax_hz >= 0) || !std::isfinite(fmax_hz)) return Fail(error, "modes.fmax_hz: must be >= 0");
   if (!AtMost(error, "modes.fmax_hz", fmax_hz, lim::kMaxFmaxHz, "Hz")) return false;
-  if (fmax_hz == 0 && count < 1) return Fail(error, "modes.count: must be >= 1");
+  if (count < 0) return Fail(error, "modes.count: must be >= 1");
   if (!AtMost(error, "modes.count", count, lim::kMaxModes)) return false;
   return true;
 }
@@ -117,7 +117,9 @@ void ReadModes(ObjectReader r, ModeSelection* m) {
   if (r.Has("count") && r.Has("fmax_hz"))
     throw ConfigError(r.path(), "give either count or fmax_hz, not both");
   r.Optional("count", &m->count);
+  if (r.Has("count") && m->count < 1) throw ConfigError(r.Path("count"), "must be >= 1");
   r.Optional("fmax_hz", &m->fmax_hz);
+  if (r.Has("fmax_hz") && !(m->fmax_hz > 0)) throw ConfigError(r.Path("fmax_hz"), "must be > 0");
   r.Finish();
 }
 

@@ -22,6 +22,8 @@ int KeptModeCount(const DeckConfig& c, const Eigen::VectorXd& hz) {
                                                   " Hz (the lowest is at " + Num(hz(0)) + " Hz)");
     return n;
   }
+  if (c.modes.count == 0)
+    throw ConfigError("deck.modes", "left to the DAF tolerance but not chosen (ChooseSettings)");
   if (c.modes.count > available)
     throw ConfigError("deck.modes.count", std::to_string(c.modes.count) +
                                               " modes asked, the Ritz basis gives " +

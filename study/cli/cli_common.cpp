@@ -111,18 +111,22 @@ nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const Ca
   j["coupling"] = CouplingName(config.solver.coupling);
   j["acceleration_mps2"] = crossing.vehicle().acceleration;
   j["contact"] = ContactModelName(config.contact.model);
-  j["settings"] = {{"dt_s", config.solver.dt},
-                   {"modes", runner.modes()->count()},
-                   {"damping_ratio", config.deck.damping_ratio},
-                   {"road_terms", runner.terms()},
-                   {"road_period_m", runner.period()},
-                   {"road_seed", config.road.seed},
-                   {"road_tracks", RoadTracksName(config.road.tracks)},
-                   {"coupling", CouplingName(config.solver.coupling)},
-                   {"contact", ContactModelName(config.contact.model)},
-                   {"patch_length_m", config.contact.patch_length},
-                   {"approach_m", crossing.Approach(run.speed_kmh / 3.6)},
-                   {"static_correction", config.solver.static_correction}};
+  j["settings"] = {
+      {"dt_s", config.solver.dt},
+      {"modes", runner.modes()->count()},
+      {"damping_ratio", config.deck.damping_ratio},
+      {"road_terms", runner.terms()},
+      {"road_period_m", runner.period()},
+      {"road_seed", config.road.seed},
+      {"road_tracks", RoadTracksName(config.road.tracks)},
+      {"coupling", CouplingName(config.solver.coupling)},
+      {"contact", ContactModelName(config.contact.model)},
+      {"patch_length_m", config.contact.patch_length},
+      {"approach_m", crossing.Approach(run.speed_kmh / 3.6)},
+      {"static_correction", config.solver.static_correction},
+      {"accuracy", SettingsJson(runner.accuracy(), runner.modes()->count(),
+                                runner.modes()->frequencies_hz()(runner.modes()->count() - 1),
+                                config.solver.dt)}};
   if (config.road.measured()) j["settings"]["road_profile"] = MeasuredProfileJson(config, runner);
   return j;
 }

@@ -62,6 +62,7 @@ using Command = int (*)(const std::vector<std::string>& args);
 int RunModes(const std::vector<std::string>& args);
 int RunVehicles(const std::vector<std::string>& args);
 int RunSimulate(const std::vector<std::string>& args);
+int RunConverge(const std::vector<std::string>& args);
 int RunBench(const std::vector<std::string>& args);
 int RunStudyCommand(const std::vector<std::string>& args);
 

@@ -113,6 +113,8 @@ int RunBench(const std::vector<std::string>& args) {
       throw UsageError(std::string(e.what()));
     }
   }
+  // What the case leaves to its DAF tolerance, chosen for its run (as simulate does).
+  ChooseSettings(&config, TopSpeedKmh(config), RoadIsRough(config));
   study::EngineBenchOptions options{
       config,  threads, batch,
       seconds, sims,    [](const std::vector<std::string>& w) {

@@ -20,6 +20,9 @@ int RunModes(const std::vector<std::string>& args) {
 
   CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
   ApplyModeOptions(vm, &config);
+  // Modes the case leaves to its DAF tolerance: those its run (speed, road) needs.
+  if (config.deck.modes.count == 0 && config.deck.modes.fmax_hz == 0)
+    ChooseSettings(&config, TopSpeedKmh(config), RoadIsRough(config));
   RequireValid(config.deck);
   const std::shared_ptr<const Deck> deck = MakeDeck(config.deck);
   const Deck& modes = *deck;

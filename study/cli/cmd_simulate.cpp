@@ -32,6 +32,8 @@ int RunSimulate(const std::vector<std::string>& args) {
   CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
   ApplyModeOptions(vm, &config);
   const RunChoice choice = ApplyRunOptions(vm, &config);
+  // What the case leaves to its DAF tolerance, chosen for this run (its speed and road).
+  ChooseSettings(&config, TopSpeedKmh(config), RoadIsRough(config));
   const bool with_history = vm.count("history") > 0;
   const double steps = PlannedSteps(config, config.vehicle, config.run.speed_kmh);
   RequireMemory(PlannedMemoryBytes(config, 1, with_history ? steps : 0),
@@ -62,13 +64,18 @@ int RunSimulate(const std::vector<std::string>& args) {
     const double mass =
         config.vehicle.WithMass(choice.mass > 0 ? choice.mass : config.vehicle.ReferenceMass())
             .ReferenceMass();
-    Json j = RunJson(result, config, runner, *crossing, choice.path_y, mass);
+    Json j = RunJson(result, runner.config(), runner, *crossing, choice.path_y, mass);
     PrintJson(j);
   } else {
     std::printf("%s on a %d-span deck, load path y = %.4f m, %d modes, dt = %g s, %s coupling\n",
                 crossing->vehicle().name.c_str(), static_cast<int>(config.deck.spans.size()),
                 choice.path_y, runner.modes()->count(), config.solver.dt,
                 CouplingName(config.solver.coupling).c_str());
+    const int n = runner.modes()->count();
+    std::printf("settings: %s\n",
+                DescribeSettings(runner.accuracy(), n, runner.modes()->frequencies_hz()(n - 1),
+                                 runner.config().solver.dt)
+                    .c_str());
     std::cout << result.FullReport();
   }
   return result.ok ? kOk : kFailed;

@@ -394,8 +394,7 @@ int Replay(const std::vector<std::string>& args) {
   study::StudyConfig config;
   try {
     store = OpenForReading(db, &path);
-    config =
-        study::ParseStudyConfig(ParseJsonText(store->reader().Study().config_json, "config_json"));
+    config = study::ParseStoredStudyConfig(store->reader().Study().config_json, "config_json");
   } catch (const SqliteError& e) {
     return StorageFailure(e.what());
   } catch (const ConfigError& e) {

@@ -23,6 +23,7 @@ const char* kUsage =
     "  modes CONFIG      natural frequencies and mode shapes of the deck\n"
     "  vehicles [NAME]   the vehicle library; one vehicle's modes and axle loads\n"
     "  simulate CONFIG   one coupled crossing: DAF at every point, wheel forces\n"
+    "  converge CONFIG   its settings against finer ones, on common random roads\n"
     "  bench [CONFIG]    speed of the engine: sims/s and ns per time step\n"
     "  study run|resume|status|report\n"
     "                    Monte Carlo studies over random roads, stored in SQLite\n"
@@ -54,11 +55,9 @@ int main(int argc, char** argv) {
     return kBadInput;
   }
 #endif
-  const std::map<std::string, Command> commands = {{"modes", RunModes},
-                                                   {"vehicles", RunVehicles},
-                                                   {"simulate", RunSimulate},
-                                                   {"bench", RunBench},
-                                                   {"study", RunStudyCommand}};
+  const std::map<std::string, Command> commands = {
+      {"modes", RunModes},       {"vehicles", RunVehicles}, {"simulate", RunSimulate},
+      {"converge", RunConverge}, {"bench", RunBench},       {"study", RunStudyCommand}};
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::cout << kUsage << std::endl;
     return argc < 2 ? kBadInput : kOk;

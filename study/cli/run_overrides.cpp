@@ -48,7 +48,10 @@ RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* c) {
     if (!(c->run.speed_kmh > 0)) throw UsageError("--speed: must be > 0");
   }
   if (vm.count("load-case")) c->run.load_case = vm["load-case"].as<int>();
-  if (vm.count("dt")) c->solver.dt = vm["dt"].as<double>();
+  if (vm.count("dt")) {
+    c->solver.dt = vm["dt"].as<double>();
+    if (!(c->solver.dt > 0)) throw UsageError("--dt: must be > 0");
+  }
   if (vm.count("damping")) c->deck.damping_ratio = vm["damping"].as<double>();
   if (vm.count("ar")) {
     c->road.A_r = vm["ar"].as<double>();

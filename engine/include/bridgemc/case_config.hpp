@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "bridgemc/accuracy.hpp"
 #include "bridgemc/deck_config.hpp"
 #include "bridgemc/effects.hpp"
 #include "bridgemc/json_reader.hpp"
@@ -42,6 +43,8 @@ struct CaseConfig {
   RoadConfig road;
   ContactConfig contact;
   SolverConfig solver;
+  // The DAF tolerance that chooses the modes and the time step a case leaves out (accuracy.hpp).
+  AccuracyConfig accuracy;
   // Empty means the default: the middle of each span on `girders` girder lines.
   std::vector<EvalPoint> points;
   int girders = 5;

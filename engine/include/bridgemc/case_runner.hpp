@@ -37,17 +37,24 @@ class RunWorkspace {
 
 class CaseRunner {
  public:
-  // Computes the deck modes of `config`, and refuses (ConfigError) a time step that cannot
-  // represent the highest kept deck mode or the vehicle's highest mode.
+  // Chooses the modes and the time step `config` leaves to its DAF tolerance (accuracy.hpp),
+  // computes the deck modes, warns of stated settings coarser than the tolerance needs, and
+  // refuses (ConfigError) a time step that cannot represent the highest kept deck mode or the
+  // vehicle's highest mode.
   explicit CaseRunner(const CaseConfig& config);
-  // Shares modes computed elsewhere (they must belong to config.deck).
-  CaseRunner(const CaseConfig& config, std::shared_ptr<const Deck> modes);
+  // Shares modes computed elsewhere (they must belong to config.deck, which then leaves no
+  // setting to the tolerance; null: computed here), and judges the settings by `needs` when
+  // given (a study's, chosen for its grid: StudyConfig::accuracy).
+  CaseRunner(const CaseConfig& config, std::shared_ptr<const Deck> modes,
+             const AccuracyChoice* needs = nullptr);
 
   // The case, with every section shear's "auto" side resolved.
   const CaseConfig& config() const { return config_; }
   const std::shared_ptr<const Deck>& modes() const { return modes_; }
   int terms() const { return terms_; }
   double period() const { return period_; }
+  // The settings the tolerance needs and which of them were chosen.
+  const AccuracyChoice& accuracy() const { return accuracy_; }
   // The road of one run: DrawRoadSample of the case's road with this runner's terms and period
   // (and its coherent tracks' half-widths), A_r given, for `lanes` traffic lanes.
   // A measured road is the same in every run: no phases, A_r its estimate (the first track's).
@@ -109,6 +116,7 @@ class CaseRunner {
                                                     const std::vector<double>& paths_y,
                                                     double step) const;
   CaseConfig config_;
+  AccuracyChoice accuracy_;
   std::shared_ptr<const Deck> modes_;
   int terms_;
   double period_;

@@ -9,8 +9,9 @@
 namespace bridgemc {
 
 struct ModeSelection {
-  // Keep the lowest `count` modes (used when fmax_hz <= 0).
-  int count = 25;
+  // Keep the lowest `count` modes (used when fmax_hz <= 0). Neither count nor fmax_hz (0 and
+  // 0): the modes are chosen from the case's DAF tolerance (accuracy.hpp).
+  int count = 0;
   // Keep every mode up to this frequency (Hz) instead, when > 0.
   double fmax_hz = 0.0;
 

@@ -20,8 +20,8 @@ struct ContactConfig {
 };
 
 struct SolverConfig {
-  // Time step (s).
-  double dt = 1.0e-3;
+  // Time step (s); 0: chosen from the case's DAF tolerance (accuracy.hpp).
+  double dt = 0.0;
   // Newmark parameters; the defaults are the average acceleration rule (unconditionally stable).
   double newmark_gamma = 0.5;
   double newmark_beta = 0.25;
