@@ -114,48 +114,29 @@ std::string EnvelopeCsv(const std::vector<storage::EnvelopeRow>& envelope) {
   return out;
 }
 
+// The settings the study ran with, as JSON (null for a damaged configuration) and as a line.
+struct Settings {
+  nlohmann::json json;
+  std::string text;
+};
+
 // What the text and JSON reports read besides the statistics.
 struct ReportContext {
   storage::StudyStore& store;
   const storage::StudyRow& row;
   bool held;
   const std::vector<Allowance>& allowances;
-  const nlohmann::json& settings;  // SettingsOf(); null for a damaged configuration
+  const Settings& settings;  // SettingsOf()
 };
 
 // The modes and the step the study ran with, whether each was chosen from its DAF tolerance or
-// stated, and what the tolerance needs at the grid's top speed (accuracy.hpp).
-nlohmann::json SettingsOf(const StudyConfig& c) {
+// stated, and what the tolerance needs at the grid's top speed (accuracy.hpp). (No deck here:
+// chosen modes are given by their reach, stated ones by their count or reach.)
+Settings SettingsOf(const StudyConfig& c) {
   const ModeSelection& m = c.base.deck.modes;
-  const AccuracyChoice& a = c.accuracy;
-  nlohmann::json j = {{"daf_tolerance", a.daf_tolerance},
-                      {"modes_chosen", a.modes_chosen},
-                      {"dt_s", c.base.solver.dt},
-                      {"dt_chosen", a.dt_chosen},
-                      {"needed_modes_to_hz", a.needed_fmax_hz},
-                      {"needed_dt_s", a.needed_dt},
-                      {"top_speed_kmh", a.top_speed_kmh},
-                      {"road_content_hz", a.road_hz},
-                      {"reason", a.reason}};
-  if (m.fmax_hz > 0)
-    j["modes_to_hz"] = m.fmax_hz;
-  else
-    j["modes"] = m.count;
-  return j;
-}
-
-std::string SettingsText(const nlohmann::json& s) {
-  if (s.is_null()) return "";
-  const std::string modes = s.contains("modes_to_hz")
-                                ? "modes to " + Num(s["modes_to_hz"].get<double>()) + " Hz"
-                                : std::to_string(s["modes"].get<int>()) + " modes";
-  return "settings: " + modes + (s["modes_chosen"].get<bool>() ? " (chosen)" : " (stated)") +
-         ", dt = " + Num(s["dt_s"].get<double>()) + " s" +
-         (s["dt_chosen"].get<bool>() ? " (chosen)" : " (stated)") + "; a " +
-         Num(100 * s["daf_tolerance"].get<double>()) + " % DAF tolerance needs modes to " +
-         Num(s["needed_modes_to_hz"].get<double>()) +
-         " Hz and dt <= " + Num(s["needed_dt_s"].get<double>()) + " s at " +
-         Num(s["top_speed_kmh"].get<double>()) + " km/h\n";
+  const int modes = m.fmax_hz > 0 ? -1 : m.count;
+  return {SettingsJson(c.accuracy, modes, m.fmax_hz, c.base.solver.dt),
+          "settings: " + DescribeSettings(c.accuracy, modes, m.fmax_hz, c.base.solver.dt) + "\n"};
 }
 
 // One JSON object: the study, its allowances, every road class's summary and envelope, every
@@ -171,7 +152,7 @@ std::string ReportJson(const ReportContext& r, const std::vector<storage::CellSt
                 {"samples", store.reader().SamplesDone()},
                 {"schema_version", store.schema_version()},
                 {"program_version", row.program_version}};
-  j["settings"] = r.settings;
+  j["settings"] = r.settings.json;
   j["allowances"] = nlohmann::json::array();
   for (const auto& a : allowances) j["allowances"].push_back({{"name", a.name}, {"daf", a.daf}});
   j["roads"] = nlohmann::json::array();
@@ -217,7 +198,7 @@ std::string ReportText(const ReportContext& r, const std::vector<storage::CellSt
             row.program_version.c_str());
   if (row.state != storage::StudyState::kComplete)
     Appendf(&out, "(statistics as of the last commit of statistics; the study is not complete)\n");
-  out += SettingsText(r.settings);
+  out += r.settings.text;
   if (show_cells) {
     Appendf(&out, "  %-5s %-6s %7s %-10s %10s %-10s %5s %8s %8s %8s %8s  %s\n", "cell", "road",
             "km/h", "path", "mass kg", "effect", "n", "mean", "p95", "max", "ci95 +-", "traffic");
@@ -279,7 +260,7 @@ std::string RenderReport(storage::StudyStore& store, const ReportRequest& reques
     return request.cells ? CellsCsv(cells) : EnvelopeCsv(envelope);
   // The code allowances for this deck and vehicle; a damaged configuration costs only them.
   std::vector<Allowance> allowances;
-  nlohmann::json settings;
+  Settings settings;
   try {
     const StudyConfig config = StoredStudyConfig(store);
     allowances = DesignAllowances(config.base);

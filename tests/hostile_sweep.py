@@ -145,6 +145,7 @@ HOSTILE = [("-1", -1), ("0", 0), ("1e308", 1e308), ("1e-300", 1e-300), ("1e999",
 def case_cases(work):
     cases = []
     base = paper()
+    base["accuracy"] = {"daf_tolerance": 0.01}  # the tolerance's field too (docs/accuracy.md)
     for path in numeric_paths(base):
         for label, value in HOSTILE:
             name = "case_%s_%s" % ("_".join(map(str, path)), label.replace(" ", "_"))
@@ -454,6 +455,9 @@ def option_cases(work):
                      ["--load-case", "99"], ["--seed", "-5"], ["--terms", "-1"],
                      ["--coupling", "x"], ["--contact", "x"], ["--patch", "5"],
                      ["--road-class", "Z"], ["--ar", "-1"], ["--bogus"], ["--damping", "2"]],
+        "converge": [["--roads", "1"], ["--roads", "1000"], ["--roads", "x"],
+                     ["--effects", "nothing"], ["--effects", ""], ["--dt", "0"],
+                     ["--modes", "0"], ["--speed", "-1"], ["--bogus"]],
         "bench": [["--threads", "0"], ["--threads", "1000"], ["--batch", "0"], ["--batch", "17"],
                   ["--seconds", "0"], ["--sims", "0"], ["--sims", "-3"],
                   ["--sims", "2", "--seconds", "1"], ["--writer", "--effects", "0"],
@@ -468,7 +472,7 @@ def option_cases(work):
     }
     for cmd, lists in bad.items():
         for extra in lists:
-            args = [cmd] + ([PAPER] if cmd == "simulate" else []) + extra
+            args = [cmd] + ([PAPER] if cmd in ("simulate", "converge") else []) + extra
             cases.append(Case("options", " ".join([cmd] + extra), args, {2}))
     cases.append(Case("options", "no command", [], {2}, need_field=False))
     cases.append(Case("options", "unknown command", ["fly"], {2}, need_field=False))

@@ -307,6 +307,7 @@ TEST_CASE(
   }
   CHECK(chosen.exit_code == 0);
   CHECK(Run(Exe() + " converge " + dir.File("auto.json") + " --roads 1").exit_code == 2);
+  CHECK(Run(Exe() + " converge " + dir.File("auto.json") + " --effects \"\"").exit_code == 2);
   CHECK_THAT(Run(Exe() + " converge " + dir.File("auto.json") + " --effects X:Y").out,
              Catch::Contains("--effects: the case has no effect \"X:Y\""));
 }

@@ -152,7 +152,8 @@ AccuracyChoice ChooseSettings(CaseConfig* c, double top_speed_kmh, bool rough) {
 }
 
 std::string DescribeSettings(const AccuracyChoice& a, int modes, double kept_hz, double dt) {
-  return std::to_string(modes) + " modes to " + Num(kept_hz) + " Hz (" +
+  const std::string count = modes >= 0 ? std::to_string(modes) + " modes" : "modes";
+  return count + (kept_hz > 0 ? " to " + Num(kept_hz) + " Hz" : "") + " (" +
          (a.modes_chosen ? "chosen" : "stated") + "), dt = " + Num(dt) + " s (" +
          (a.dt_chosen ? "chosen" : "stated") + "); needed for a " + Percent(a.daf_tolerance) +
          " DAF tolerance: modes to " + Num(a.needed_fmax_hz) + " Hz, dt <= " + Num(a.needed_dt) +
@@ -160,19 +161,20 @@ std::string DescribeSettings(const AccuracyChoice& a, int modes, double kept_hz,
 }
 
 Json SettingsJson(const AccuracyChoice& a, int modes, double kept_hz, double dt) {
-  return Json{{"daf_tolerance", a.daf_tolerance},
-              {"modes", modes},
-              {"modes_to_hz", kept_hz},
-              {"modes_chosen", a.modes_chosen},
-              {"dt_s", dt},
-              {"dt_chosen", a.dt_chosen},
-              {"needed_modes_to_hz", a.needed_fmax_hz},
-              {"needed_dt_s", a.needed_dt},
-              {"top_speed_kmh", a.top_speed_kmh},
-              {"road_content_hz", a.road_hz},
-              {"road_content_from", a.road_hz_from},
-              {"vehicle_highest_hz", a.vehicle_hz},
-              {"reason", a.reason}};
+  Json j = {{"daf_tolerance", a.daf_tolerance},
+            {"modes_chosen", a.modes_chosen},
+            {"dt_s", dt},
+            {"dt_chosen", a.dt_chosen},
+            {"needed_modes_to_hz", a.needed_fmax_hz},
+            {"needed_dt_s", a.needed_dt},
+            {"top_speed_kmh", a.top_speed_kmh},
+            {"road_content_hz", a.road_hz},
+            {"road_content_from", a.road_hz_from},
+            {"vehicle_highest_hz", a.vehicle_hz},
+            {"reason", a.reason}};
+  if (modes >= 0) j["modes"] = modes;
+  if (kept_hz > 0) j["modes_to_hz"] = kept_hz;
+  return j;
 }
 
 std::vector<std::string> CoarserThanNeeded(const CaseConfig& c, const AccuracyChoice& a,

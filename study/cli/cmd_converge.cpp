@@ -112,7 +112,11 @@ int RunConverge(const std::vector<std::string>& args) {
   if (vm.count("effects")) {
     std::fill(shown.begin(), shown.end(), 0);
     std::stringstream list(vm["effects"].as<std::string>());
+    const std::string given = vm["effects"].as<std::string>();
+    if (given.empty() || given.back() == ',')
+      throw UsageError("--effects: give effect labels separated by commas, got \"" + given + "\"");
     for (std::string label; std::getline(list, label, ',');) {
+      if (label.empty()) throw UsageError("--effects: an empty label in \"" + given + "\"");
       const auto it = std::find(labels.begin(), labels.end(), label);
       if (it == labels.end())
         throw UsageError("--effects: the case has no effect \"" + label + "\"");

@@ -71,9 +71,11 @@ bool RoadIsRough(const CaseConfig& c);
 // accuracy.chosen counts as chosen: a configuration chosen once stays so).
 AccuracyChoice ChooseSettings(CaseConfig* c, double top_speed_kmh, bool rough);
 // One line for people: the modes (how many, to what frequency) and the step, whether each was
-// chosen or stated, and why.
+// chosen or stated, and why. `modes` < 0: not known (a study's report, which has no deck: the
+// modes are then given by their reach, `kept_hz`, or by `modes` alone when kept_hz is 0).
 std::string DescribeSettings(const AccuracyChoice& choice, int modes, double kept_hz, double dt);
-// The same as JSON fields (simulate --json settings.accuracy, the report).
+// The same as JSON fields (simulate --json settings.accuracy, converge, the study report); a
+// field not known is left out.
 Json SettingsJson(const AccuracyChoice& choice, int modes, double kept_hz, double dt);
 // The warnings for stated settings coarser than `choice` needs: modes that reach
 // `kept_fmax_hz`, the configuration's dt.
