@@ -768,3 +768,52 @@ TEST_CASE(
   CHECK(json::parse(after.std_out)["roads"] == json::parse(report.std_out)["roads"]);
   CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
 }
+
+TEST_CASE(
+    "a study that leaves its modes and step to its tolerance stores them, and resumes to the "
+    "bits of an uninterrupted run",
+    "[study][cli]") {
+  // accuracy.hpp, 4: the settings chosen at `study run` are written into the stored
+  // configuration; `resume` reads them from there (not from the rule again), so a resumed
+  // sample is the bits of the same sample of an uninterrupted run. (Checked by hand across a
+  // change of the rule itself: a file made when dt was rounded to 1 ms / k resumed, with the
+  // later rounding, to its own 1/3 ms and the same bits.)
+  testutil::TempDir dir;
+  json j;
+  j["name"] = "chosen settings";
+  json base = testutil::PaperJson();
+  base["deck"].erase("modes");
+  base["solver"].erase("dt");
+  j["base"] = base;
+  j["grid"] = {{"road_classes", {"C"}}, {"speeds_kmh", {60, 100}}, {"load_cases", {3}}};
+  j["samples_per_cell"] = 4;
+  j["master_seed"] = 8;
+  testutil::WriteJson(dir.File("study.json"), j);
+  const std::string full = dir.File("full.sqlite"), cut = dir.File("cut.sqlite");
+  const auto run = Run(Exe() + " study run " + dir.File("study.json") + " --db " + full);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.out, !Catch::Contains("warning"));  // nothing stated, nothing coarser
+  {
+    auto store = bridgemc::storage::StudyStore::Open(full, true);
+    const json stored = json::parse(store->reader().Study().config_json);
+    CHECK(stored["base"]["deck"]["modes"]["fmax_hz"].get<double>() ==
+          Approx(1.25 * 100 / 3.6 * 2.83));
+    CHECK(stored["base"]["solver"]["dt"].get<double>() == 0.00044);
+    CHECK(stored["base"]["accuracy"]["chosen"] == json::array({"dt", "modes"}));
+  }
+  std::filesystem::copy_file(full, cut);
+  {
+    bridgemc::storage::Database d(cut, bridgemc::storage::Database::Mode::kReadWrite);
+    d.Exec(
+        "PRAGMA foreign_keys = ON; DELETE FROM samples WHERE sample_index >= 2; DELETE FROM "
+        "cell_effect_stats; UPDATE "
+        "studies SET state = 'interrupted'");
+  }
+  REQUIRE(Run(Exe() + " study resume --db " + cut).exit_code == 0);
+  CHECK(studytest::SampleEffects(cut) == studytest::SampleEffects(full));
+  CHECK(studytest::Identical(studytest::DafStats(cut), studytest::DafStats(full)));
+  const auto report = Run(Exe() + " study report --db " + cut);
+  CHECK_THAT(report.out, Catch::Contains("settings: modes to 98.2639 Hz (chosen), dt = 0.00044 s "
+                                         "(chosen)"));
+  CHECK(Run(Exe() + " study verify --db " + cut).exit_code == 0);
+}
