@@ -28,7 +28,7 @@
 // for writing gains them, computed from the file as it is then (after `study verify`'s checks
 // passed: study_service.cpp).
 //
-// Version 7 (bridgemc 0.7) changes a view only: daf_envelope breaks a tie of two cells at one
+// Version 7 (bridgemc 0.8) changes a view only: daf_envelope breaks a tie of two cells at one
 // speed by the lower cell index (version 6 left it to SQLite's row order) and names the cells of
 // its maxima; it is the one envelope there is (the report reads it: study_queries.hpp). A file
 // of version 6 opened for writing has its views made again; read, it is shown through them.
