@@ -17,6 +17,7 @@
 #include "bridgemc/limits.hpp"
 #include "bridgemc/validation.hpp"
 #include "cli_common.hpp"
+#include "daf_statistics.hpp"
 #include "run_overrides.hpp"
 
 namespace bridgemc::cli {
@@ -28,15 +29,6 @@ struct Refinement {
   CaseConfig config;
   std::string what;  // "modes to 147 Hz", ...
 };
-
-// Student's t at 97.5 % for n - 1 degrees of freedom (n >= 2), from its table.
-double T975(int n) {
-  static const double t[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                             2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                             2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  const int dof = n - 1;
-  return dof <= 30 ? t[dof - 1] : 1.96 + 2.4 / dof;
-}
 
 std::vector<double> Dafs(const CaseRunner& runner, const Crossing& crossing, double speed_kmh,
                          double A_r, std::uint64_t seed, int road, RunWorkspace* ws) {
@@ -69,13 +61,11 @@ int RunConverge(const std::vector<std::string>& args) {
       "  [the overrides of simulate: --speed, --road-class, --modes, --dt, ...]";
   if (!Parse(args, o, pos, usage, &vm)) return kOk;
 
-  CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
-  ApplyModeOptions(vm, &config);
-  const RunChoice choice = ApplyRunOptions(vm, &config);
+  RunChoice choice;
+  const CaseConfig config = LoadRunCase(vm, &choice);
   const int roads = vm["roads"].as<int>();
   if (roads < 2 || roads > 200)
     throw UsageError("--roads: must be 2 .. 200, got " + std::to_string(roads));
-  ChooseSettings(&config, TopSpeedKmh(config), RoadIsRough(config));
   const double A_r = config.road.EffectiveAr();
   if (!(A_r > 0) && !config.road.measured())
     std::cerr << "bridgemc converge: note: a smooth road is one road: the roads are all alike\n";
@@ -157,7 +147,7 @@ int RunConverge(const std::vector<std::string>& args) {
       mean /= roads;
       double var = 0;
       for (double x : d) var += (x - mean) * (x - mean);
-      const double half = T975(roads) * std::sqrt(var / (roads - 1) / roads);
+      const double half = study::StudentT975(roads - 1) * std::sqrt(var / (roads - 1) / roads);
       row[refined[r].name] = {
           {"mean_change", mean}, {"ci95_half_width", half}, {"max_abs_change", worst}};
       within = within && std::abs(mean) + half <= tolerance;

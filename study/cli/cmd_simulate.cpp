@@ -29,11 +29,8 @@ int RunSimulate(const std::vector<std::string>& args) {
       "  [--json] [--history FILE.csv]";
   if (!Parse(args, o, pos, usage, &vm)) return kOk;
 
-  CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
-  ApplyModeOptions(vm, &config);
-  const RunChoice choice = ApplyRunOptions(vm, &config);
-  // What the case leaves to its DAF tolerance, chosen for this run (its speed and road).
-  ChooseSettings(&config, TopSpeedKmh(config), RoadIsRough(config));
+  RunChoice choice;
+  const CaseConfig config = LoadRunCase(vm, &choice);
   const bool with_history = vm.count("history") > 0;
   const double steps = PlannedSteps(config, config.vehicle, config.run.speed_kmh);
   RequireMemory(PlannedMemoryBytes(config, 1, with_history ? steps : 0),

@@ -38,6 +38,14 @@ std::uint64_t ParseSeed(const std::string& text, const std::string& option) {
   return static_cast<std::uint64_t>(v);
 }
 
+CaseConfig LoadRunCase(const po::variables_map& vm, RunChoice* choice) {
+  CaseConfig config = LoadCaseConfig(vm["config"].as<std::string>());
+  ApplyModeOptions(vm, &config);
+  *choice = ApplyRunOptions(vm, &config);
+  ChooseSettings(&config, TopSpeedKmh(config), RoadIsRough(config));
+  return config;
+}
+
 RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* c) {
   if (vm.count("path") && vm.count("load-case"))
     throw UsageError("--path and --load-case exclude each other");

@@ -16,5 +16,8 @@ void AddRunOptions(po::options_description* o);
 std::uint64_t ParseSeed(const std::string& text, const std::string& option);
 // Applies the overrides to `config` (validating each, naming the option) and resolves the path.
 RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* config);
+// The case a run command runs: "config" read, the mode and run options applied, and what it
+// leaves to its DAF tolerance chosen for that run (its speed and road: accuracy.hpp).
+CaseConfig LoadRunCase(const po::variables_map& vm, RunChoice* choice);
 
 }  // namespace bridgemc::cli
