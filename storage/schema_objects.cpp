@@ -144,7 +144,8 @@ std::vector<std::string> CheckSchemaObjects(Database& db, int version) {
   // The columns added after the file's version: version 6's digest and checksums, and the
   // statistics (daf_statistics_fields.hpp).
   std::set<std::pair<std::string, std::string>> added_later;
-  if (version < kChecksumVersion) added_later = {{"studies", "config_digest"}, {"samples", "checksum"}};
+  if (version < kChecksumVersion)
+    added_later = {{"studies", "config_digest"}, {"samples", "checksum"}};
   for (const DafStatisticField& f : kDafStatisticFields)
     if (f.since_version > version) added_later.insert({"cell_effect_stats", f.name});
   std::set<std::string> seen;

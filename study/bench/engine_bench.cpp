@@ -14,8 +14,8 @@ namespace bridgemc::study {
 CaseConfig DefaultBenchCase() {
   CaseConfig c;                     // the struct defaults are the paper's deck and truck
   c.road.iso_class.assign(1, 'C');  // (not = "C": GCC 12 warns falsely, -Wrestrict)
-  c.deck.modes.count = 25;  // the paper's modes and step, stated, as every bench figure
-  c.solver.dt = 1e-3;       // since issue 9 (coarser than a 1 % tolerance needs: warned)
+  c.deck.modes.count = 25;          // the paper's modes and step, stated, as every bench figure
+  c.solver.dt = 1e-3;               // since issue 9 (coarser than a 1 % tolerance needs: warned)
   c.run.speed_kmh = 100;
   c.run.load_case = 3;
   c.solver.approach_auto = false;  // the paper's start, as every bench figure since issue 9
