@@ -7,8 +7,7 @@ namespace bridgemc::study {
 StudyPlan::StudyPlan(const StudyConfig& config)
     : runner_(config.base, nullptr, &config.accuracy), cells_(EnumerateCells(config)) {
   warnings_ = runner_.warnings();
-  bool rough = false;
-  for (const RoadEntry& r : config.roads) rough = rough || r.A_r > 0;
+  const bool rough = config.accuracy.rough;  // a grid road is rough (or the base's is measured)
   std::set<std::string> seen(warnings_.begin(), warnings_.end());
   for (std::size_t i = 0; i < config.speeds_kmh.size(); ++i) {
     for (auto& w : runner_.CheckSpeed(config.speeds_kmh[i], rough,

@@ -69,14 +69,15 @@ CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const Deck> mod
   config_.ApplyDefaults();  // effects derived from the points follow them
   RequireValid(config_);
   // The settings left to the tolerance, then the checks that need them.
-  const bool left = config_.deck.modes.count == 0 && config_.deck.modes.fmax_hz == 0;
-  if ((modes_ || needs) && (left || config_.solver.dt == 0))
+  const bool left =
+      (config_.deck.modes.count == 0 && config_.deck.modes.fmax_hz == 0) || config_.solver.dt == 0;
+  if ((modes_ || needs) && left)
     throw ConfigError("deck.modes",
                       "shared deck modes or a study's needs for a case that leaves "
                       "its settings to its DAF tolerance: choose them first "
                       "(ChooseSettings)");
   accuracy_ = needs ? *needs : ChooseSettings(&config_, TopSpeedKmh(config_), RoadIsRough(config_));
-  RequireValid(config_);
+  if (left) RequireValid(config_);  // again, with what was chosen
   if (!modes_) modes_ = MakeDeck(config_.deck);
   ResolveShearSides();
   CheckMomentResolution();

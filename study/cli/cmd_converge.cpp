@@ -92,7 +92,9 @@ int RunConverge(const std::vector<std::string>& args) {
   std::vector<std::unique_ptr<CaseRunner>> runners;
   std::vector<std::shared_ptr<Crossing>> crossings;
   for (const Refinement& r : refined) {
-    runners.push_back(std::make_unique<CaseRunner>(r.config));
+    // Half the step keeps the deck: its modes are shared, not computed again.
+    runners.push_back(std::make_unique<CaseRunner>(
+        r.config, std::string(r.name) == "dt" ? base.modes() : nullptr));
     crossings.push_back(
         runners.back()->MakeCrossingFor(choice.mass, choice.path_y, config.run.speed_kmh));
   }
