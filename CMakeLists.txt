@@ -45,6 +45,8 @@ if(BRIDGEMC_NATIVE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# The finite-element deck's sparse eigen-solver (engine/deck/fe/fe_deck.hpp says why Spectra).
+find_package(spectra 1.0 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3.10 REQUIRED)

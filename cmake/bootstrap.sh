@@ -7,7 +7,7 @@ set -eu
 # checksums (storage/sample_checksum.hpp).
 # clang, libclang-rt-14-dev (libFuzzer and the sanitizers' runtimes) and libomp-dev (Clang's
 # OpenMP) serve the fuzz build that cmake/test.sh runs after the suite.
-PACKAGES="cmake g++ make pkg-config libeigen3-dev libboost-program-options-dev libboost-math-dev \
+PACKAGES="cmake g++ make pkg-config libeigen3-dev libspectra-dev calculix-ccx libboost-program-options-dev libboost-math-dev \
 nlohmann-json3-dev libsqlite3-dev sqlite3 catch2 librandom123-dev python3 python3-matplotlib \
 clang libclang-rt-14-dev libomp-dev libfftw3-dev libopenmpi-dev openmpi-bin libxxhash-dev"
 

@@ -21,6 +21,10 @@ add_library(bridgemc_engine STATIC
   coupling/crossing_tables.cpp
   deck/beam_basis.cpp
   deck/deck_config.cpp
+  deck/deck_modes.cpp
+  deck/fe/fe_deck.cpp
+  deck/fe/mitc4.cpp
+  deck/fe/plate_mesh.cpp
   deck/fixed_blocking.cpp
   deck/residual_coupling.cpp
   deck/ritz_plate.cpp
@@ -65,7 +69,7 @@ target_include_directories(bridgemc_engine_internals INTERFACE ${CMAKE_CURRENT_S
 target_link_libraries(bridgemc_engine_internals INTERFACE bridgemc_engine)
 target_include_directories(bridgemc_engine SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(bridgemc_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                      PRIVATE PkgConfig::FFTW3)
+                      PRIVATE PkgConfig::FFTW3 $<BUILD_INTERFACE:Spectra::Spectra>)
 
 # The vehicle library, built in: one raw string per examples/vehicles/*.json (re-read whenever a
 # file there changes or is added).

@@ -155,6 +155,28 @@ def case_cases(work):
     return cases
 
 
+def fe_deck_cases(work):
+    """Every number of the finite-element slab examples, hostile: `modes` (which builds the
+    deck) refuses it or runs, and `simulate` refuses the deck's model cleanly either way."""
+    cases = []
+    for example in ("rect_slab", "skew_slab"):
+        with open(os.path.join(ROOT, "examples", "decks", example + ".json")) as f:
+            base = json.load(f)
+        base["deck"]["mesh"] = {"element_size": 1.0}  # the field too; coarse keeps it quick
+        for path in numeric_paths(base):
+            if path[0] != "deck":
+                continue
+            for label, value in HOSTILE:
+                name = "fe_%s_%s_%s" % (example, "_".join(map(str, path)), label.replace(" ", "_"))
+                f = write(os.path.join(work, name + ".json"), None, substituted(base, path, value))
+                what = "%s: %s = %s" % (example, ".".join(map(str, path)), label)
+                cases.append(Case("fe deck fields", what, ["modes", f, "--json"], {0, 2},
+                                  untouched=[f]))
+                cases.append(Case("fe deck fields", what + " (simulate)", ["simulate", f],
+                                  {2}, untouched=[f]))
+    return cases
+
+
 def study_cases(work):
     cases = []
     base = {"name": "sweep", "base": PAPER,
@@ -492,7 +514,7 @@ def main():
     exe = os.path.abspath(args.bridgemc)
     work = tempfile.mkdtemp(prefix="bridgemc-sweep-")
     try:
-        groups = [case_cases(work), study_cases(work), file_cases(work),
+        groups = [case_cases(work), fe_deck_cases(work), study_cases(work), file_cases(work),
                   output_cases(work, exe), edited_studies(work, exe), flipped_bytes(work, exe),
                   option_cases(work)]
         cases = []

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "bridgemc/config_error.hpp"
+#include "bridgemc/enum_names.hpp"
 #include "bridgemc/json_reader.hpp"
 #include "bridgemc/limits.hpp"
 #include "bridgemc/validation.hpp"
@@ -12,6 +13,48 @@
 namespace bridgemc {
 
 namespace lim = limits;
+
+namespace {
+constexpr EnumName<DeckModel> kDeckModels[] = {{DeckModel::kRitzPlate, "ritz_plate"},
+                                               {DeckModel::kFiniteElement, "finite_element"}};
+}  // namespace
+
+std::string DeckModelName(DeckModel m) { return NameIn(kDeckModels, m); }
+DeckModel DeckModelFromName(const std::string& name, const std::string& field) {
+  return ParseIn(kDeckModels, name, field);
+}
+
+bool FiniteElementSlab::IsValid(std::string* error) const {
+  if (!std::isfinite(skew_deg) || std::abs(skew_deg) >= lim::kMaxSkewDeg)
+    return Fail(error, "deck.skew_deg: must be in (-" + Num(lim::kMaxSkewDeg) + ", " +
+                           Num(lim::kMaxSkewDeg) + ") degrees, got " + Num(skew_deg));
+  if (!std::isfinite(element_size) || element_size < 0)
+    return Fail(error, "deck.mesh.element_size: must be > 0 (or absent: the default)");
+  if (!from_material) {
+    if (!std::isfinite(shear_rigidity) || shear_rigidity < 0)
+      return Fail(error, "deck.shear_rigidity: must be > 0 (or absent: no shear deformation)");
+    if (!AtMost(error, "deck.shear_rigidity", shear_rigidity, lim::kMaxShearRigidity, "N/m"))
+      return false;
+    return true;
+  }
+  if (!Positive(thickness)) return Fail(error, "deck.slab.thickness: must be > 0");
+  if (!AtLeast(error, "deck.slab.thickness", thickness, lim::kMinThickness, "m") ||
+      !AtMost(error, "deck.slab.thickness", thickness, lim::kMaxThickness, "m"))
+    return false;
+  if (!Positive(E)) return Fail(error, "deck.slab.E: must be > 0");
+  if (!AtLeast(error, "deck.slab.E", E, lim::kMinModulus, "Pa") ||
+      !AtMost(error, "deck.slab.E", E, lim::kMaxModulus, "Pa"))
+    return false;
+  if (!std::isfinite(nu) || nu < 0 || nu >= 0.5)
+    return Fail(error, "deck.slab.nu: must be in [0, 0.5)");
+  if (!Positive(density)) return Fail(error, "deck.slab.density: must be > 0");
+  if (!AtLeast(error, "deck.slab.density", density, lim::kMinDensity, "kg/m^3") ||
+      !AtMost(error, "deck.slab.density", density, lim::kMaxDensity, "kg/m^3"))
+    return false;
+  if (!std::isfinite(shear_factor) || !(shear_factor > 0) || shear_factor > 1)
+    return Fail(error, "deck.slab.shear_factor: must be in (0, 1]");
+  return true;
+}
 
 bool ModeSelection::IsValid(std::string* error) const {
   if (!(fmax_hz >= 0) || !std::isfinite(fmax_hz)) return Fail(error, "modes.fmax_hz: must be >= 0");
@@ -67,6 +110,15 @@ bool DeckConfig::IsValid(std::string* error) const {
   if (!AtLeast(error, "deck.width", width, lim::kMinWidth, "m") ||
       !AtMost(error, "deck.width", width, lim::kMaxWidth, "m"))
     return false;
+  if (!std::isfinite(damping_ratio) || damping_ratio < 0 || damping_ratio >= 1)
+    return Fail(error, "deck.damping_ratio: must be in [0, 1)");
+  std::string sub;
+  if (!modes.IsValid(&sub)) return Fail(error, "deck." + sub);
+  // A finite-element slab of one material: its rigidities follow from it (ReadDeckConfig).
+  if (model == DeckModel::kFiniteElement) {
+    if (!fe.IsValid(error)) return false;
+    if (fe.from_material) return true;
+  }
   if (!Positive(thickness)) return Fail(error, "deck.thickness: must be > 0");
   if (!AtLeast(error, "deck.thickness", thickness, lim::kMinThickness, "m") ||
       !AtMost(error, "deck.thickness", thickness, lim::kMaxThickness, "m"))
@@ -89,10 +141,7 @@ bool DeckConfig::IsValid(std::string* error) const {
     return Fail(error, "deck.nu_xy: must be in [0, 0.5)");
   // Positive definiteness of the strain energy needs nu_xy^2 D_y < D_x.
   if (nu_xy * nu_xy * D_y >= D_x) return Fail(error, "deck.nu_xy: nu_xy^2 D_y must be < D_x");
-  if (!std::isfinite(damping_ratio) || damping_ratio < 0 || damping_ratio >= 1)
-    return Fail(error, "deck.damping_ratio: must be in [0, 1)");
-  std::string sub;
-  if (!modes.IsValid(&sub)) return Fail(error, "deck." + sub);
+  if (model == DeckModel::kFiniteElement) return true;
   if (!basis.IsValid(&sub)) return Fail(error, "deck." + sub);
   const long elements = static_cast<long>(spans.size()) * basis.elements_per_span;
   if (elements > lim::kMaxElements)
@@ -133,9 +182,69 @@ void ReadBasis(ObjectReader r, RitzBasis* b) {
 
 }  // namespace
 
+namespace {
+
+// A finite-element deck: spans, width, skew, the slab, damping, modes and mesh; the Ritz plate's
+// rigidities are those of the slab (an isotropic plate), for what reads them.
+void ReadFiniteElementDeck(ObjectReader& r, DeckConfig* d) {
+  d->spans = r.Numbers("spans");
+  d->width = r.Number("width");
+  r.Optional("skew_deg", &d->fe.skew_deg);
+  if (r.Has("slab")) {
+    // One isotropic material: the plate's rigidities follow from it.
+    for (const char* key :
+         {"thickness", "density", "D_x", "D_y", "D_xy", "nu_xy", "shear_rigidity"})
+      if (r.Has(key))
+        throw ConfigError(r.Path(key),
+                          "give either a slab (its material) or the plate's "
+                          "rigidities, not both");
+    ObjectReader s = r.Object("slab");
+    d->fe.thickness = s.Number("thickness");
+    d->fe.E = s.Number("E");
+    s.Optional("nu", &d->fe.nu);
+    d->fe.density = s.Number("density");
+    s.Optional("shear_factor", &d->fe.shear_factor);
+    s.Finish();
+    const double h = d->fe.thickness, nu = d->fe.nu;
+    const double D = d->fe.E * h * h * h / (12 * (1 - nu * nu));
+    d->thickness = h, d->density = d->fe.density;
+    d->D_x = d->D_y = D, d->D_xy = D * (1 - nu) / 2, d->nu_xy = nu;
+  } else {
+    // An orthotropic plate by its rigidities, as the Ritz plate takes it.
+    d->fe.from_material = false;
+    d->thickness = r.Number("thickness");
+    d->density = r.Number("density");
+    d->D_x = r.Number("D_x");
+    d->D_y = r.Number("D_y");
+    d->D_xy = r.Number("D_xy");
+    d->nu_xy = r.Number("nu_xy");
+    r.Optional("shear_rigidity", &d->fe.shear_rigidity);
+    if (r.Has("shear_rigidity") && !(d->fe.shear_rigidity > 0))
+      throw ConfigError(r.Path("shear_rigidity"), "must be > 0 (or absent: no shear deformation)");
+  }
+  r.Optional("damping_ratio", &d->damping_ratio);
+  if (r.Has("modes")) ReadModes(r.Object("modes"), &d->modes);
+  if (r.Has("mesh")) {
+    ObjectReader m = r.Object("mesh");
+    m.Optional("element_size", &d->fe.element_size);
+    if (m.Has("element_size") && !(d->fe.element_size > 0))
+      throw ConfigError(m.Path("element_size"), "must be > 0");
+    m.Finish();
+  }
+  r.Finish();
+}
+
+}  // namespace
+
 DeckConfig ReadDeckConfig(const Json& json, const std::string& path) {
   ObjectReader r(json, path);
   DeckConfig d;
+  if (r.Has("model")) d.model = DeckModelFromName(r.String("model"), r.Path("model"));
+  if (d.model == DeckModel::kFiniteElement) {
+    ReadFiniteElementDeck(r, &d);
+    RequireValidAt(d, "deck", path);
+    return d;
+  }
   d.spans = r.Numbers("spans");
   d.width = r.Number("width");
   d.thickness = r.Number("thickness");

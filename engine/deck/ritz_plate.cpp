@@ -273,39 +273,6 @@ std::vector<Eigen::MatrixXd> RitzPlate::ResidualPairs(const std::vector<double>&
   return pairs;
 }
 
-ModeShapeInfo RitzPlate::Describe(int mode) const {
-  // Sample the shape on a grid, find its largest deflection, and count sign changes through it.
-  const int nxs = 400, nys = 60;
-  double best = -1, bx = 0, by = 0;
-  auto w = [&](double x, double y) { return Value(mode, x, y); };
-  for (int i = 0; i <= nxs; ++i) {
-    for (int j = 0; j <= 12; ++j) {
-      const double x = length() * i / nxs, y = width() * j / 12;
-      const double v = std::abs(w(x, y));
-      if (v > best) best = v, bx = x, by = y;
-    }
-  }
-  auto count_changes = [&](auto&& f, int samples) {
-    int changes = 0;
-    double prev = 0;
-    for (int i = 0; i <= samples; ++i) {
-      const double v = f(i);
-      if (std::abs(v) < 1e-6 * best) continue;  // on a node line or a support
-      if (prev != 0 && (v > 0) != (prev > 0)) ++changes;
-      prev = v;
-    }
-    return changes;
-  };
-  ModeShapeInfo info;
-  info.longitudinal_half_waves =
-      1 + count_changes([&](int i) { return w(length() * i / nxs, by); }, nxs);
-  info.transverse_nodal_lines = count_changes([&](int j) { return w(bx, width() * j / nys); }, nys);
-  info.kind = info.transverse_nodal_lines == 0   ? "bending"
-              : info.transverse_nodal_lines == 1 ? "torsion"
-                                                 : "transverse bending";
-  return info;
-}
-
 std::vector<std::vector<double>> RitzPlate::QuasiStaticPeaks(
     const std::vector<EffectConfig>& effects, const VehicleModel& vehicle,
     const std::vector<double>& paths_y, double step) const {
@@ -363,13 +330,3 @@ std::vector<std::vector<double>> RitzPlate::QuasiStaticPeaks(
 }
 
 }  // namespace bridgemc::internal
-
-namespace bridgemc {
-
-Eigen::VectorXd Deck::frequencies_hz() const { return omega() / (2 * std::numbers::pi); }
-
-std::shared_ptr<const Deck> MakeDeck(const DeckConfig& config) {
-  return std::make_shared<const internal::RitzPlate>(config);
-}
-
-}  // namespace bridgemc

@@ -54,7 +54,7 @@ class RitzPlate final : public Deck {
   // Curvatures of one mode at (x, y): w_xx, w_yy, w_xy (the bending moments follow from these).
   void Curvatures(int mode, double x, double y, double* wxx, double* wyy, double* wxy) const;
   ModeTrack Track(double y) const override;
-  ModeShapeInfo Describe(int mode) const override;
+  double LineStart(double) const override { return 0.0; }
   std::vector<std::vector<double>> QuasiStaticPeaks(const std::vector<EffectConfig>& effects,
                                                     const VehicleModel& vehicle,
                                                     const std::vector<double>& paths_y,

@@ -24,8 +24,12 @@ int RunModes(const std::vector<std::string>& args) {
   if (config.deck.modes.count == 0 && config.deck.modes.fmax_hz == 0)
     ChooseSettings(&config, TopSpeedKmh(config), RoadIsRough(config));
   RequireValid(config.deck);
-  const std::shared_ptr<const Deck> deck = MakeDeck(config.deck);
-  const Deck& modes = *deck;
+  const std::shared_ptr<const DeckModes> deck = MakeDeckModes(config.deck);
+  const DeckModes& modes = *deck;
+  const bool fe = config.deck.model == DeckModel::kFiniteElement;
+  std::vector<int> per_span;
+  int across = 0;
+  if (fe) FeMeshDivisions(config.deck, &per_span, &across);
   const Eigen::VectorXd f = modes.frequencies_hz();
 
   if (vm.count("json")) {
@@ -41,17 +45,36 @@ int RunModes(const std::vector<std::string>& args) {
                       {"kind", d.kind}});
     }
     j["modes"] = list;
-    j["basis"] = {{"beam_modes", config.deck.basis.beam_modes},
-                  {"transverse_terms", config.deck.basis.transverse_terms},
-                  {"elements_per_span", config.deck.basis.elements_per_span},
-                  {"stiffness_condition", modes.stiffness_condition()}};
+    j["model"] = DeckModelName(config.deck.model);
+    if (fe)
+      j["mesh"] = {{"element", "MITC4 Reissner-Mindlin plate"},
+                   {"elements_per_span", per_span},
+                   {"elements_across", across},
+                   {"skew_deg", config.deck.fe.skew_deg},
+                   {"stiffness_condition_bound", modes.stiffness_condition()}};
+    else
+      j["basis"] = {{"beam_modes", config.deck.basis.beam_modes},
+                    {"transverse_terms", config.deck.basis.transverse_terms},
+                    {"elements_per_span", config.deck.basis.elements_per_span},
+                    {"stiffness_condition", modes.stiffness_condition()}};
     PrintJson(j);
     return kOk;
   }
-  std::printf(
-      "deck: %zu spans, L = %.3f m, b = %.3f m; Ritz basis %d beam modes x %d transverse terms\n",
-      config.deck.spans.size(), config.deck.length(), config.deck.width,
-      config.deck.basis.beam_modes, config.deck.basis.transverse_terms);
+  if (fe) {
+    int along = 0;
+    for (int n : per_span) along += n;
+    std::printf(
+        "deck: %zu spans, L = %.3f m, b = %.3f m, skew %.4g deg; finite elements: %d x %d MITC4 "
+        "Reissner-Mindlin plates\n",
+        config.deck.spans.size(), config.deck.length(), config.deck.width, config.deck.fe.skew_deg,
+        along, across);
+  } else {
+    std::printf(
+        "deck: %zu spans, L = %.3f m, b = %.3f m; Ritz basis %d beam modes x %d transverse "
+        "terms\n",
+        config.deck.spans.size(), config.deck.length(), config.deck.width,
+        config.deck.basis.beam_modes, config.deck.basis.transverse_terms);
+  }
   std::printf("\n mode     f (Hz)   half-waves along x   nodal lines across   shape\n");
   for (int m = 0; m < modes.count(); ++m) {
     const ModeShapeInfo d = modes.Describe(m);

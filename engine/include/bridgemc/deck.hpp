@@ -44,9 +44,11 @@ struct ModeShapeInfo {
   std::string kind;                 // "bending", "torsion" or "transverse bending"
 };
 
-class Deck {
+// What every deck model gives: what it is and its modes (the Ritz plate and the finite-element
+// deck alike; `bridgemc modes` needs no more).
+class DeckModes {
  public:
-  virtual ~Deck() = default;
+  virtual ~DeckModes() = default;
 
   // What the deck is and its modes.
   virtual const DeckConfig& config() const = 0;
@@ -57,7 +59,8 @@ class Deck {
   // Natural circular frequencies of the kept modes (rad/s), ascending.
   virtual const Eigen::VectorXd& omega() const = 0;
   Eigen::VectorXd frequencies_hz() const;
-  // Every frequency the model has (Hz), not only the kept modes: for convergence studies.
+  // Every frequency the model has computed (Hz), not only the kept modes: for convergence
+  // studies.
   virtual const Eigen::VectorXd& all_frequencies_hz() const = 0;
   // The stiffness's largest eigenvalue over its smallest: the solver loses about
   // log10(condition x 2.2e-16) of the lowest modes' digits (CaseRunner warns of a large one).
@@ -67,7 +70,15 @@ class Deck {
                         double* dphidy = nullptr) const = 0;
   // phi_n(x, y) of one mode.
   virtual double Value(int mode, double x, double y) const = 0;
-  virtual ModeShapeInfo Describe(int mode) const = 0;
+  // The x where the line y = const enters the deck (its first support line there: 0 unless the
+  // supports are skewed).
+  virtual double LineStart(double y) const = 0;
+  // The mode's dominant shape, from its values on lines along and across the deck.
+  ModeShapeInfo Describe(int mode) const;
+};
+
+class Deck : public DeckModes {
+ public:
   // The largest |quasi-static value| of each effect under `vehicle`'s static wheel loads along
   // each path y (m), the vehicle moved by `step` (m) from its foremost wheel at x = 0 until its
   // last has left: [path][effect]. The deck alone (no tyre or suspension flexibility): what a
@@ -103,8 +114,11 @@ class Deck {
   virtual double LoadTermWeight(const Eigen::VectorXd& psi, double y) const = 0;
 };
 
-// The deck `config` describes (today: the Ritz plate), its modes computed. Throws ConfigError
-// naming the field of a deck that cannot be built.
+// The deck `config` describes, its modes computed: the Ritz plate. Throws ConfigError naming the
+// field of a deck that cannot be built, and for a finite-element deck (deck.model), whose
+// crossings are not built yet.
 std::shared_ptr<const Deck> MakeDeck(const DeckConfig& config);
+// The modes of the deck `config` describes, whichever its model (deck.model).
+std::shared_ptr<const DeckModes> MakeDeckModes(const DeckConfig& config);
 
 }  // namespace bridgemc

@@ -34,7 +34,39 @@ struct RitzBasis {
   int StaticTerms() const;
 };
 
+// How the deck is modelled: the Rayleigh-Ritz orthotropic plate (the fast path for a uniform
+// rectangular plate on line supports) or finite elements (deck/fe/: a Reissner-Mindlin slab, and
+// skewed supports).
+enum class DeckModel { kRitzPlate, kFiniteElement };
+std::string DeckModelName(DeckModel m);
+DeckModel DeckModelFromName(const std::string& name, const std::string& field);
+
+// A finite-element deck's slab and mesh (deck.model "finite_element"): an isotropic solid slab
+// ("slab": its material) or an orthotropic plate by its rigidities (DeckConfig's thickness,
+// density, D_x, D_y, D_xy, nu_xy, as the Ritz plate takes them), the support lines skewed by one
+// angle.
+struct FiniteElementSlab {
+  // The slab given by its material (true), or the plate by its rigidities (false).
+  bool from_material = true;
+  // The plate by its rigidities: its transverse shear rigidity (N/m, the same in both
+  // directions); 0: none given, the plate does not deform in shear (Kirchhoff's plate, as the
+  // Ritz plate; fe_deck.hpp says how).
+  double shear_rigidity = 0.0;
+  // The angle every support line makes with the y axis (degrees, 0: square supports): support k
+  // runs through (X_k + y tan(skew), y); the spans are measured along x.
+  double skew_deg = 0.0;
+  // The slab: thickness (m), Young's modulus (Pa), Poisson's ratio, density (kg/m^3).
+  double thickness = 0.0, E = 0.0, nu = 0.2, density = 0.0;
+  // The transverse shear correction factor of the Reissner-Mindlin plate.
+  double shear_factor = 5.0 / 6.0;
+  // Target element edge (m); 0: the default (fe_deck.hpp: min(span / 60, width / 30)).
+  double element_size = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
 struct DeckConfig {
+  DeckModel model = DeckModel::kRitzPlate;
   // Span lengths l_1..l_n (m), entrance to exit.
   std::vector<double> spans = {24.0, 30.0, 24.0};
   // Deck width b (m), between the free long edges.
@@ -55,11 +87,18 @@ struct DeckConfig {
   double damping_ratio = 0.02;
   ModeSelection modes;
   RitzBasis basis;
+  // model kFiniteElement: the slab and its mesh (the Ritz plate's thickness, density, D_x, D_y,
+  // D_xy, nu_xy and basis are then derived from it, for what reads them: the mass per area).
+  FiniteElementSlab fe;
 
   double length() const;
   double mass_per_area() const { return density * thickness; }
   bool IsValid(std::string* error) const;
 };
+
+// The mesh a finite-element deck gets (deck/fe/fe_deck.hpp, invariant 4): elements per span and
+// across the width.
+void FeMeshDivisions(const DeckConfig& config, std::vector<int>* per_span, int* across);
 
 // Reads a deck; every error is a ConfigError naming the field (from `path`).
 DeckConfig ReadDeckConfig(const Json& json, const std::string& path = "deck");

@@ -44,6 +44,14 @@ constexpr int kMaxModes = 500;
 // measurable digits to rounding (engine/coupling/case_runner.cpp): warned about.
 constexpr double kWarnStiffnessCondition = 1e11;
 constexpr double kMaxFmaxHz = 1000.0;  // a deck's audio range is not a load effect
+// Finite-element deck (deck.model "finite_element"): a support skewed beyond 60 degrees is a
+// different structure (its span along the road exceeds twice its square span); the slab's
+// material from timber to steel; a mesh the sparse eigen-solver handles in seconds.
+constexpr double kMaxSkewDeg = 60.0;
+constexpr double kMinModulus = 1.0e6, kMaxModulus = 1.0e12;  // Pa
+constexpr int kMaxFeNodes = 40000;
+constexpr double kMaxShearRigidity = 1.0e15;  // N/m
+constexpr int kMinFeElementsAcross = 4;
 
 // --- vehicle ---------------------------------------------------------------------------------
 constexpr int kMaxAxles = 20;

@@ -1,0 +1,114 @@
+// The finite-element deck (deck.model "finite_element"): a Reissner-Mindlin slab of MITC4
+// elements (mitc4.hpp) on a structured mesh of parallelograms (plate_mesh.hpp), resting on its
+// support lines (skewed by deck.skew_deg); its lowest modes from a sparse shift-invert Lanczos
+// solver (Spectra over Eigen). Girders, bearings and the crossing on it are the next parts of the
+// finite-element deck (docs/fe_deck.md).
+//
+// Why Spectra: it is header-only over Eigen (which the engine already uses), solves the
+// generalised problem K x = lambda M x in shift-invert mode with Eigen's sparse LU, returns
+// M-normalised vectors, and starts from a fixed-seed vector, so its modes are the same every run.
+// ARPACK (the other candidate) would add a Fortran library for the same algorithm.
+//
+// Invariants (those of deck.hpp's DeckModes, and):
+//  1. the mesh puts a node column on every support line (plate_mesh.hpp, invariant 2); w is zero
+//     at every node of it (a line support along which the slab may rotate);
+//  2. modes are mass-normalised (phi_m^T M phi_n = delta_mn for the consistent mass M, rotary
+//     inertia included), sorted by frequency, each with its largest nodal deflection positive;
+//  3. between the nodes a mode's deflection is the element's own bilinear interpolation (what
+//     the element's stiffness and mass assume);
+//  4. the default mesh has elements of min(shortest span / 60, width / 30) at most, at least
+//     kMinFeElementsAcross across: the first six frequencies of the example slabs within 0.5 %
+//     of CalculiX's three-dimensional slab, the paper's orthotropic deck's first twelve within
+//     0.3 % of the Ritz plate's (tests/test_fe_deck.cpp);
+//  5. a plate given by its rigidities without a shear rigidity is Kirchhoff's plate: its shear
+//     rigidity is a penalty (Section) whose shear deformation no mode resolves measurably.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <vector>
+
+#include "bridgemc/deck.hpp"
+#include "deck/fe/mitc4.hpp"
+#include "deck/fe/plate_mesh.hpp"
+
+namespace bridgemc::internal {
+
+// The plate section of a deck (its slab's material, or its rigidities), on the mesh of
+// `per_span` x `across` elements (invariant 5).
+PlateSection Section(const DeckConfig& config, const std::vector<int>& per_span, int across);
+
+class FeDeck final : public DeckModes {
+ public:
+  // Meshes, assembles and solves the deck: its modes by config.modes (count or fmax_hz; one of
+  // them must be set).
+  explicit FeDeck(const DeckConfig& config);
+
+  const DeckConfig& config() const override { return config_; }
+  int count() const override { return static_cast<int>(omega_.size()); }
+  double length() const override { return config_.length(); }
+  double width() const override { return config_.width; }
+  const Eigen::VectorXd& omega() const override { return omega_; }
+  const Eigen::VectorXd& all_frequencies_hz() const override { return all_hz_; }
+  // An upper bound: the largest element eigenvalue (which bounds the assembled one) over the
+  // lowest mode's omega^2.
+  double stiffness_condition() const override { return condition_; }
+  void Evaluate(double x, double y, double* phi, double* dphidx,
+                double* dphidy = nullptr) const override;
+  double Value(int mode, double x, double y) const override;
+  double LineStart(double y) const override { return y * mesh_.tan_skew; }
+
+  const PlateMesh& mesh() const { return mesh_; }
+  const PlateSection& section() const { return section_; }
+  // DOF d of node n: 3 n + d (w, bx, by); free_index()[dof] its index among the unconstrained,
+  // or -1.
+  static constexpr int kPerNode = 3;
+  int dofs() const { return kPerNode * mesh_.nodes(); }
+  int WDof(int node) const { return kPerNode * node; }
+  // The kept modes over every DOF (dofs() x count; zero on the constrained ones).
+  const Eigen::MatrixXd& modes() const { return modes_; }
+  // The assembled stiffness and mass over the free DOFs, and the free index of each DOF.
+  const Eigen::SparseMatrix<double>& stiffness() const { return K_; }
+  const Eigen::SparseMatrix<double>& mass() const { return M_; }
+  const std::vector<int>& free_index() const { return free_; }
+  // The static deflection (every DOF) under nodal forces f (every DOF; entries on constrained
+  // DOFs ignored).
+  Eigen::VectorXd Solve(const Eigen::VectorXd& f) const;
+  // The supports' upward forces in the static state u under f: per support line, the sum over
+  // its constrained w DOFs of (K u - f).
+  std::vector<double> SupportForces(const Eigen::VectorXd& u, const Eigen::VectorXd& f) const;
+  // The consistent nodal forces of a downward point force P at (x, y): the bilinear shape
+  // functions' values times P on the w DOFs of the element holding it (as the element's work).
+  Eigen::VectorXd PointLoad(double x, double y, double P) const;
+  // Deflection (every DOF vector u) at (x, y) by the element's interpolation.
+  double DeflectionAt(const Eigen::VectorXd& u, double x, double y) const;
+
+ private:
+  void Assemble();
+  void SolveModes();
+  // The element holding (x, y), its nodes and its shape functions there; false off the deck.
+  struct PointWeights {
+    int element = 0, nodes[4] = {};
+    double N[4] = {}, dNr[4] = {}, dNs[4] = {};
+  };
+  bool WeightsAt(double x, double y, PointWeights* p) const;
+
+  DeckConfig config_;
+  PlateMesh mesh_;
+  PlateSection section_;
+  std::vector<int> free_;
+  // Per support line: its nodes' w DOFs (held); the full stiffness's rows of them (for
+  // SupportForces).
+  std::vector<std::vector<int>> held_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> held_rows_;
+  std::vector<int> held_row_of_;  // per DOF: its row in held_rows_, or -1
+  int free_count_ = 0;
+  Eigen::SparseMatrix<double> K_, M_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor_;  // of K_, for static solves
+  Eigen::VectorXd omega_, all_hz_;
+  Eigen::MatrixXd modes_;
+  double condition_ = 0, element_bound_ = 0;
+};
+
+}  // namespace bridgemc::internal

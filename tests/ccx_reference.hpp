@@ -1,0 +1,116 @@
+// An independent reference for the finite-element deck: CalculiX (Debian's calculix-ccx, which
+// cmake/bootstrap.sh installs) run on a slab written here, in CalculiX's own input format, with
+// its 8-node shear-deformable shells (S8R, which CalculiX expands to 20-node bricks through the
+// thickness: three-dimensional elasticity, not a plate theory). Nothing of the engine is used.
+//
+// The slab: span a along x between two support lines skewed by `skew_deg` (each through (0, 0)
+// and (a, 0), at the angle to the y axis), width b, free long edges; w = 0 along the support
+// lines (a hinge: the shells' rotations are free), in plan a statically determinate restraint
+// (u, v at one corner, v at the next) so that no in-plane force arises.
+#pragma once
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace ccx {
+
+struct Slab {
+  double a = 20, b = 10, h = 0.6, skew_deg = 0, E = 30e9, nu = 0.2, rho = 2500;
+  int nx = 40, ny = 20;  // S8R elements along and across
+};
+
+struct Mode {
+  double hz = 0;
+  bool vertical = false;  // its largest nodal |w| exceeds its largest in-plane displacement
+};
+
+inline bool Available() { return std::system("command -v ccx >/dev/null 2>&1") == 0; }
+
+// The slab's lowest `count` modes (vertical and in-plane alike), solved in `dir` (a folder of
+// its own); empty if CalculiX failed.
+inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string& dir) {
+  const double t = std::tan(s.skew_deg * std::numbers::pi / 180);
+  const int cols = 2 * s.nx + 1;
+  auto id = [&](int i, int j) { return j * cols + i + 1; };
+  std::ostringstream in;
+  in.precision(12);
+  in << "*NODE\n";
+  for (int j = 0; j <= 2 * s.ny; ++j) {
+    for (int i = 0; i <= 2 * s.nx; ++i) {
+      if (i % 2 == 1 && j % 2 == 1) continue;  // no node at an element's centre
+      const double y = s.b * j / (2 * s.ny), x = s.a * i / (2 * s.nx) + y * t;
+      in << id(i, j) << ", " << x << ", " << y << ", 0\n";
+    }
+  }
+  in << "*ELEMENT, TYPE=S8R, ELSET=SLAB\n";
+  int e = 1;
+  for (int bj = 0; bj < s.ny; ++bj) {
+    for (int bi = 0; bi < s.nx; ++bi) {
+      const int i = 2 * bi, j = 2 * bj;
+      in << e++ << ", " << id(i, j) << ", " << id(i + 2, j) << ", " << id(i + 2, j + 2) << ", "
+         << id(i, j + 2) << ", " << id(i + 1, j) << ", " << id(i + 2, j + 1) << ", "
+         << id(i + 1, j + 2) << ", " << id(i, j + 1) << "\n";
+    }
+  }
+  in << "*NSET, NSET=SUP\n";
+  for (int j = 0; j <= 2 * s.ny; ++j) in << id(0, j) << ",\n" << id(2 * s.nx, j) << ",\n";
+  in << "*NSET, NSET=ALL\n";
+  for (int j = 0; j <= 2 * s.ny; j += 2)
+    for (int i = 0; i <= 2 * s.nx; i += 2) in << id(i, j) << ",\n";
+  in << "*MATERIAL, NAME=C\n*ELASTIC\n" << s.E << ", " << s.nu << "\n*DENSITY\n" << s.rho << "\n";
+  in << "*SHELL SECTION, ELSET=SLAB, MATERIAL=C\n" << s.h << "\n";
+  in << "*BOUNDARY\nSUP, 3, 3\n" << id(0, 0) << ", 1, 2\n" << id(2 * s.nx, 0) << ", 2, 2\n";
+  in << "*STEP\n*FREQUENCY\n" << count << "\n*NODE PRINT, NSET=ALL\nU\n*END STEP\n";
+  std::ofstream(dir + "/slab.inp") << in.str();
+  if (std::system(("cd '" + dir + "' && ccx slab >ccx.log 2>&1").c_str()) != 0) return {};
+  std::ifstream dat(dir + "/slab.dat");
+  std::vector<Mode> modes;
+  std::string line;
+  bool table = false;
+  int block = -1;
+  double w = 0, plane = 0;
+  auto close_block = [&] {
+    if (block >= 0 && block < static_cast<int>(modes.size())) modes[block].vertical = w > plane;
+  };
+  while (std::getline(dat, line)) {
+    if (line.find("E I G E N V A L U E   O U T P U T") != std::string::npos) table = true;
+    if (line.find("displacements (vx,vy,vz)") != std::string::npos) {
+      close_block();
+      ++block, w = 0, plane = 0, table = false;
+      continue;
+    }
+    std::istringstream ls(line);
+    if (table) {
+      int n = 0;
+      double eig = 0, rad = 0, hz = 0, im = 0;
+      if (ls >> n >> eig >> rad >> hz >> im) modes.push_back({hz, false});
+      continue;
+    }
+    if (block >= 0) {
+      int n = 0;
+      double ux = 0, uy = 0, uz = 0;
+      if (ls >> n >> ux >> uy >> uz) {
+        w = std::max(w, std::abs(uz));
+        plane = std::max({plane, std::abs(ux), std::abs(uy)});
+      }
+    }
+  }
+  close_block();
+  return modes;
+}
+
+// The lowest `count` vertical frequencies (Hz) of the slab, from its lowest `solve` modes.
+inline std::vector<double> VerticalFrequencies(const Slab& s, int count, int solve,
+                                               const std::string& dir) {
+  std::vector<double> hz;
+  for (const Mode& m : Frequencies(s, solve, dir))
+    if (m.vertical && static_cast<int>(hz.size()) < count) hz.push_back(m.hz);
+  return hz;
+}
+
+}  // namespace ccx
