@@ -222,6 +222,15 @@ TEST_CASE(
   CHECK(b.exit_code == 2);
   CHECK(b.out.find("deck.skew_deg") != std::string::npos);
   bad["deck"]["skew_deg"] = 0;
+  // More modes than a coarse mesh has: refused, not answered with fewer.
+  bad["deck"]["mesh"] = {{"element_size", 10.0}};
+  bad["deck"]["modes"] = {{"count", 200}};
+  testutil::WriteJson(dir.File("d.json"), bad);
+  const auto d = Run(exe + " modes " + dir.File("d.json"));
+  CHECK(d.exit_code == 2);
+  CHECK(d.out.find("deck.modes.count") != std::string::npos);
+  bad["deck"].erase("mesh");
+  bad["deck"].erase("modes");
   bad["deck"]["slab"]["E"] = -1;
   testutil::WriteJson(dir.File("c.json"), bad);
   const auto e = Run(exe + " modes " + dir.File("c.json"));

@@ -166,6 +166,13 @@ void FeDeck::SolveModes() {
   if (sel.count <= 0 && !(sel.fmax_hz > 0))
     throw ConfigError("deck.modes", "a finite-element deck needs modes.count or modes.fmax_hz");
   const int n = free_count_;
+  // The solver finds at most n - 2 eigenpairs of n unknowns; asking for more is refused, not
+  // answered with fewer.
+  if (sel.count > n - 2)
+    throw ConfigError("deck.modes.count",
+                      std::to_string(sel.count) + " modes asked, the mesh has " +
+                          std::to_string(n) + " unknowns (at most " + std::to_string(n - 2) +
+                          " modes): give a smaller mesh.element_size");
   using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
   using BOp = Spectra::SparseSymMatProd<double>;
   // Shift-invert about sigma < 0 (K is positive definite: the supports hold every rigid motion):
