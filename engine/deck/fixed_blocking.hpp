@@ -7,7 +7,8 @@
 //
 // Invariant: every Eigen product of the engine runs with the cache sizes below, whatever CPU it
 // runs on; PinEigenBlocking() is called by the constructors of BeamBasis and TransverseBasis,
-// which every deck (RitzPlate) and static basis (StaticBasis) builds before its first product. A
+// which every deck (RitzPlate) and static basis (StaticBasis) builds before its first product,
+// and by the finite-element deck's (FeDeck) before its eigen-solve. A
 // sample's bits are then a function of its inputs and the binary (test_batch.cpp: "a sample's bits
 // do not depend on the CPU's cache sizes").
 #pragma once

@@ -11,6 +11,7 @@
 #include "bridgemc/config_error.hpp"
 #include "bridgemc/limits.hpp"
 #include "bridgemc/validation.hpp"
+#include "deck/fixed_blocking.hpp"
 
 namespace bridgemc::internal {
 
@@ -69,6 +70,9 @@ PlateSection Section(const DeckConfig& c, const std::vector<int>& per_span, int 
 }
 
 FeDeck::FeDeck(const DeckConfig& config) : config_(config) {
+  // deck.hpp's invariant 4: Spectra's dense steps (its restarts' products) block like every
+  // other Eigen product of the engine, whatever the CPU's caches.
+  PinEigenBlocking();
   std::vector<int> per_span;
   int across = 0;
   FeMeshDivisions(config_, &per_span, &across);
@@ -169,10 +173,10 @@ void FeDeck::SolveModes() {
   // The solver finds at most n - 2 eigenpairs of n unknowns; asking for more is refused, not
   // answered with fewer.
   if (sel.count > n - 2)
-    throw ConfigError("deck.modes.count",
-                      std::to_string(sel.count) + " modes asked, the mesh has " +
-                          std::to_string(n) + " unknowns (at most " + std::to_string(n - 2) +
-                          " modes): give a smaller mesh.element_size");
+    throw ConfigError("deck.modes.count", std::to_string(sel.count) +
+                                              " modes asked, the mesh has " + std::to_string(n) +
+                                              " unknowns (at most " + std::to_string(n - 2) +
+                                              " modes): give a smaller mesh.element_size");
   using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
   using BOp = Spectra::SparseSymMatProd<double>;
   // Shift-invert about sigma < 0 (K is positive definite: the supports hold every rigid motion):
