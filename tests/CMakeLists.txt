@@ -13,6 +13,7 @@ add_executable(bridgemc_tests
   test_deck_levy.cpp
   test_deck_paper.cpp
   test_fe_deck.cpp
+  test_rayleigh_damping.cpp
   test_accuracy_defaults.cpp
   test_config.cpp
   test_cli.cpp

@@ -152,6 +152,18 @@ def case_cases(work):
             f = write(os.path.join(work, name + ".json"), None, substituted(base, path, value))
             cases.append(Case("case fields", "%s = %s" % (".".join(map(str, path)), label),
                               ["simulate", f, "--json"], {0, 1, 2}, untouched=[f]))
+    # Rayleigh damping in place of the modal ratio: its four numbers.
+    ray = paper()
+    del ray["deck"]["damping_ratio"]
+    ray["deck"]["rayleigh_damping"] = {"f1_hz": 4.0, "zeta1": 0.02, "f2_hz": 40.0, "zeta2": 0.02}
+    for path in numeric_paths(ray):
+        if path[:2] != ["deck", "rayleigh_damping"]:
+            continue
+        for label, value in HOSTILE:
+            name = "case_%s_%s" % ("_".join(map(str, path)), label.replace(" ", "_"))
+            f = write(os.path.join(work, name + ".json"), None, substituted(ray, path, value))
+            cases.append(Case("case fields", "%s = %s" % (".".join(map(str, path)), label),
+                              ["simulate", f, "--json"], {0, 1, 2}, untouched=[f]))
     return cases
 
 

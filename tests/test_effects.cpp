@@ -252,10 +252,10 @@ class EquilibriumObserver : public StepObserver {
   void Begin(long, int, int contacts) override { nc_ = contacts; }
   void Modes(const double*, const double* qd, const double* qdd) override {
     inertia_ = damping_ = 0;
-    const double xi = crossing_.deck().config().damping_ratio;
     for (std::size_t n = 0; n < m_.size(); ++n) {
+      const double w = crossing_.deck().omega()(static_cast<int>(n));
       inertia_ += m_[n] * qdd[n];
-      damping_ += m_[n] * 2 * xi * crossing_.deck().omega()(static_cast<int>(n)) * qd[n];
+      damping_ += m_[n] * 2 * crossing_.deck().config().DampingRatio(w) * w * qd[n];
     }
   }
   void Step(double, double front, const double* out, const double* P) override {

@@ -92,10 +92,9 @@ void LoadTerms(const Deck& deck, const EffectFunctionals& functionals, CrossingT
 
 // 5. The deck's modal step: per mode the Newmark step's diagonal and its predictors.
 void ModalStep(const Deck& deck, CrossingTables* t) {
-  const double xi = deck.config().damping_ratio;
   for (int n = 0; n < t->nm; ++n) {
     const double w = deck.omega()(n);
-    const double c = 2 * xi * w;
+    const double c = 2 * deck.config().DampingRatio(w) * w;
     const double inv = 1 / (w * w + t->a1 * c + t->a0);
     t->omega2.push_back(w * w);
     t->inv_d.push_back(inv);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 #include "bridgemc/config_error.hpp"
@@ -22,6 +23,38 @@ constexpr EnumName<DeckModel> kDeckModels[] = {{DeckModel::kRitzPlate, "ritz_pla
 std::string DeckModelName(DeckModel m) { return NameIn(kDeckModels, m); }
 DeckModel DeckModelFromName(const std::string& name, const std::string& field) {
   return ParseIn(kDeckModels, name, field);
+}
+
+double RayleighDamping::Alpha() const {
+  const double w1 = 2 * std::numbers::pi * f1_hz, w2 = 2 * std::numbers::pi * f2_hz;
+  return 2 * w1 * w2 * (zeta1 * w2 - zeta2 * w1) / (w2 * w2 - w1 * w1);
+}
+
+double RayleighDamping::Beta() const {
+  const double w1 = 2 * std::numbers::pi * f1_hz, w2 = 2 * std::numbers::pi * f2_hz;
+  return 2 * (zeta2 * w2 - zeta1 * w1) / (w2 * w2 - w1 * w1);
+}
+
+bool RayleighDamping::IsValid(std::string* error) const {
+  if (!given) return true;
+  const std::string f = "deck.rayleigh_damping";
+  if (!Positive(f1_hz)) return Fail(error, f + ".f1_hz: must be > 0");
+  if (!AtMost(error, f + ".f1_hz", f1_hz, lim::kMaxFmaxHz, "Hz")) return false;
+  if (!Positive(f2_hz) || !(f2_hz > f1_hz))
+    return Fail(error, f + ".f2_hz: must be > f1_hz (" + Num(f1_hz) + " Hz), got " + Num(f2_hz));
+  if (!AtMost(error, f + ".f2_hz", f2_hz, lim::kMaxFmaxHz, "Hz")) return false;
+  for (const auto& [name, z] : {std::pair{".zeta1", zeta1}, std::pair{".zeta2", zeta2}})
+    if (!std::isfinite(z) || z < 0 || z >= 1) return Fail(error, f + name + ": must be in [0, 1)");
+  // alpha, beta >= 0: no mode gets a negative ratio (zeta2 / zeta1 within [f1 / f2, f2 / f1]).
+  if (zeta1 * f2_hz < zeta2 * f1_hz)
+    return Fail(error, f + ".zeta2: at most zeta1 f2 / f1 = " + Num(zeta1 * f2_hz / f1_hz) +
+                           " (beyond, alpha < 0 and the lowest modes get a negative ratio), got " +
+                           Num(zeta2));
+  if (zeta2 * f2_hz < zeta1 * f1_hz)
+    return Fail(error, f + ".zeta2: at least zeta1 f1 / f2 = " + Num(zeta1 * f1_hz / f2_hz) +
+                           " (below, beta < 0 and the highest modes get a negative ratio), got " +
+                           Num(zeta2));
+  return true;
 }
 
 bool FiniteElementSlab::IsValid(std::string* error) const {
@@ -112,6 +145,7 @@ bool DeckConfig::IsValid(std::string* error) const {
     return false;
   if (!std::isfinite(damping_ratio) || damping_ratio < 0 || damping_ratio >= 1)
     return Fail(error, "deck.damping_ratio: must be in [0, 1)");
+  if (!rayleigh.IsValid(error)) return false;
   std::string sub;
   if (!modes.IsValid(&sub)) return Fail(error, "deck." + sub);
   // A finite-element slab of one material: its rigidities follow from it (ReadDeckConfig).
@@ -172,6 +206,22 @@ void ReadModes(ObjectReader r, ModeSelection* m) {
   r.Finish();
 }
 
+// The deck's damping: a modal ratio for every mode, or Rayleigh damping by two frequencies.
+void ReadDamping(ObjectReader& r, DeckConfig* d) {
+  if (r.Has("damping_ratio") && r.Has("rayleigh_damping"))
+    throw ConfigError(r.Path("rayleigh_damping"),
+                      "give either damping_ratio (every mode's) or rayleigh_damping, not both");
+  r.Optional("damping_ratio", &d->damping_ratio);
+  if (!r.Has("rayleigh_damping")) return;
+  ObjectReader k = r.Object("rayleigh_damping");
+  d->rayleigh.given = true;
+  d->rayleigh.f1_hz = k.Number("f1_hz");
+  d->rayleigh.zeta1 = k.Number("zeta1");
+  d->rayleigh.f2_hz = k.Number("f2_hz");
+  d->rayleigh.zeta2 = k.Number("zeta2");
+  k.Finish();
+}
+
 void ReadBasis(ObjectReader r, RitzBasis* b) {
   r.Optional("beam_modes", &b->beam_modes);
   r.Optional("transverse_terms", &b->transverse_terms);
@@ -222,7 +272,7 @@ void ReadFiniteElementDeck(ObjectReader& r, DeckConfig* d) {
     if (r.Has("shear_rigidity") && !(d->fe.shear_rigidity > 0))
       throw ConfigError(r.Path("shear_rigidity"), "must be > 0 (or absent: no shear deformation)");
   }
-  r.Optional("damping_ratio", &d->damping_ratio);
+  ReadDamping(r, d);
   if (r.Has("modes")) ReadModes(r.Object("modes"), &d->modes);
   if (r.Has("mesh")) {
     ObjectReader m = r.Object("mesh");
@@ -253,7 +303,7 @@ DeckConfig ReadDeckConfig(const Json& json, const std::string& path) {
   d.D_y = r.Number("D_y");
   d.D_xy = r.Number("D_xy");
   d.nu_xy = r.Number("nu_xy");
-  r.Optional("damping_ratio", &d.damping_ratio);
+  ReadDamping(r, &d);
   if (r.Has("modes")) ReadModes(r.Object("modes"), &d.modes);
   if (r.Has("basis")) ReadBasis(r.Object("basis"), &d.basis);
   r.Finish();

@@ -114,7 +114,8 @@ nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const Ca
   j["settings"] = {
       {"dt_s", config.solver.dt},
       {"modes", runner.modes()->count()},
-      {"damping_ratio", config.deck.damping_ratio},
+      {"damping_ratio",
+       config.deck.rayleigh.given ? Json(nullptr) : Json(config.deck.damping_ratio)},
       {"road_terms", runner.terms()},
       {"road_period_m", runner.period()},
       {"road_seed", config.road.seed},
@@ -127,6 +128,15 @@ nlohmann::json RunJson(const RunSummary& run, const CaseConfig& config, const Ca
       {"accuracy", SettingsJson(runner.accuracy(), runner.modes()->count(),
                                 runner.modes()->frequencies_hz()(runner.modes()->count() - 1),
                                 config.solver.dt)}};
+  if (config.deck.rayleigh.given) {
+    const RayleighDamping& r = config.deck.rayleigh;
+    Json modes = Json::array();
+    for (int n = 0; n < runner.modes()->count(); ++n)
+      modes.push_back(r.RatioAt(runner.modes()->omega()(n)));
+    j["settings"]["rayleigh_damping"] = {
+        {"f1_hz", r.f1_hz},         {"zeta1", r.zeta1},   {"f2_hz", r.f2_hz},    {"zeta2", r.zeta2},
+        {"alpha_per_s", r.Alpha()}, {"beta_s", r.Beta()}, {"mode_ratios", modes}};
+  }
   if (config.road.measured()) j["settings"]["road_profile"] = MeasuredProfileJson(config, runner);
   return j;
 }

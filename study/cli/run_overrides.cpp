@@ -60,7 +60,14 @@ RunChoice ApplyRunOptions(const po::variables_map& vm, CaseConfig* c) {
     c->solver.dt = vm["dt"].as<double>();
     if (!(c->solver.dt > 0)) throw UsageError("--dt: must be > 0");
   }
-  if (vm.count("damping")) c->deck.damping_ratio = vm["damping"].as<double>();
+  if (vm.count("damping")) {
+    // A modal ratio would be ignored beside the deck's Rayleigh damping: refused, not dropped.
+    if (c->deck.rayleigh.given)
+      throw UsageError(
+          "--damping: the deck's damping is Rayleigh damping (deck.rayleigh_damping); "
+          "edit its ratios there, or replace it by deck.damping_ratio");
+    c->deck.damping_ratio = vm["damping"].as<double>();
+  }
   if (vm.count("ar")) {
     c->road.A_r = vm["ar"].as<double>();
     c->road.iso_class.clear();

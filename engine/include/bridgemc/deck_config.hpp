@@ -65,6 +65,18 @@ struct FiniteElementSlab {
   bool IsValid(std::string* error) const;
 };
 
+// Rayleigh damping, C = alpha M + beta K, given by two frequencies and the damping ratios there:
+// xi(omega) = alpha / (2 omega) + beta omega / 2 through (f1_hz, zeta1) and (f2_hz, zeta2). It is
+// diagonal in the undamped modes, so each mode gets its own ratio xi(omega_n).
+struct RayleighDamping {
+  bool given = false;
+  double f1_hz = 0, zeta1 = 0, f2_hz = 0, zeta2 = 0;
+  double Alpha() const;  // 1/s
+  double Beta() const;   // s
+  double RatioAt(double omega) const { return Alpha() / (2 * omega) + Beta() * omega / 2; }
+  bool IsValid(std::string* error) const;
+};
+
 struct DeckConfig {
   DeckModel model = DeckModel::kRitzPlate;
   // Span lengths l_1..l_n (m), entrance to exit.
@@ -83,8 +95,14 @@ struct DeckConfig {
   double D_xy = 1.14e8;
   // Poisson ratio nu_xy; H = nu_xy D_y + 2 D_xy.
   double nu_xy = 0.3;
-  // Modal damping ratio, the same for every mode (the paper gives none).
+  // Modal damping ratio, the same for every mode (the paper gives none), unless Rayleigh damping
+  // is given instead.
   double damping_ratio = 0.02;
+  RayleighDamping rayleigh;
+  // The damping ratio of the mode of circular frequency omega: the one owner of the rule.
+  double DampingRatio(double omega) const {
+    return rayleigh.given ? rayleigh.RatioAt(omega) : damping_ratio;
+  }
   ModeSelection modes;
   RitzBasis basis;
   // model kFiniteElement: the slab and its mesh (the Ritz plate's thickness, density, D_x, D_y,
