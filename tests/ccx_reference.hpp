@@ -3,10 +3,10 @@
 // its 8-node shear-deformable shells (S8R, which CalculiX expands to 20-node bricks through the
 // thickness: three-dimensional elasticity, not a plate theory). Nothing of the engine is used.
 //
-// The slab: span a along x between two support lines skewed by `skew_deg` (each through (0, 0)
-// and (a, 0), at the angle to the y axis), width b, free long edges; w = 0 along the support
-// lines (a hinge: the shells' rotations are free), in plan a statically determinate restraint
-// (u, v at one corner, v at the next) so that no in-plane force arises.
+// The slab: spans along x between support lines skewed by `skew_deg` (each through (X_k, 0), at
+// the angle to the y axis), width b, free long edges, each span's own thickness; w = 0 along the
+// support lines (a hinge: the shells' rotations are free), in plan a statically determinate
+// restraint (u, v at one corner, v at the next) so that no in-plane force arises.
 #pragma once
 
 #include <cmath>
@@ -20,8 +20,9 @@
 namespace ccx {
 
 struct Slab {
-  double a = 20, b = 10, h = 0.6, skew_deg = 0, E = 30e9, nu = 0.2, rho = 2500;
-  int nx = 40, ny = 20;  // S8R elements along and across
+  std::vector<double> spans = {20.0}, h = {0.6};  // per span: length (m), thickness (m)
+  double b = 10, skew_deg = 0, E = 30e9, nu = 0.2, rho = 2500;
+  int nx = 40, ny = 20;  // S8R elements along each span, and across
 };
 
 struct Mode {
@@ -35,36 +36,48 @@ inline bool Available() { return std::system("command -v ccx >/dev/null 2>&1") =
 // its own); empty if CalculiX failed.
 inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string& dir) {
   const double t = std::tan(s.skew_deg * std::numbers::pi / 180);
-  const int cols = 2 * s.nx + 1;
+  const int spans = static_cast<int>(s.spans.size()), along = s.nx * spans;
+  const int cols = 2 * along + 1;
+  // x at y = 0 of node column i (2 per element).
+  auto column_x = [&](int i) {
+    const int k = std::min(i / (2 * s.nx), spans - 1);
+    double x0 = 0;
+    for (int q = 0; q < k; ++q) x0 += s.spans[q];
+    return x0 + s.spans[k] * (i - 2 * s.nx * k) / (2.0 * s.nx);
+  };
   auto id = [&](int i, int j) { return j * cols + i + 1; };
   std::ostringstream in;
   in.precision(12);
   in << "*NODE\n";
   for (int j = 0; j <= 2 * s.ny; ++j) {
-    for (int i = 0; i <= 2 * s.nx; ++i) {
+    for (int i = 0; i <= 2 * along; ++i) {
       if (i % 2 == 1 && j % 2 == 1) continue;  // no node at an element's centre
-      const double y = s.b * j / (2 * s.ny), x = s.a * i / (2 * s.nx) + y * t;
+      const double y = s.b * j / (2 * s.ny), x = column_x(i) + y * t;
       in << id(i, j) << ", " << x << ", " << y << ", 0\n";
     }
   }
-  in << "*ELEMENT, TYPE=S8R, ELSET=SLAB\n";
   int e = 1;
-  for (int bj = 0; bj < s.ny; ++bj) {
-    for (int bi = 0; bi < s.nx; ++bi) {
-      const int i = 2 * bi, j = 2 * bj;
-      in << e++ << ", " << id(i, j) << ", " << id(i + 2, j) << ", " << id(i + 2, j + 2) << ", "
-         << id(i, j + 2) << ", " << id(i + 1, j) << ", " << id(i + 2, j + 1) << ", "
-         << id(i + 1, j + 2) << ", " << id(i, j + 1) << "\n";
+  for (int k = 0; k < spans; ++k) {
+    in << "*ELEMENT, TYPE=S8R, ELSET=SPAN" << k << "\n";
+    for (int bj = 0; bj < s.ny; ++bj) {
+      for (int bi = k * s.nx; bi < (k + 1) * s.nx; ++bi) {
+        const int i = 2 * bi, j = 2 * bj;
+        in << e++ << ", " << id(i, j) << ", " << id(i + 2, j) << ", " << id(i + 2, j + 2) << ", "
+           << id(i, j + 2) << ", " << id(i + 1, j) << ", " << id(i + 2, j + 1) << ", "
+           << id(i + 1, j + 2) << ", " << id(i, j + 1) << "\n";
+      }
     }
   }
   in << "*NSET, NSET=SUP\n";
-  for (int j = 0; j <= 2 * s.ny; ++j) in << id(0, j) << ",\n" << id(2 * s.nx, j) << ",\n";
+  for (int k = 0; k <= spans; ++k)
+    for (int j = 0; j <= 2 * s.ny; ++j) in << id(2 * s.nx * k, j) << ",\n";
   in << "*NSET, NSET=ALL\n";
   for (int j = 0; j <= 2 * s.ny; j += 2)
-    for (int i = 0; i <= 2 * s.nx; i += 2) in << id(i, j) << ",\n";
+    for (int i = 0; i <= 2 * along; i += 2) in << id(i, j) << ",\n";
   in << "*MATERIAL, NAME=C\n*ELASTIC\n" << s.E << ", " << s.nu << "\n*DENSITY\n" << s.rho << "\n";
-  in << "*SHELL SECTION, ELSET=SLAB, MATERIAL=C\n" << s.h << "\n";
-  in << "*BOUNDARY\nSUP, 3, 3\n" << id(0, 0) << ", 1, 2\n" << id(2 * s.nx, 0) << ", 2, 2\n";
+  for (int k = 0; k < spans; ++k)
+    in << "*SHELL SECTION, ELSET=SPAN" << k << ", MATERIAL=C\n" << s.h[k] << "\n";
+  in << "*BOUNDARY\nSUP, 3, 3\n" << id(0, 0) << ", 1, 2\n" << id(2 * along, 0) << ", 2, 2\n";
   in << "*STEP\n*FREQUENCY\n" << count << "\n*NODE PRINT, NSET=ALL\nU\n*END STEP\n";
   std::ofstream(dir + "/slab.inp") << in.str();
   if (std::system(("cd '" + dir + "' && ccx slab >ccx.log 2>&1").c_str()) != 0) return {};

@@ -24,10 +24,9 @@ DeckConfig Slab(double span, double width, double h, double skew_deg, double ele
   c.model = DeckModel::kFiniteElement;
   c.spans = {span};
   c.width = width;
-  c.fe.thickness = h;
-  c.fe.E = 30e9;
-  c.fe.nu = 0.2;
-  c.fe.density = 2500;
+  SlabSection slab;
+  slab.thickness = h, slab.E = 30e9, slab.nu = 0.2, slab.density = 2500;
+  c.fe.slabs = {slab};
   c.fe.skew_deg = skew_deg;
   c.fe.element_size = element_size;
   c.modes.count = modes;
@@ -93,6 +92,42 @@ TEST_CASE(
       CHECK(std::abs(f / ref[i] - 1) < (i < 4 ? 0.01 : 0.02));
     }
   }
+}
+
+TEST_CASE(
+    "finite-element deck: a continuous slab whose spans differ in thickness has CalculiX's "
+    "frequencies, and not those of a uniform one",
+    "[physics]") {
+  // Two spans of 20 m, 10 m wide, 0.6 and 0.9 m thick ("slab" as an array, one per span),
+  // continuous over the middle support line, against S8R shells with a section per span (40 x 20
+  // a span). Measured: see the INFO lines; tolerance 1 %. The uniform 0.6 m slab is > 5 % off in
+  // its lowest mode, so the comparison tells the sections apart.
+  testutil::TempDir dir;
+  ccx::Slab s;
+  s.spans = {20.0, 20.0}, s.h = {0.6, 0.9};
+  const std::vector<double> ref = ccx::VerticalFrequencies(s, 6, 14, dir.File(""));
+  REQUIRE(ref.size() == 6);
+  nlohmann::json j = nlohmann::json::parse(
+      std::ifstream(testutil::Source("examples/decks/rect_slab.json")))["deck"];
+  j["spans"] = {20.0, 20.0};
+  j["slab"] = nlohmann::json::array({j["slab"], j["slab"]});
+  j["slab"][1]["thickness"] = 0.9;
+  j["modes"] = {{"count", 6}};
+  const FeDeck deck(ReadDeckConfig(j));
+  CHECK(deck.section(1).mass == Approx(2500 * 0.9));
+  for (int i = 0; i < 6; ++i) {
+    const double f = deck.frequencies_hz()(i);
+    INFO("mode " << i + 1 << ": FE " << f << " Hz, CalculiX " << ref[i] << " Hz, "
+                 << 100 * (f / ref[i] - 1) << " %");
+    CHECK(std::abs(f / ref[i] - 1) < 0.01);
+  }
+  j["slab"] = j["slab"][0];
+  const FeDeck uniform(ReadDeckConfig(j));
+  INFO("uniform 0.6 m slab, mode 1: " << uniform.frequencies_hz()(0) << " Hz");
+  CHECK(std::abs(uniform.frequencies_hz()(0) / ref[0] - 1) > 0.05);
+  // An array of the wrong length is refused by name.
+  j["slab"] = nlohmann::json::array({j["slab"]});
+  CHECK_THROWS_WITH(ReadDeckConfig(j), Catch::Contains("deck.slab") && Catch::Contains("2 spans"));
 }
 
 TEST_CASE(

@@ -57,7 +57,26 @@ bool RayleighDamping::IsValid(std::string* error) const {
   return true;
 }
 
-bool FiniteElementSlab::IsValid(std::string* error) const {
+bool SlabSection::IsValid(const std::string& f, std::string* error) const {
+  if (!Positive(thickness)) return Fail(error, f + ".thickness: must be > 0");
+  if (!AtLeast(error, f + ".thickness", thickness, lim::kMinThickness, "m") ||
+      !AtMost(error, f + ".thickness", thickness, lim::kMaxThickness, "m"))
+    return false;
+  if (!Positive(E)) return Fail(error, f + ".E: must be > 0");
+  if (!AtLeast(error, f + ".E", E, lim::kMinModulus, "Pa") ||
+      !AtMost(error, f + ".E", E, lim::kMaxModulus, "Pa"))
+    return false;
+  if (!std::isfinite(nu) || nu < 0 || nu >= 0.5) return Fail(error, f + ".nu: must be in [0, 0.5)");
+  if (!Positive(density)) return Fail(error, f + ".density: must be > 0");
+  if (!AtLeast(error, f + ".density", density, lim::kMinDensity, "kg/m^3") ||
+      !AtMost(error, f + ".density", density, lim::kMaxDensity, "kg/m^3"))
+    return false;
+  if (!std::isfinite(shear_factor) || !(shear_factor > 0) || shear_factor > 1)
+    return Fail(error, f + ".shear_factor: must be in (0, 1]");
+  return true;
+}
+
+bool FiniteElementSlab::IsValid(std::size_t spans, std::string* error) const {
   if (!std::isfinite(skew_deg) || std::abs(skew_deg) >= lim::kMaxSkewDeg)
     return Fail(error, "deck.skew_deg: must be in (-" + Num(lim::kMaxSkewDeg) + ", " +
                            Num(lim::kMaxSkewDeg) + ") degrees, got " + Num(skew_deg));
@@ -70,22 +89,14 @@ bool FiniteElementSlab::IsValid(std::string* error) const {
       return false;
     return true;
   }
-  if (!Positive(thickness)) return Fail(error, "deck.slab.thickness: must be > 0");
-  if (!AtLeast(error, "deck.slab.thickness", thickness, lim::kMinThickness, "m") ||
-      !AtMost(error, "deck.slab.thickness", thickness, lim::kMaxThickness, "m"))
-    return false;
-  if (!Positive(E)) return Fail(error, "deck.slab.E: must be > 0");
-  if (!AtLeast(error, "deck.slab.E", E, lim::kMinModulus, "Pa") ||
-      !AtMost(error, "deck.slab.E", E, lim::kMaxModulus, "Pa"))
-    return false;
-  if (!std::isfinite(nu) || nu < 0 || nu >= 0.5)
-    return Fail(error, "deck.slab.nu: must be in [0, 0.5)");
-  if (!Positive(density)) return Fail(error, "deck.slab.density: must be > 0");
-  if (!AtLeast(error, "deck.slab.density", density, lim::kMinDensity, "kg/m^3") ||
-      !AtMost(error, "deck.slab.density", density, lim::kMaxDensity, "kg/m^3"))
-    return false;
-  if (!std::isfinite(shear_factor) || !(shear_factor > 0) || shear_factor > 1)
-    return Fail(error, "deck.slab.shear_factor: must be in (0, 1]");
+  if (per_span && slabs.size() != spans)
+    return Fail(error, "deck.slab: an array of " + std::to_string(slabs.size()) +
+                           " slabs, the deck has " + std::to_string(spans) +
+                           " spans (give one slab per span, or one object for all)");
+  if (slabs.empty()) return Fail(error, "deck.slab: missing");
+  for (std::size_t k = 0; k < slabs.size(); ++k)
+    if (!slabs[k].IsValid(per_span ? "deck.slab[" + std::to_string(k) + "]" : "deck.slab", error))
+      return false;
   return true;
 }
 
@@ -150,7 +161,7 @@ bool DeckConfig::IsValid(std::string* error) const {
   if (!modes.IsValid(&sub)) return Fail(error, "deck." + sub);
   // A finite-element slab of one material: its rigidities follow from it (ReadDeckConfig).
   if (model == DeckModel::kFiniteElement) {
-    if (!fe.IsValid(error)) return false;
+    if (!fe.IsValid(spans.size(), error)) return false;
     if (fe.from_material) return true;
   }
   if (!Positive(thickness)) return Fail(error, "deck.thickness: must be > 0");
@@ -248,16 +259,33 @@ void ReadFiniteElementDeck(ObjectReader& r, DeckConfig* d) {
         throw ConfigError(r.Path(key),
                           "give either a slab (its material) or the plate's "
                           "rigidities, not both");
-    ObjectReader s = r.Object("slab");
-    d->fe.thickness = s.Number("thickness");
-    d->fe.E = s.Number("E");
-    s.Optional("nu", &d->fe.nu);
-    d->fe.density = s.Number("density");
-    s.Optional("shear_factor", &d->fe.shear_factor);
-    s.Finish();
-    const double h = d->fe.thickness, nu = d->fe.nu;
-    const double D = d->fe.E * h * h * h / (12 * (1 - nu * nu));
-    d->thickness = h, d->density = d->fe.density;
+    auto read = [](ObjectReader s) {
+      SlabSection slab;
+      slab.thickness = s.Number("thickness");
+      slab.E = s.Number("E");
+      s.Optional("nu", &slab.nu);
+      slab.density = s.Number("density");
+      s.Optional("shear_factor", &slab.shear_factor);
+      s.Finish();
+      return slab;
+    };
+    const Json& given = r.Raw("slab");
+    if (given.is_array()) {
+      if (given.empty())
+        throw ConfigError(r.Path("slab"), "an empty array: give one slab per span (or one object)");
+      d->fe.per_span = true;
+      for (std::size_t k = 0; k < given.size(); ++k)
+        d->fe.slabs.push_back(read(ObjectReader(given[k], IndexPath(r.Path("slab"), k))));
+    } else {
+      d->fe.slabs.push_back(read(r.Object("slab")));
+    }
+    if (!d->fe.per_span)
+      d->fe.slabs.resize(std::max<std::size_t>(1, d->spans.size()), d->fe.slabs[0]);
+    // For what reads the plate's fields (its mass per area): the first span's slab.
+    const SlabSection& first = d->fe.slabs[0];
+    const double h = first.thickness, nu = first.nu;
+    const double D = first.E * h * h * h / (12 * (1 - nu * nu));
+    d->thickness = h, d->density = first.density;
     d->D_x = d->D_y = D, d->D_xy = D * (1 - nu) / 2, d->nu_xy = nu;
   } else {
     // An orthotropic plate by its rigidities, as the Ritz plate takes it.

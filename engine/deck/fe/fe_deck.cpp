@@ -48,9 +48,11 @@ void FeMeshDivisions(const DeckConfig& config, std::vector<int>* per_span, int* 
 
 namespace bridgemc::internal {
 
-PlateSection Section(const DeckConfig& c, const std::vector<int>& per_span, int across) {
-  if (c.fe.from_material)
-    return IsotropicSlab(c.fe.E, c.fe.nu, c.fe.thickness, c.fe.density, c.fe.shear_factor);
+PlateSection Section(const DeckConfig& c, int span, const std::vector<int>& per_span, int across) {
+  if (c.fe.from_material) {
+    const SlabSection& s = c.fe.slabs[static_cast<std::size_t>(span)];
+    return IsotropicSlab(s.E, s.nu, s.thickness, s.density, s.shear_factor);
+  }
   PlateSection p;
   p.Db << c.D_x, c.nu_xy * c.D_y, 0, c.nu_xy * c.D_y, c.D_y, 0, 0, 0, c.D_xy;
   double shear = c.fe.shear_rigidity;
@@ -82,7 +84,12 @@ FeDeck::FeDeck(const DeckConfig& config) : config_(config) {
                       "the mesh would have " + std::to_string(mesh_.nodes()) +
                           " nodes, must be <= " + std::to_string(limits::kMaxFeNodes) +
                           " (give a larger element_size)");
-  section_ = Section(config_, per_span, across);
+  for (std::size_t k = 0; k < config_.spans.size(); ++k)
+    sections_.push_back(Section(config_, static_cast<int>(k), per_span, across));
+  // Each element column's span.
+  for (std::size_t k = 0; k + 1 < mesh_.support_column.size(); ++k)
+    for (int i = mesh_.support_column[k]; i < mesh_.support_column[k + 1]; ++i)
+      span_of_column_.push_back(static_cast<int>(k));
   Assemble();
   SolveModes();
 }
@@ -111,7 +118,7 @@ void FeDeck::Assemble() {
     int nodes[4];
     mesh_.ElementNodes(e, nodes);
     Eigen::Matrix<double, 12, 12> Ke, Me;
-    Mitc4Matrices(x, y, section_, &Ke, &Me);
+    Mitc4Matrices(x, y, sections_[span_of_column_[e % (mesh_.columns() - 1)]], &Ke, &Me);
     // The largest element eigenvalue bounds the assembled problem's (the element eigenvalue
     // theorem): the condition's numerator.
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> ge(

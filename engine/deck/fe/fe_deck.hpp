@@ -35,9 +35,10 @@
 
 namespace bridgemc::internal {
 
-// The plate section of a deck (its slab's material, or its rigidities), on the mesh of
-// `per_span` x `across` elements (invariant 5).
-PlateSection Section(const DeckConfig& config, const std::vector<int>& per_span, int across);
+// The plate section of span `span` of a deck (its slab's material, or its rigidities), on the
+// mesh of `per_span` x `across` elements (invariant 5).
+PlateSection Section(const DeckConfig& config, int span, const std::vector<int>& per_span,
+                     int across);
 
 class FeDeck final : public DeckModes {
  public:
@@ -60,7 +61,8 @@ class FeDeck final : public DeckModes {
   double LineStart(double y) const override { return y * mesh_.tan_skew; }
 
   const PlateMesh& mesh() const { return mesh_; }
-  const PlateSection& section() const { return section_; }
+  // The plate section of span k (every element of the span has it).
+  const PlateSection& section(int span) const { return sections_[static_cast<std::size_t>(span)]; }
   // DOF d of node n: 3 n + d (w, bx, by); free_index()[dof] its index among the unconstrained,
   // or -1.
   static constexpr int kPerNode = 3;
@@ -96,7 +98,8 @@ class FeDeck final : public DeckModes {
 
   DeckConfig config_;
   PlateMesh mesh_;
-  PlateSection section_;
+  std::vector<PlateSection> sections_;  // per span
+  std::vector<int> span_of_column_;     // per element column
   std::vector<int> free_;
   // Per support line: its nodes' w DOFs (held); the full stiffness's rows of them (for
   // SupportForces).

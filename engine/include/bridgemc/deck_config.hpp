@@ -41,10 +41,19 @@ enum class DeckModel { kRitzPlate, kFiniteElement };
 std::string DeckModelName(DeckModel m);
 DeckModel DeckModelFromName(const std::string& name, const std::string& field);
 
+// One span's slab of a finite-element deck: thickness (m), Young's modulus (Pa), Poisson's ratio,
+// density (kg/m^3), and the Reissner-Mindlin plate's transverse shear correction factor.
+struct SlabSection {
+  double thickness = 0.0, E = 0.0, nu = 0.2, density = 0.0;
+  double shear_factor = 5.0 / 6.0;
+  // `field`: "deck.slab" or "deck.slab[k]", for the messages.
+  bool IsValid(const std::string& field, std::string* error) const;
+};
+
 // A finite-element deck's slab and mesh (deck.model "finite_element"): an isotropic solid slab
-// ("slab": its material) or an orthotropic plate by its rigidities (DeckConfig's thickness,
-// density, D_x, D_y, D_xy, nu_xy, as the Ritz plate takes them), the support lines skewed by one
-// angle.
+// ("slab": its material, the same for every span or one per span) or an orthotropic plate by its
+// rigidities (DeckConfig's thickness, density, D_x, D_y, D_xy, nu_xy, as the Ritz plate takes
+// them), the support lines skewed by one angle.
 struct FiniteElementSlab {
   // The slab given by its material (true), or the plate by its rigidities (false).
   bool from_material = true;
@@ -55,14 +64,15 @@ struct FiniteElementSlab {
   // The angle every support line makes with the y axis (degrees, 0: square supports): support k
   // runs through (X_k + y tan(skew), y); the spans are measured along x.
   double skew_deg = 0.0;
-  // The slab: thickness (m), Young's modulus (Pa), Poisson's ratio, density (kg/m^3).
-  double thickness = 0.0, E = 0.0, nu = 0.2, density = 0.0;
-  // The transverse shear correction factor of the Reissner-Mindlin plate.
-  double shear_factor = 5.0 / 6.0;
+  // The slab of every span, in span order (from_material; "slab" as one object gives every span
+  // the same); per_span: it was given as an array, one per span.
+  std::vector<SlabSection> slabs;
+  bool per_span = false;
   // Target element edge (m); 0: the default (fe_deck.hpp: min(span / 60, width / 30)).
   double element_size = 0.0;
 
-  bool IsValid(std::string* error) const;
+  // `spans`: the deck's span count (an array of slabs holds one per span).
+  bool IsValid(std::size_t spans, std::string* error) const;
 };
 
 // Rayleigh damping, C = alpha M + beta K, given by two frequencies and the damping ratios there:
