@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -32,9 +33,9 @@ struct Mode {
 
 inline bool Available() { return std::system("command -v ccx >/dev/null 2>&1") == 0; }
 
-// The slab's lowest `count` modes (vertical and in-plane alike), solved in `dir` (a folder of
-// its own); empty if CalculiX failed.
-inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string& dir) {
+// The slab's mesh, material, sections and supports in CalculiX's input format (everything but
+// the step); `id` numbers node (i, j) of the (2 nx spans + 1) x (2 ny + 1) node grid.
+inline std::string SlabInput(const Slab& s) {
   const double t = std::tan(s.skew_deg * std::numbers::pi / 180);
   const int spans = static_cast<int>(s.spans.size()), along = s.nx * spans;
   const int cols = 2 * along + 1;
@@ -78,7 +79,19 @@ inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string
   for (int k = 0; k < spans; ++k)
     in << "*SHELL SECTION, ELSET=SPAN" << k << ", MATERIAL=C\n" << s.h[k] << "\n";
   in << "*BOUNDARY\nSUP, 3, 3\n" << id(0, 0) << ", 1, 2\n" << id(2 * along, 0) << ", 2, 2\n";
-  in << "*STEP\n*FREQUENCY\n" << count << "\n*NODE PRINT, NSET=ALL\nU\n*END STEP\n";
+  return in.str();
+}
+
+// Node (i, j) of the slab's grid: column i (2 per element along), row j (2 per element across).
+inline int NodeId(const Slab& s, int i, int j) {
+  return j * (2 * s.nx * static_cast<int>(s.spans.size()) + 1) + i + 1;
+}
+
+// The slab's lowest `count` modes (vertical and in-plane alike), solved in `dir` (a folder of
+// its own); empty if CalculiX failed.
+inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string& dir) {
+  std::ostringstream in;
+  in << SlabInput(s) << "*STEP\n*FREQUENCY\n" << count << "\n*NODE PRINT, NSET=ALL\nU\n*END STEP\n";
   std::ofstream(dir + "/slab.inp") << in.str();
   if (std::system(("cd '" + dir + "' && ccx slab >ccx.log 2>&1").c_str()) != 0) return {};
   std::ifstream dat(dir + "/slab.dat");
@@ -115,6 +128,40 @@ inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string
   }
   close_block();
   return modes;
+}
+
+// The static deflections w (m, up) at grid nodes `at` (i, j) under a downward force P (N) at grid
+// node `load` (i, j); empty if CalculiX failed.
+inline std::vector<double> StaticDeflections(const Slab& s, std::pair<int, int> load, double P,
+                                             const std::vector<std::pair<int, int>>& at,
+                                             const std::string& dir) {
+  std::ostringstream in;
+  in.precision(12);
+  in << SlabInput(s) << "*NSET, NSET=AT\n";
+  for (const auto& [i, j] : at) in << NodeId(s, i, j) << ",\n";
+  in << "*STEP\n*STATIC\n*CLOAD\n"
+     << NodeId(s, load.first, load.second) << ", 3, " << -P
+     << "\n*NODE PRINT, NSET=AT\nU\n*END STEP\n";
+  std::ofstream(dir + "/static.inp") << in.str();
+  if (std::system(("cd '" + dir + "' && ccx static >ccx.log 2>&1").c_str()) != 0) return {};
+  std::ifstream dat(dir + "/static.dat");
+  std::map<int, double> w;
+  std::string line;
+  bool block = false;
+  while (std::getline(dat, line)) {
+    if (line.find("displacements (vx,vy,vz)") != std::string::npos) block = true;
+    std::istringstream ls(line);
+    int n = 0;
+    double ux = 0, uy = 0, uz = 0;
+    if (block && (ls >> n >> ux >> uy >> uz)) w[n] = uz;
+  }
+  std::vector<double> out;
+  for (const auto& [i, j] : at) {
+    const auto it = w.find(NodeId(s, i, j));
+    if (it == w.end()) return {};
+    out.push_back(it->second);
+  }
+  return out;
 }
 
 // The lowest `count` vertical frequencies (Hz) of the slab, from its lowest `solve` modes.

@@ -131,6 +131,43 @@ TEST_CASE(
 }
 
 TEST_CASE(
+    "finite-element deck: a point load's static deflections away from it are CalculiX's, "
+    "on the square and the skewed slab",
+    "[physics]") {
+  // 100 kN down at the slab's centre; w at eight points 2.5 to 7.6 m from it, nodes of the S8R
+  // mesh (40 x 20), where the FE deck (default mesh, 1/3 m) interpolates bilinearly. Right under
+  // the load a Reissner-Mindlin plate's (and a 3-D solid's) deflection is singular, so the
+  // comparison stays away from it. Measured: square within 0.06 %, skewed within 0.17 %
+  // (two different elements, MITC4 and 3-D quadratic bricks, agreeing that closely are both
+  // near their converged value); tolerance 0.5 %.
+  for (double skew : {0.0, 30.0}) {
+    testutil::TempDir dir;
+    ccx::Slab s;
+    s.skew_deg = skew;
+    // Grid nodes (i, j), 0.25 m apart along (i = 0..80) and across (j = 0..40); the centre is
+    // (40, 20).
+    const std::vector<std::pair<int, int>> at = {{20, 20}, {60, 20}, {40, 0}, {40, 40},
+                                                 {30, 10}, {50, 30}, {20, 4}, {70, 36}};
+    const std::vector<double> ref = ccx::StaticDeflections(s, {40, 20}, 1e5, at, dir.File(""));
+    REQUIRE(ref.size() == at.size());
+    const FeDeck deck(Slab(20, 10, 0.6, skew, 0, 1));
+    const double t = std::tan(skew * std::numbers::pi / 180);
+    const Eigen::VectorXd f = deck.PointLoad(10 + 5 * t, 5.0, 1e5);
+    const Eigen::VectorXd u = deck.Solve(f);
+    double scale = 0;
+    for (double r : ref) scale = std::max(scale, std::abs(r));
+    for (std::size_t p = 0; p < at.size(); ++p) {
+      const double y = 10.0 * at[p].second / 40, x = 20.0 * at[p].first / 80 + y * t;
+      const double w = deck.DeflectionAt(u, x, y);
+      INFO("skew " << skew << ", (" << x << ", " << y << "): FE " << w << " m, CalculiX " << ref[p]
+                   << " m, " << 100 * (w / ref[p] - 1) << " %");
+      CHECK(std::abs(w - ref[p]) < 0.005 * scale);
+      CHECK(std::abs(w / ref[p] - 1) < 0.005);
+    }
+  }
+}
+
+TEST_CASE(
     "finite-element deck: a thick slab's shear deformation lowers its higher frequencies "
     "below the Kirchhoff plate's",
     "[physics]") {
