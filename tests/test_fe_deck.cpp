@@ -335,3 +335,33 @@ TEST_CASE(
     CHECK(a->Describe(i).kind == b->Describe(i).kind);
   }
 }
+
+TEST_CASE(
+    "finite-element deck: the mesh it chooses keeps the paper deck's modes within 0.5 % of the "
+    "converged Ritz plate, 70 of them in the long form",
+    "[long]") {
+  // Short form (CI): 30 modes; BRIDGEMC_LONG=1: 70 (about 45 s here).
+  const char* long_form = std::getenv("BRIDGEMC_LONG");
+  const int count = long_form && std::string(long_form) == "1" ? 70 : 30;
+  // Invariant 4: no element_size given, the mesh follows the highest kept mode. The accurate
+  // default keeps ~70-85 modes at 100 km/h; the starting mesh (0.4 m here) is 2.8 % off by mode
+  // 70, 1.47 % at 0.3 m, 0.90 % at 0.25 m (measured, h^2). The reference: the Ritz plate at
+  // 60 x 24 x 80 (30 x 14 x 40 is within 0.22 % of it up to mode 70). Measured with the chosen
+  // mesh (0.171 m): modes 1-20 within 0.042 %, 21-40 0.064 %, 41-70 0.126 %.
+  nlohmann::json j = testutil::PaperJson();
+  DeckConfig ritz = ReadDeckConfig(j["deck"]);
+  ritz.modes.count = count;
+  ritz.basis.beam_modes = 60, ritz.basis.transverse_terms = 24, ritz.basis.elements_per_span = 80;
+  j["deck"].erase("basis");
+  j["deck"]["model"] = "finite_element";
+  DeckConfig fe = ReadDeckConfig(j["deck"]);
+  fe.modes.count = count;
+  const std::shared_ptr<const DeckModes> a = MakeDeckModes(ritz), b = MakeDeckModes(fe);
+  INFO("chosen element size " << b->config().fe.element_size << " m");
+  CHECK(b->config().fe.element_size < StartingElementSize(fe));
+  double worst = 0;
+  for (int i = 0; i < count; ++i)
+    worst = std::max(worst, std::abs(b->frequencies_hz()(i) / a->frequencies_hz()(i) - 1));
+  INFO("worst of " << count << " modes: " << 100 * worst << " %");
+  CHECK(worst < 0.005);
+}

@@ -29,7 +29,8 @@ int RunModes(const std::vector<std::string>& args) {
   const bool fe = config.deck.model == DeckModel::kFiniteElement;
   std::vector<int> per_span;
   int across = 0;
-  if (fe) FeMeshDivisions(config.deck, &per_span, &across);
+  // The mesh the deck chose (its configuration holds the element size).
+  if (fe) FeMeshDivisions(modes.config(), &per_span, &across);
   const Eigen::VectorXd f = modes.frequencies_hz();
 
   if (vm.count("json")) {
@@ -50,6 +51,7 @@ int RunModes(const std::vector<std::string>& args) {
       j["mesh"] = {{"element", "MITC4 Reissner-Mindlin plate"},
                    {"elements_per_span", per_span},
                    {"elements_across", across},
+                   {"element_size", modes.config().fe.element_size},
                    {"skew_deg", config.deck.fe.skew_deg},
                    {"stiffness_condition_bound", modes.stiffness_condition()}};
     else

@@ -34,9 +34,8 @@ void Corners(const PlateMesh& m, int e, double x[4], double y[4]) {
 namespace bridgemc {
 
 void FeMeshDivisions(const DeckConfig& config, std::vector<int>* per_span, int* across) {
-  const double shortest = *std::min_element(config.spans.begin(), config.spans.end());
-  const double h = config.fe.element_size > 0 ? config.fe.element_size
-                                              : std::min(shortest / 60, config.width / 30);
+  const double h =
+      config.fe.element_size > 0 ? config.fe.element_size : internal::StartingElementSize(config);
   per_span->clear();
   for (double l : config.spans)
     per_span->push_back(std::max(2, static_cast<int>(std::ceil(l / h - 1e-9))));
@@ -71,7 +70,56 @@ PlateSection Section(const DeckConfig& c, int span, const std::vector<int>& per_
   return p;
 }
 
-FeDeck::FeDeck(const DeckConfig& config) : config_(config) {
+double StartingElementSize(const DeckConfig& c) {
+  const double shortest = *std::min_element(c.spans.begin(), c.spans.end());
+  return std::min(shortest / 60, c.width / 30);
+}
+
+namespace {
+
+long NodesAt(const DeckConfig& c, double h) {
+  DeckConfig sized = c;
+  sized.fe.element_size = h;
+  std::vector<int> per_span;
+  int across = 0;
+  FeMeshDivisions(sized, &per_span, &across);
+  long columns = 1;
+  for (int n : per_span) columns += n;
+  return columns * (across + 1);
+}
+
+// Invariant 4: the mesh of a deck that gives no element_size. The starting size and one twice as
+// coarse give every kept mode's error by Richardson's rule (MITC4's frequencies converge as h^2:
+// f_h - f = (f_2h - f_h) / 3); if the worst is above kMeshTolerance the size is cut to meet it
+// (h sqrt(tolerance / error), and 10 % more), within kMaxFeNodes.
+DeckConfig WithChosenMesh(const DeckConfig& config) {
+  if (config.fe.element_size > 0) return config;
+  const double h0 = StartingElementSize(config);
+  DeckConfig fine = config, coarse = config;
+  fine.fe.element_size = h0, coarse.fe.element_size = 2 * h0;
+  const Eigen::VectorXd f = FeDeck(fine).frequencies_hz();
+  // The coarse mesh solves for as many modes as the fine one keeps; one too coarse to hold them
+  // gives no estimate, and the starting size stands.
+  coarse.modes.count = static_cast<int>(f.size()), coarse.modes.fmax_hz = 0;
+  Eigen::VectorXd g;
+  try {
+    g = FeDeck(coarse).frequencies_hz();
+  } catch (const ConfigError&) {
+    return fine;
+  }
+  double error = 0;
+  for (int i = 0; i < std::min<int>(static_cast<int>(f.size()), static_cast<int>(g.size())); ++i)
+    error = std::max(error, std::abs(g(i) - f(i)) / (3 * f(i)));
+  if (error <= kMeshTolerance) return fine;
+  double h = 0.9 * h0 * std::sqrt(kMeshTolerance / error);
+  while (NodesAt(config, h) > limits::kMaxFeNodes) h *= 1.05;
+  fine.fe.element_size = std::min(h, h0);
+  return fine;
+}
+
+}  // namespace
+
+FeDeck::FeDeck(const DeckConfig& config) : config_(WithChosenMesh(config)) {
   // deck.hpp's invariant 4: Spectra's dense steps (its restarts' products) block like every
   // other Eigen product of the engine, whatever the CPU's caches.
   PinEigenBlocking();

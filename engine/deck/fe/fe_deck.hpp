@@ -16,10 +16,13 @@
 //     inertia included), sorted by frequency, each with its largest nodal deflection positive;
 //  3. between the nodes a mode's deflection is the element's own bilinear interpolation (what
 //     the element's stiffness and mass assume);
-//  4. the default mesh has elements of min(shortest span / 60, width / 30) at most, at least
-//     kMinFeElementsAcross across: the first six frequencies of the example slabs within 0.5 %
-//     of CalculiX's three-dimensional slab, the paper's orthotropic deck's first twelve within
-//     0.3 % of the Ritz plate's (tests/test_fe_deck.cpp);
+//  4. without a mesh.element_size the mesh is chosen for the modes kept: elements of
+//     min(shortest span / 60, width / 30), or finer until the highest kept mode's estimated
+//     frequency error (Richardson, against a mesh twice as coarse) is within kMeshTolerance;
+//     config() holds the size chosen. At least kMinFeElementsAcross across. Measured: the
+//     example slabs' first six frequencies within 0.2 % of CalculiX's three-dimensional slab, the
+//     paper's orthotropic deck's modes within 0.5 % of the converged Ritz plate up to mode 70
+//     (tests/test_fe_deck.cpp);
 //  5. a plate given by its rigidities without a shear rigidity is Kirchhoff's plate: its shear
 //     rigidity is a penalty (Section) whose shear deformation no mode resolves measurably.
 #pragma once
@@ -39,6 +42,11 @@ namespace bridgemc::internal {
 // mesh of `per_span` x `across` elements (invariant 5).
 PlateSection Section(const DeckConfig& config, int span, const std::vector<int>& per_span,
                      int across);
+
+// The starting element size of invariant 4, min(shortest span / 60, width / 30), and the
+// estimated frequency error the chosen mesh keeps the highest kept mode within.
+double StartingElementSize(const DeckConfig& config);
+constexpr double kMeshTolerance = 0.0025;
 
 class FeDeck final : public DeckModes {
  public:
