@@ -159,7 +159,7 @@ bool DeckConfig::IsValid(std::string* error) const {
   if (!rayleigh.IsValid(error)) return false;
   std::string sub;
   if (!modes.IsValid(&sub)) return Fail(error, "deck." + sub);
-  // A finite-element slab of one material: its rigidities follow from it (ReadDeckConfig).
+  // A finite-element slab given by its material: the plate's rigidities are not used.
   if (model == DeckModel::kFiniteElement) {
     if (!fe.IsValid(spans.size(), error)) return false;
     if (fe.from_material) return true;
@@ -245,14 +245,14 @@ void ReadBasis(ObjectReader r, RitzBasis* b) {
 
 namespace {
 
-// A finite-element deck: spans, width, skew, the slab, damping, modes and mesh; the Ritz plate's
-// rigidities are those of the slab (an isotropic plate), for what reads them.
+// A finite-element deck: spans, width, skew, the slab (its material, per span or for all) or the
+// plate's rigidities, damping, modes and mesh.
 void ReadFiniteElementDeck(ObjectReader& r, DeckConfig* d) {
   d->spans = r.Numbers("spans");
   d->width = r.Number("width");
   r.Optional("skew_deg", &d->fe.skew_deg);
   if (r.Has("slab")) {
-    // One isotropic material: the plate's rigidities follow from it.
+    // Isotropic slabs by their material: the plate's rigidities may not be given beside them.
     for (const char* key :
          {"thickness", "density", "D_x", "D_y", "D_xy", "nu_xy", "shear_rigidity"})
       if (r.Has(key))
@@ -281,12 +281,6 @@ void ReadFiniteElementDeck(ObjectReader& r, DeckConfig* d) {
     }
     if (!d->fe.per_span)
       d->fe.slabs.resize(std::max<std::size_t>(1, d->spans.size()), d->fe.slabs[0]);
-    // For what reads the plate's fields (its mass per area): the first span's slab.
-    const SlabSection& first = d->fe.slabs[0];
-    const double h = first.thickness, nu = first.nu;
-    const double D = first.E * h * h * h / (12 * (1 - nu * nu));
-    d->thickness = h, d->density = first.density;
-    d->D_x = d->D_y = D, d->D_xy = D * (1 - nu) / 2, d->nu_xy = nu;
   } else {
     // An orthotropic plate by its rigidities, as the Ritz plate takes it.
     d->fe.from_material = false;

@@ -88,41 +88,46 @@ long NodesAt(const DeckConfig& c, double h) {
   return columns * (across + 1);
 }
 
-// Invariant 4: the mesh of a deck that gives no element_size. The starting size and one twice as
-// coarse give every kept mode's error by Richardson's rule (MITC4's frequencies converge as h^2:
-// f_h - f = (f_2h - f_h) / 3); if the worst is above kMeshTolerance the size is cut to meet it
-// (h sqrt(tolerance / error), and 10 % more), within kMaxFeNodes.
-DeckConfig WithChosenMesh(const DeckConfig& config) {
-  if (config.fe.element_size > 0) return config;
-  const double h0 = StartingElementSize(config);
-  DeckConfig fine = config, coarse = config;
-  fine.fe.element_size = h0, coarse.fe.element_size = 2 * h0;
-  const Eigen::VectorXd f = FeDeck(fine).frequencies_hz();
-  // The coarse mesh solves for as many modes as the fine one keeps; one too coarse to hold them
+}  // namespace
+
+// Invariant 4: a deck that gives no element_size is built at the starting size; that mesh and one
+// twice as coarse give every kept mode's error by Richardson's rule (MITC4's frequencies converge
+// as h^2: f_h - f = (f_2h - f_h) / 3); if the worst is above kMeshTolerance the deck is built
+// again at the size that meets it (h sqrt(tolerance / error), and 10 % more), within kMaxFeNodes.
+FeDeck::FeDeck(const DeckConfig& config) : config_(config) {
+  // deck.hpp's invariant 4: Spectra's dense steps (its restarts' products) block like every
+  // other Eigen product of the engine, whatever the CPU's caches.
+  PinEigenBlocking();
+  if (config_.fe.element_size > 0) {
+    Build();
+    return;
+  }
+  const double h0 = StartingElementSize(config_);
+  config_.fe.element_size = h0;
+  Build();
+  // The coarse mesh solves for as many modes as this one keeps; one too coarse to hold them
   // gives no estimate, and the starting size stands.
-  coarse.modes.count = static_cast<int>(f.size()), coarse.modes.fmax_hz = 0;
+  DeckConfig coarse = config_;
+  coarse.fe.element_size = 2 * h0;
+  coarse.modes.count = count(), coarse.modes.fmax_hz = 0;
   Eigen::VectorXd g;
   try {
     g = FeDeck(coarse).frequencies_hz();
   } catch (const ConfigError&) {
-    return fine;
+    return;
   }
+  const Eigen::VectorXd f = frequencies_hz();
   double error = 0;
   for (int i = 0; i < std::min<int>(static_cast<int>(f.size()), static_cast<int>(g.size())); ++i)
     error = std::max(error, std::abs(g(i) - f(i)) / (3 * f(i)));
-  if (error <= kMeshTolerance) return fine;
+  if (error <= kMeshTolerance) return;
   double h = 0.9 * h0 * std::sqrt(kMeshTolerance / error);
-  while (NodesAt(config, h) > limits::kMaxFeNodes) h *= 1.05;
-  fine.fe.element_size = std::min(h, h0);
-  return fine;
+  while (NodesAt(config_, h) > limits::kMaxFeNodes) h *= 1.05;
+  config_.fe.element_size = std::min(h, h0);
+  Build();
 }
 
-}  // namespace
-
-FeDeck::FeDeck(const DeckConfig& config) : config_(WithChosenMesh(config)) {
-  // deck.hpp's invariant 4: Spectra's dense steps (its restarts' products) block like every
-  // other Eigen product of the engine, whatever the CPU's caches.
-  PinEigenBlocking();
+void FeDeck::Build() {
   std::vector<int> per_span;
   int across = 0;
   FeMeshDivisions(config_, &per_span, &across);
@@ -132,12 +137,9 @@ FeDeck::FeDeck(const DeckConfig& config) : config_(WithChosenMesh(config)) {
                       "the mesh would have " + std::to_string(mesh_.nodes()) +
                           " nodes, must be <= " + std::to_string(limits::kMaxFeNodes) +
                           " (give a larger element_size)");
+  sections_.clear();
   for (std::size_t k = 0; k < config_.spans.size(); ++k)
     sections_.push_back(Section(config_, static_cast<int>(k), per_span, across));
-  // Each element column's span.
-  for (std::size_t k = 0; k + 1 < mesh_.support_column.size(); ++k)
-    for (int i = mesh_.support_column[k]; i < mesh_.support_column[k + 1]; ++i)
-      span_of_column_.push_back(static_cast<int>(k));
   Assemble();
   SolveModes();
 }
@@ -155,23 +157,36 @@ void FeDeck::Assemble() {
   free_count_ = 0;
   for (int& f : free_) f = f < 0 ? -1 : free_count_++;
 
+  // The elements of one span are congruent parallelograms (plate_mesh.hpp: uniform columns in a
+  // span, uniform rows, one skew) of one section: their matrices are those of the span's first
+  // element, computed once (the element's matrices depend on its corners' differences only).
+  // The largest element eigenvalue bounds the assembled problem's (the element eigenvalue
+  // theorem): the condition's numerator.
+  const int per_row = mesh_.columns() - 1;
+  std::vector<Eigen::Matrix<double, 12, 12>> span_K(sections_.size()), span_M(sections_.size());
+  element_bound_ = 0;
+  for (std::size_t k = 0; k < sections_.size(); ++k) {
+    double x[4], y[4];
+    Corners(mesh_, mesh_.support_column[k], x, y);
+    Mitc4Matrices(x, y, sections_[k], &span_K[k], &span_M[k]);
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> ge(
+        span_K[k], span_M[k], Eigen::EigenvaluesOnly);
+    element_bound_ = std::max(element_bound_, ge.eigenvalues().maxCoeff());
+  }
+  std::vector<int> span_of_column;
+  for (std::size_t k = 0; k + 1 < mesh_.support_column.size(); ++k)
+    for (int i = mesh_.support_column[k]; i < mesh_.support_column[k + 1]; ++i)
+      span_of_column.push_back(static_cast<int>(k));
   // Every element's matrices into the full DOFs' triplets (the held rows kept for the reactions).
   std::vector<Eigen::Triplet<double>> kt, mt;
   kt.reserve(static_cast<std::size_t>(mesh_.elements()) * 144);
   mt.reserve(kt.capacity());
-  element_bound_ = 0;
   for (int e = 0; e < mesh_.elements(); ++e) {
-    double x[4], y[4];
-    Corners(mesh_, e, x, y);
     int nodes[4];
     mesh_.ElementNodes(e, nodes);
-    Eigen::Matrix<double, 12, 12> Ke, Me;
-    Mitc4Matrices(x, y, sections_[span_of_column_[e % (mesh_.columns() - 1)]], &Ke, &Me);
-    // The largest element eigenvalue bounds the assembled problem's (the element eigenvalue
-    // theorem): the condition's numerator.
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> ge(
-        Ke, Me, Eigen::EigenvaluesOnly);
-    element_bound_ = std::max(element_bound_, ge.eigenvalues().maxCoeff());
+    const std::size_t k = static_cast<std::size_t>(span_of_column[e % per_row]);
+    const Eigen::Matrix<double, 12, 12>& Ke = span_K[k];
+    const Eigen::Matrix<double, 12, 12>& Me = span_M[k];
     for (int a = 0; a < 12; ++a)
       for (int b = 0; b < 12; ++b) {
         const int da = pn * nodes[a / 3] + a % 3, db = pn * nodes[b / 3] + b % 3;
@@ -322,7 +337,7 @@ Eigen::VectorXd FeDeck::PointLoad(double x, double y, double P) const {
   return f;
 }
 
-double FeDeck::DeflectionAt(const Eigen::VectorXd& u, double x, double y) const {
+double FeDeck::DeflectionAt(const Eigen::Ref<const Eigen::VectorXd>& u, double x, double y) const {
   PointWeights p;
   if (!WeightsAt(x, y, &p)) return 0.0;
   double w = 0;
@@ -357,11 +372,7 @@ void FeDeck::Evaluate(double x, double y, double* phi, double* dphidx, double* d
 }
 
 double FeDeck::Value(int mode, double x, double y) const {
-  PointWeights p;
-  if (!WeightsAt(x, y, &p)) return 0.0;
-  double w = 0;
-  for (int a = 0; a < 4; ++a) w += p.N[a] * modes_(WDof(p.nodes[a]), mode);
-  return w;
+  return DeflectionAt(modes_.col(mode), x, y);
 }
 
 }  // namespace bridgemc::internal

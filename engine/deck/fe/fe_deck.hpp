@@ -51,7 +51,8 @@ constexpr double kMeshTolerance = 0.0025;
 class FeDeck final : public DeckModes {
  public:
   // Meshes, assembles and solves the deck: its modes by config.modes (count or fmax_hz; one of
-  // them must be set).
+  // them must be set); without mesh.element_size, the mesh of invariant 4 (config() then holds
+  // the size chosen).
   explicit FeDeck(const DeckConfig& config);
 
   const DeckConfig& config() const override { return config_; }
@@ -92,9 +93,11 @@ class FeDeck final : public DeckModes {
   // functions' values times P on the w DOFs of the element holding it (as the element's work).
   Eigen::VectorXd PointLoad(double x, double y, double P) const;
   // Deflection (every DOF vector u) at (x, y) by the element's interpolation.
-  double DeflectionAt(const Eigen::VectorXd& u, double x, double y) const;
+  double DeflectionAt(const Eigen::Ref<const Eigen::VectorXd>& u, double x, double y) const;
 
  private:
+  // Meshes at config_'s element size, assembles and solves (the constructor's stages).
+  void Build();
   void Assemble();
   void SolveModes();
   // The element holding (x, y), its nodes and its shape functions there; false off the deck.
@@ -107,7 +110,6 @@ class FeDeck final : public DeckModes {
   DeckConfig config_;
   PlateMesh mesh_;
   std::vector<PlateSection> sections_;  // per span
-  std::vector<int> span_of_column_;     // per element column
   std::vector<int> free_;
   // Per support line: its nodes' w DOFs (held); the full stiffness's rows of them (for
   // SupportForces).

@@ -115,8 +115,9 @@ struct DeckConfig {
   }
   ModeSelection modes;
   RitzBasis basis;
-  // model kFiniteElement: the slab and its mesh (the Ritz plate's thickness, density, D_x, D_y,
-  // D_xy, nu_xy and basis are then derived from it, for what reads them: the mass per area).
+  // model kFiniteElement: the slab and its mesh. A slab given by its material (fe.slabs) leaves
+  // the Ritz plate's thickness, density, D_x, D_y, D_xy, nu_xy and basis unused (the finite-
+  // element deck reads its slabs); a plate given by its rigidities uses the first six.
   FiniteElementSlab fe;
 
   double length() const;
