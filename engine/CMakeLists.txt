@@ -23,9 +23,12 @@ add_library(bridgemc_engine STATIC
   deck/deck_config.cpp
   deck/deck_modes.cpp
   deck/fe/fe_deck.cpp
+  deck/fe/fe_effects.cpp
+  deck/fe/fe_tracks.cpp
   deck/fe/mitc4.cpp
   deck/fe/plate_mesh.cpp
   deck/fixed_blocking.cpp
+  deck/line_mesh.cpp
   deck/residual_coupling.cpp
   deck/ritz_plate.cpp
   deck/static_basis.cpp

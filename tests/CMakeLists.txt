@@ -12,6 +12,7 @@ add_executable(bridgemc_tests
   test_beam_basis.cpp
   test_deck_levy.cpp
   test_deck_paper.cpp
+  test_fe_crossing.cpp
   test_fe_deck.cpp
   test_rayleigh_damping.cpp
   test_accuracy_defaults.cpp

@@ -169,7 +169,8 @@ def case_cases(work):
 
 def fe_deck_cases(work):
     """Every number of the finite-element slab examples, hostile: `modes` (which builds the
-    deck) refuses it or runs, and `simulate` refuses the deck's model cleanly either way."""
+    deck) and `simulate` (a crossing on it) refuse it, run, or report a failed run, and never
+    crash."""
     cases = []
     for example in ("rect_slab", "skew_slab"):
         with open(os.path.join(ROOT, "examples", "decks", example + ".json")) as f:
@@ -185,7 +186,7 @@ def fe_deck_cases(work):
                 cases.append(Case("fe deck fields", what, ["modes", f, "--json"], {0, 2},
                                   untouched=[f]))
                 cases.append(Case("fe deck fields", what + " (simulate)", ["simulate", f],
-                                  {2}, untouched=[f]))
+                                  {0, 1, 2}, untouched=[f]))
     return cases
 
 

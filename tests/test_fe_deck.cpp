@@ -259,9 +259,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "finite-element deck: bridgemc modes prints the example slabs' modes, and refuses a crossing "
-    "on "
-    "one and a Ritz field in one",
+    "finite-element deck: bridgemc modes prints the example slabs' modes, simulate runs on one and "
+    "refuses a negative skew, and a Ritz field is refused",
     "[cli]") {
   using testutil::Run;
   const std::string exe = BRIDGEMC_EXE;
@@ -277,11 +276,22 @@ TEST_CASE(
   CHECK(j["modes"][1]["kind"] == "torsion");
 
   testutil::TempDir dir;
-  const auto sim = Run(exe + " simulate " + testutil::Source("examples/decks/rect_slab.json"));
-  CHECK(sim.exit_code == 2);
-  CHECK(sim.out.find("deck.model") != std::string::npos);
+  // A crossing on it: the quasi-static deflection at the centre under the 100 kN force (a
+  // beam's P L^3 / 48 E I is 3.09 mm; the slab, stiffer by 1 / (1 - nu^2) across, 3.05 mm).
+  const auto sim = Run(exe + " simulate " + testutil::Source("examples/decks/rect_slab.json") +
+                       " --json --ar 0 --speed 5");
+  REQUIRE(sim.exit_code == 0);
+  const nlohmann::json s = nlohmann::json::parse(sim.std_out);
+  CHECK(s["ok"] == true);
+  CHECK(s["effects"][0]["sta_min"].get<double>() == Approx(-3.052e-3).epsilon(2e-3));
   nlohmann::json bad =
       nlohmann::json::parse(std::ifstream(testutil::Source("examples/decks/rect_slab.json")));
+  bad["deck"]["skew_deg"] = -20;
+  testutil::WriteJson(dir.File("n.json"), bad);
+  const auto n = Run(exe + " simulate " + dir.File("n.json"));
+  CHECK(n.exit_code == 2);
+  CHECK(n.out.find("deck.skew_deg") != std::string::npos);
+  bad["deck"]["skew_deg"] = 0;
   bad["deck"]["D_x"] = 1e9;
   testutil::WriteJson(dir.File("a.json"), bad);
   const auto a = Run(exe + " modes " + dir.File("a.json"));

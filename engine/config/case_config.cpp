@@ -96,8 +96,8 @@ std::vector<EvalPoint> GirderPoints(const DeckConfig& deck, int girders) {
       p.label += std::to_string(s + 1);
       p.label += 'G';
       p.label += std::to_string(g);
-      p.x = x0 + 0.5 * deck.spans[s];
       p.y = (g - 0.5) * deck.width / girders;
+      p.x = deck.LineStart(p.y) + x0 + 0.5 * deck.spans[s];
       points.push_back(p);
     }
     x0 += deck.spans[s];
@@ -145,18 +145,18 @@ double RoadCover(const CaseConfig& c) {
   const Traffic t = c.TrafficFor(c.vehicle, RunPathY(c), c.run.speed_kmh);
   const double approach = t.Approach(c.run.speed_kmh / 3.6, c.solver);
   // One vehicle: approach, deck and its length, as before traffic existed.
-  if (c.traffic.empty()) return approach + c.deck.length() + c.vehicle.Length();
+  if (c.traffic.empty()) return approach + c.deck.extent() + c.vehicle.Length();
   // Several: from the rearmost wheel's start to the leader's front when the last has left, so
   // that no two wheels of a lane ever stand one period apart.
   double start = 0, end = 0;
-  t.LeaderRange(c.run.speed_kmh / 3.6, approach, c.deck.length(), &start, &end);
+  t.LeaderRange(c.run.speed_kmh / 3.6, approach, c.deck.extent(), &start, &end);
   return approach + end + t.SpanBehindLeader();
 }
 
 double PlannedSteps(const CaseConfig& c, const VehicleConfig& vehicle, double speed_kmh) {
   const Traffic t = c.TrafficFor(vehicle, RunPathY(c), speed_kmh);
   const double v = speed_kmh / 3.6;
-  return t.Steps(v, t.Approach(v, c.solver), c.deck.length(), c.solver.dt, c.solver.tail);
+  return t.Steps(v, t.Approach(v, c.solver), c.deck.extent(), c.solver.dt, c.solver.tail);
 }
 
 bool RunSizeIsValid(const CaseConfig& c, double speed_kmh, const std::string& field,

@@ -12,6 +12,7 @@
 #include "bridgemc/motion.hpp"
 #include "bridgemc/validation.hpp"
 #include "coupling/batch_workspace.hpp"
+#include "deck/line_mesh.hpp"
 #include "road/road_batch.hpp"
 
 namespace bridgemc {
@@ -146,6 +147,47 @@ void CaseRunner::CheckMomentResolution() {
   // quasi-static peak is within 3 times that resolution, on any load path, is warned about with
   // the numbers. One solve and one pass per load path for every such effect at once.
   const double width = config_.deck.width, length = config_.deck.length();
+  if (config_.deck.model == DeckModel::kFiniteElement) {
+    // The elements' moments are no basis's truncation (their error is the mesh's, O(h) at a
+    // boundary): only an effect on a line where it vanishes by the boundary condition is
+    // refused, M_y on a free edge, M_x on a square end (on a skewed end M_x is not zero).
+    for (std::size_t i = 0; i < config_.effects.size(); ++i) {
+      const EffectConfig& e = config_.effects[i];
+      const bool my = e.kind == EffectKind::kMomentY;
+      if (!my && e.kind != EffectKind::kMomentX) continue;
+      const double along = my ? e.y : e.x, extent = my ? width : length;
+      if (!my && config_.deck.fe.skew_deg != 0) continue;
+      if (std::abs(along) <= 1e-9 * extent || std::abs(along - extent) <= 1e-9 * extent)
+        throw ConfigError("effects[" + std::to_string(i) + "]",
+                          Info(e.kind).name + std::string(" \"") + e.label + "\" at (" + Num(e.x) +
+                              ", " + Num(e.y) + ") m lies on " +
+                              (my ? "a free edge, where moment_y is zero"
+                                  : "a simply supported end, where moment_x is zero") +
+                              " by the boundary condition, so its DAF would be noise");
+    }
+    // A section between node columns is the elements' moment integrated along it, about P h / 4
+    // low under a wheel at the section (docs/fe_deck.md): said, with the nearest columns.
+    const internal::LineMesh& mesh = modes_->line_mesh();
+    for (std::size_t i = 0; i < config_.effects.size(); ++i) {
+      const EffectConfig& e = config_.effects[i];
+      if (e.kind != EffectKind::kSectionMoment && e.kind != EffectKind::kStripMoment) continue;
+      const double u = e.x - config_.deck.LineStart(width / 2);
+      if (mesh.NodeAt(u) >= 0) continue;
+      int element = 0;
+      double s = 0;
+      mesh.Locate(u, &element, &s);
+      const double shift = e.x - u;
+      warnings_.push_back(
+          "effects[" + std::to_string(i) + "]: " + Info(e.kind).name + " \"" + e.label +
+          "\" at x = " + Num(e.x) + " m lies between the mesh's node columns (x = " +
+          Num(shift + mesh.node_x()[element]) + " and " + Num(shift + mesh.node_x()[element + 1]) +
+          " m): its moment is the elements', up to about a wheel's load x " +
+          Num(mesh.element_length(element) / 4) +
+          " m low with a wheel at the section; put it on a column or give a finer "
+          "deck.mesh.element_size");
+    }
+    return;
+  }
   std::vector<std::size_t> which;
   std::vector<EffectConfig> probes;  // per effect: itself, then on both lines
   for (std::size_t i = 0; i < config_.effects.size(); ++i) {
@@ -221,7 +263,7 @@ std::vector<std::string> CaseRunner::CheckSpeed(double speed_kmh, bool rough,
   if ((rough || config_.road.measured()) && terms_ > 0) {
     // The road's shortest wavelength must be sampled in time as the wheels roll over it, at the
     // highest speed of the run (an accelerating vehicle's when it leaves).
-    const double distance = config_.deck.length() + config_.vehicle.Length() +
+    const double distance = config_.deck.extent() + config_.vehicle.Length() +
                             ApproachFor(config_, config_.vehicle, speed_kmh);
     const double top_kmh =
         3.6 * std::max(speed_kmh / 3.6,

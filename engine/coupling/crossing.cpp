@@ -139,7 +139,7 @@ double Crossing::Approach(double speed) const { return traffic_.Approach(speed, 
 
 long Crossing::StepCount(double speed) const {
   const CrossingTables& tab = *tables_;
-  const double steps = traffic_.Steps(speed, Approach(speed), tab.length, solver_.dt, solver_.tail);
+  const double steps = traffic_.Steps(speed, Approach(speed), tab.extent, solver_.dt, solver_.tail);
   // Computed in double and bounded before the cast: a speed of 1e-300 must not wrap around.
   if (!(steps >= 1 && steps <= limits::kMaxSteps)) return -1;
   return static_cast<long>(steps);
@@ -160,7 +160,7 @@ void Crossing::StaticGeometryAt(double front_x, StaticGeometry* geo) const {
   std::vector<double> fronts(traffic_.vehicles().size());
   traffic_.FrontsAt(front_x, v, Approach(v), fronts.data());
   for (int k = 0; k < tab.nc; ++k) {
-    const double x = fronts[tab.vehicle_of[k]] - tab.behind[k];
+    const double x = fronts[tab.vehicle_of[k]] - tab.behind[k] - tab.start[k];
     if (x > 0 && x < tab.length) {
       geo->mesh[k] = tab.mesh->At(x);
       tab.tracks[tab.track_of[k]].Evaluate(
@@ -244,7 +244,7 @@ void Crossing::StaticEffects(const VehicleVariant& variant, double front_x, doub
 long Crossing::StaticPositions(double* begin, double* end) const {
   const CrossingTables& tab = *tables_;
   const double v = traffic_.design_speed();
-  traffic_.LeaderRange(v, Approach(v), tab.length, begin, end);
+  traffic_.LeaderRange(v, Approach(v), tab.extent, begin, end);
   return static_cast<long>(std::ceil((*end - *begin) / solver_.static_step));
 }
 

@@ -263,7 +263,7 @@ class BatchRun {
   void Kinematics() {
     const std::size_t nc = static_cast<std::size_t>(t_.contact_width);  // the tables' stride
     for (int j = 0; j < nc_; ++j) {
-      const double x = g_.x[j];
+      const double x = g_.x[j] - t_.start[j];  // along its line's mesh
       const bool on = x > 0 && x < t_.length;
       g_.on[j] = on;
       double* negpb = &g_.negpb[j * static_cast<std::size_t>(nm_)];
@@ -873,7 +873,7 @@ std::string Crossing::RefusalOf(double speed, std::span<const internal::RoadBatc
             std::to_string(traffic_.design_speed() * 3.6) + " km/h, not " +
             std::to_string(speed * 3.6));
   int stops = 0;
-  if (!traffic_.Leaves(speed, Approach(speed), tab.length, &stops))
+  if (!traffic_.Leaves(speed, Approach(speed), tab.extent, &stops))
     return ("with an acceleration of " +
             std::to_string(traffic_.vehicles()[stops].model.acceleration) +
             " m/s^2 the vehicle stops before it has left the deck");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bridgemc/config_error.hpp"
+#include "bridgemc/validation.hpp"
 #include "effects/effect_functionals.hpp"
 
 namespace bridgemc::internal {
@@ -23,6 +24,7 @@ void Sizes(const Deck& deck, const VehicleModel& vehicle, const std::vector<Effe
     t->is_deflection.push_back(e.kind == EffectKind::kDeflection);
   t->contact_width = t->nc <= 8 ? 8 : t->nc <= 16 ? 16 : t->nc;
   t->length = deck.length();
+  t->extent = deck.config().extent();
   t->mesh = &deck.line_mesh();
 }
 
@@ -52,7 +54,15 @@ void WheelTracks(const Deck& deck, const Traffic& traffic, const VehicleModel& v
       throw ConfigError("load path y = " + std::to_string(pv.path_y), m.str());
     }
     const double y = std::clamp(y_wheel, 0.0, b);
+    const double start = deck.LineStart(y);
+    if (start < 0)
+      throw ConfigError("deck.skew_deg",
+                        "wheel " + c.label + "'s line y = " + Num(y) +
+                            " enters the deck at x = " + Num(start) +
+                            " < 0: a crossing needs skew_deg >= 0 (a negative skew is the "
+                            "positive one mirrored: y -> width - y)");
     t->behind.push_back(c.behind_front);
+    t->start.push_back(start);
     t->dof.push_back(c.dof);
     t->road_of.push_back(2 * pv.lane + (c.y_offset >= 0 ? 0 : 1));
     int line = 0;
@@ -151,7 +161,7 @@ void StepTracks(CrossingTables* t) {
             t->inertia_modes[static_cast<std::size_t>(i) * t->nm + n] * modes.row(n);
     }
     // Stored negated: the time loop wants -(r + sum mu phi), the wheels' coefficient (negres).
-    t->step_tracks.emplace_back(t->residual_tracks[line].beam(), -dofs, t->tracks[line].y());
+    t->step_tracks.emplace_back(t->residual_tracks[line].mesh(), -dofs, t->tracks[line].y());
   }
 }
 

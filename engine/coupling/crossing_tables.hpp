@@ -26,7 +26,7 @@
 #include "bridgemc/solver_config.hpp"
 #include "bridgemc/traffic.hpp"
 #include "bridgemc/vehicle_model.hpp"
-#include "deck/beam_basis.hpp"
+#include "deck/line_mesh.hpp"
 #include "deck/mode_track.hpp"
 #include "deck/residual_coupling.hpp"
 
@@ -36,10 +36,11 @@ struct CrossingTables {
   // 1. Sizes.
   int nm = 0, nv = 0, nc = 0, no = 0;  // modes, vehicle DOFs, contacts, effects (outputs)
   int contact_width = 0;               // nc rounded up to 8 or 16 (the tables' stride)
-  double length = 0;                   // deck length
+  double length = 0;                   // deck length along every line
+  double extent = 0;                   // from x = 0 to where the last line leaves the deck
   std::vector<char> is_deflection;     // per effect: a deflection (the divergence test's scale)
   // The element mesh along x the tracks live on (the deck's: it outlives the tables).
-  const BeamBasis* mesh = nullptr;
+  const LineMesh* mesh = nullptr;
 
   // 2. Newmark constants.
   double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0;
@@ -48,9 +49,12 @@ struct CrossingTables {
   std::vector<double> behind;               // per contact: behind its vehicle's front (m)
   std::vector<int> dof, track_of, road_of;  // road_of: index into RunBatch's roads
   std::vector<int> vehicle_of;              // per contact: its vehicle in the traffic
-  std::vector<double> track_y;              // per deck line: its y (m)
-  std::vector<ModeTrack> tracks;            // per line: the kept modes
-  std::vector<ModeTrack> residual_tracks;   // per line: the effects' residual flexibility
+  // Per contact: where its line enters the deck (Deck::LineStart: 0 unless the supports are
+  // skewed); the wheel stands at x - start on its line's mesh, on the deck for 0 < x - start < L.
+  std::vector<double> start;
+  std::vector<double> track_y;             // per deck line: its y (m)
+  std::vector<ModeTrack> tracks;           // per line: the kept modes
+  std::vector<ModeTrack> residual_tracks;  // per line: the effects' residual flexibility
   int tracks_count = 0;
   // Residual static flexibility between every pair of wheels: the static correction at the
   // contacts, so that the tyres meet a deck as flexible as the full basis makes it.

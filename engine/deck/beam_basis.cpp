@@ -8,34 +8,20 @@
 
 namespace bridgemc::internal {
 
-BeamBasis::BeamBasis(const std::vector<double>& spans, int elements_per_span, int count) {
+BeamBasis::BeamBasis(const std::vector<double>& spans, int elements_per_span, int count)
+    : LineMesh(spans, std::vector<int>(spans.size(), std::max(1, elements_per_span)),
+               Shape::kHermite) {
   PinEigenBlocking();
-  if (spans.empty() || elements_per_span < 1 || count < 1) {
+  if (elements_per_span < 1 || count < 1) {
     throw std::invalid_argument("BeamBasis: empty spans or non-positive sizes");
   }
-  double x0 = 0;
-  node_x_.push_back(0.0);
-  for (double l : spans) {
-    span_start_.push_back(x0);
-    span_first_element_.push_back(static_cast<int>(node_x_.size()) - 1);
-    const double h = l / elements_per_span;
-    span_h_.push_back(h);
-    span_inv_h_.push_back(1 / h);
-    span_elements_.push_back(elements_per_span);
-    for (int e = 1; e <= elements_per_span; ++e) node_x_.push_back(x0 + e * h);
-    x0 += l;
-    node_x_.back() = x0;
-  }
-  const int nodes = static_cast<int>(node_x_.size());
+  const std::vector<double>& xs = node_x();
+  const int nodes = static_cast<int>(xs.size());
   const int ndof = 2 * nodes;
 
   // Free DOFs: every slope, and the deflection of every node that is not a support.
   std::vector<bool> support(nodes, false);
-  for (std::size_t s = 0; s < spans.size(); ++s) support[span_first_element_[s]] = true;
-  support[nodes - 1] = true;
-  for (int n = 0; n < nodes; ++n) {
-    if (support[n]) support_nodes_.push_back(n);
-  }
+  for (int n : support_nodes()) support[n] = true;
   std::vector<int> free_of(ndof, -1);
   int nfree = 0;
   for (int n = 0; n < nodes; ++n) {
@@ -48,7 +34,7 @@ BeamBasis::BeamBasis(const std::vector<double>& spans, int elements_per_span, in
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nfree, nfree);
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nfree, nfree);
   for (int e = 0; e + 1 < nodes; ++e) {
-    const double h = node_x_[e + 1] - node_x_[e];
+    const double h = xs[e + 1] - xs[e];
     const double h2 = h * h;
     // Exact element integrals of N''N'', N N and N'N' for unit EI and unit mass per length.
     const double ke[4][4] = {{12, 6 * h, -12, 6 * h},
@@ -101,15 +87,6 @@ BeamBasis::BeamBasis(const std::vector<double>& spans, int elements_per_span, in
   for (int d = 0; d < ndof; ++d) {
     if (free_of[d] >= 0) nodal_.row(d) = V.row(free_of[d]);
   }
-}
-
-int BeamBasis::NodeAt(double x) const {
-  const auto it = std::lower_bound(node_x_.begin(), node_x_.end(), x);
-  const double tol = 1e-9 * length();
-  for (auto c : {it, it == node_x_.begin() ? it : it - 1}) {
-    if (c != node_x_.end() && std::abs(*c - x) <= tol) return static_cast<int>(c - node_x_.begin());
-  }
-  return -1;
 }
 
 }  // namespace bridgemc::internal

@@ -139,6 +139,13 @@ int RitzBasis::StaticTerms() const {
 
 double DeckConfig::length() const { return std::accumulate(spans.begin(), spans.end(), 0.0); }
 
+double DeckConfig::LineStart(double y) const {
+  const double skew = model == DeckModel::kFiniteElement ? fe.skew_deg : 0.0;
+  return y * std::tan(skew * std::numbers::pi / 180.0);
+}
+
+double DeckConfig::extent() const { return length() + std::max(0.0, LineStart(width)); }
+
 bool DeckConfig::IsValid(std::string* error) const {
   if (spans.empty()) return Fail(error, "deck.spans: must hold at least one span");
   if (!AtMost(error, "deck.spans", static_cast<double>(spans.size()), lim::kMaxSpans, "spans"))

@@ -49,10 +49,7 @@ ModeShapeInfo DeckModes::Describe(int mode) const {
 
 std::shared_ptr<const Deck> MakeDeck(const DeckConfig& config) {
   if (config.model == DeckModel::kFiniteElement)
-    throw ConfigError("deck.model",
-                      "\"finite_element\": this version computes a finite-element deck's modes "
-                      "(bridgemc modes) but not yet a crossing on it; use the Ritz plate "
-                      "(\"ritz_plate\") to simulate");
+    return std::make_shared<const internal::FeDeck>(config);
   return std::make_shared<const internal::RitzPlate>(config);
 }
 

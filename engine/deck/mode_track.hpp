@@ -1,32 +1,32 @@
-// Values of a deck's modes (or of any rows of functions) along one straight line y = const, in
-// Hermite form on the line's element mesh: what a crossing evaluates under every wheel at every
-// step. Every deck gives its tracks in this form (Deck::Track, Deck::ResidualTrack).
+// Values of a deck's modes (or of any rows of functions) along one straight line y = const, as
+// DOFs of the line's element mesh (line_mesh.hpp): what a crossing evaluates under every wheel at
+// every step. Every deck gives its tracks in this form (Deck::Track, Deck::ResidualTrack).
 //
-// Invariant: the form is exact for the Ritz plate's shapes (they are Hermite cubics in x on the
-// beam mesh); a deck whose shapes are not must say how close it is where it makes its tracks.
+// Invariant: the form is exact for the deck's shapes (line_mesh.hpp, invariant 3): Hermite cubics
+// in x for the Ritz plate, linear between the node columns for a finite-element deck.
 #pragma once
 
 #include <Eigen/Dense>
 
-#include "deck/beam_basis.hpp"
+#include "deck/line_mesh.hpp"
 
 namespace bridgemc::internal {
 
-// Mode values along one straight line y = const, in Hermite form on the beam's element mesh:
-// exact for the Ritz shapes, and two cache lines per wheel and element for 25 modes. The rows
+// Mode values along one straight line y = const, as DOFs of the line mesh: two cache lines per
+// wheel and element for 25 modes. The rows
 // are the modes (Deck::Track) or evaluation points (Deck::ResidualTrack).
 class ModeTrack {
  public:
   ModeTrack() = default;
-  ModeTrack(const BeamBasis* beam, Eigen::MatrixXd dofs, double y)
-      : beam_(beam), dofs_(std::move(dofs)), y_(y) {}
+  ModeTrack(const LineMesh* mesh, Eigen::MatrixXd dofs, double y)
+      : mesh_(mesh), dofs_(std::move(dofs)), y_(y) {}
 
   int mode_count() const { return static_cast<int>(dofs_.rows()); }
   double y() const { return y_; }
   // Row r's Hermite DOF d (value at node d / 2 or slope, d odd).
   double dof(int r, int d) const { return dofs_(r, d); }
   const Eigen::MatrixXd& dofs() const { return dofs_; }
-  const BeamBasis* beam() const { return beam_; }
+  const LineMesh* mesh() const { return mesh_; }
 
   // Value and x-slope of every row at a mesh point (callers skip wheels off the deck).
   void Evaluate(const MeshPoint& p, double* __restrict phi, double* __restrict dphidx) const {
@@ -39,7 +39,7 @@ class ModeTrack {
     }
   }
   void Evaluate(double x, double* phi, double* dphidx) const {
-    Evaluate(beam_->At(x), phi, dphidx);
+    Evaluate(mesh_->At(x), phi, dphidx);
   }
   // The same, row m written at phi[m * stride] (a column of a row-major table).
   void EvaluateStrided(const MeshPoint& p, double* __restrict phi, double* __restrict dphidx,
@@ -60,10 +60,10 @@ class ModeTrack {
     for (int m = 0; m < n; ++m)
       value[m] = p.n[0] * c[m] + p.n[1] * c[n + m] + p.n[2] * c[2 * n + m] + p.n[3] * c[3 * n + m];
   }
-  void EvaluateValues(double x, double* value) const { EvaluateValues(beam_->At(x), value); }
+  void EvaluateValues(double x, double* value) const { EvaluateValues(mesh_->At(x), value); }
 
  private:
-  const BeamBasis* beam_ = nullptr;
+  const LineMesh* mesh_ = nullptr;
   // dofs_(row, 2*node) = value at the node, dofs_(row, 2*node + 1) = x-slope there;
   // column-major, so the rows of one node are contiguous.
   Eigen::MatrixXd dofs_;

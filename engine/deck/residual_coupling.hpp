@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "bridgemc/deck.hpp"
-#include "deck/beam_basis.hpp"
+#include "deck/line_mesh.hpp"
 
 namespace bridgemc::internal {
 

@@ -1,5 +1,7 @@
 #include "deck/ritz_plate.hpp"
 
+#include "deck/moving_peaks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -280,53 +282,37 @@ std::vector<std::vector<double>> RitzPlate::QuasiStaticPeaks(
   // lambda(x, y) with u the static response to the effect's functional (Maxwell-Betti): one
   // solve per effect; the case's vehicle (its static wheel loads) is moved along each path.
   const StaticBasis& st = *statics_;
-  const double end = config_.length() + vehicle.length();
   const EffectFunctionals f = CompileEffects(effects);
   const Eigen::MatrixXd u = st.Solve(f.G);
   const int n = static_cast<int>(effects.size()), terms = st.terms();
-  std::vector<std::vector<double>> peaks;
-  for (const double path_y : paths_y) {
-    // Each contact's transverse terms at its track (u . Value(x, y) touches the 4 DOFs of x's
-    // element times the terms: not the whole basis).
-    std::vector<std::vector<double>> across;
-    for (const VehicleContact& c : vehicle.contacts) {
-      across.emplace_back(static_cast<std::size_t>(terms));
-      st.transverse().Evaluate(path_y + c.y_offset, across.back().data(), nullptr, nullptr);
-    }
-    std::vector<double> peak(effects.size(), 0.0), v(effects.size()), load(4 * terms);
-    for (double front = 0; front <= end; front += step) {
-      std::fill(v.begin(), v.end(), 0.0);
-      for (std::size_t ci = 0; ci < vehicle.contacts.size(); ++ci) {
-        const VehicleContact& c = vehicle.contacts[ci];
-        const double x = front - c.behind_front, y = path_y + c.y_offset;
-        if (!(x > 0 && x < config_.length())) continue;
-        const MeshPoint m = st.mesh().At(x);
-        // The load's functional on the element's DOFs (Index(2 e + a, k) = first + a terms + k).
-        for (int a = 0; a < 4; ++a)
-          for (int k = 0; k < terms; ++k)
-            load[static_cast<std::size_t>(a * terms + k)] =
-                m.n[a] * across[ci][static_cast<std::size_t>(k)];
-        const int first = st.Index(2 * m.element, 0);
-        for (int i = 0; i < n; ++i) {
-          // Downward wheel load W: the response is -W u . f, the element's own load +W lambda.
-          const double* ui = u.col(i).data() + first;
-          double uf = 0;
-          for (int j = 0; j < 4 * terms; ++j) uf += load[static_cast<std::size_t>(j)] * ui[j];
-          double value = -c.static_load * uf;
-          for (const auto& t : f.loads) {
-            if (t.effect == i && t.element == m.element)
-              value += c.static_load * t.sign * m.n[t.local] * st.Transverse(t.psi, y);
-          }
-          v[static_cast<std::size_t>(i)] += value;
-        }
+  std::vector<double> across(static_cast<std::size_t>(terms)), load(4 * terms);
+  auto add = [&](std::size_t ci, double x, double y, double* v) {
+    const VehicleContact& c = vehicle.contacts[ci];
+    if (!(x > 0 && x < config_.length())) return;
+    // The contact's transverse terms (u . Value(x, y) touches the 4 DOFs of x's element times
+    // the terms: not the whole basis).
+    st.transverse().Evaluate(y, across.data(), nullptr, nullptr);
+    const MeshPoint m = st.mesh().At(x);
+    // The load's functional on the element's DOFs (Index(2 e + a, k) = first + a terms + k).
+    for (int a = 0; a < 4; ++a)
+      for (int k = 0; k < terms; ++k)
+        load[static_cast<std::size_t>(a * terms + k)] =
+            m.n[a] * across[static_cast<std::size_t>(k)];
+    const int first = st.Index(2 * m.element, 0);
+    for (int i = 0; i < n; ++i) {
+      // Downward wheel load W: the response is -W u . f, the element's own load +W lambda.
+      const double* ui = u.col(i).data() + first;
+      double uf = 0;
+      for (int j = 0; j < 4 * terms; ++j) uf += load[static_cast<std::size_t>(j)] * ui[j];
+      double value = -c.static_load * uf;
+      for (const auto& t : f.loads) {
+        if (t.effect == i && t.element == m.element)
+          value += c.static_load * t.sign * m.n[t.local] * st.Transverse(t.psi, y);
       }
-      for (int i = 0; i < n; ++i)
-        peak[static_cast<std::size_t>(i)] =
-            std::max(peak[static_cast<std::size_t>(i)], std::abs(v[static_cast<std::size_t>(i)]));
+      v[i] += value;
     }
-    peaks.push_back(std::move(peak));
-  }
-  return peaks;
+  };
+  return MovingPeaks(vehicle, paths_y, step, config_.length() + vehicle.length(), n, add);
 }
 
 }  // namespace bridgemc::internal

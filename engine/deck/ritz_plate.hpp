@@ -54,7 +54,6 @@ class RitzPlate final : public Deck {
   // Curvatures of one mode at (x, y): w_xx, w_yy, w_xy (the bending moments follow from these).
   void Curvatures(int mode, double x, double y, double* wxx, double* wyy, double* wxy) const;
   ModeTrack Track(double y) const override;
-  double LineStart(double) const override { return 0.0; }
   std::vector<std::vector<double>> QuasiStaticPeaks(const std::vector<EffectConfig>& effects,
                                                     const VehicleModel& vehicle,
                                                     const std::vector<double>& paths_y,
@@ -101,7 +100,7 @@ class RitzPlate final : public Deck {
     return statics_->Transverse(psi, y);
   }
   // The mesh the Hermite forms live on.
-  const BeamBasis& line_mesh() const override { return beam_; }
+  const LineMesh& line_mesh() const override { return beam_; }
   const BeamBasis& beam() const { return beam_; }
 
  private:

@@ -39,22 +39,25 @@ bool EffectConfig::IsValid(const DeckConfig& deck, const std::string& field,
                              std::to_string(support));
     return true;
   };
+  // On a skewed deck the line y enters at LineStart(y) (a point) and a section through (x, b/2)
+  // runs along the supports (deck_config.hpp).
+  const double at_y = deck.LineStart(y), mid = deck.LineStart(b / 2);
   switch (kind) {
     case EffectKind::kDeflection:
-      if (!inside("x", x, 0, L, true) || !inside("y", y, 0, b, false)) return false;
+      if (!inside("y", y, 0, b, false) || !inside("x", x, at_y, at_y + L, true)) return false;
       for (int s = 2; s < supports; ++s) {
-        if (std::abs(x - SupportX(deck, s)) < 1e-6 * L)
-          return Fail(error, field + ".x: lies on the support at x = " + Num(SupportX(deck, s)) +
-                                 ", where w = 0");
+        if (std::abs(x - at_y - SupportX(deck, s)) < 1e-6 * L)
+          return Fail(error, field + ".x: lies on the support at x = " +
+                                 Num(at_y + SupportX(deck, s)) + ", where w = 0");
       }
       return true;
     case EffectKind::kMomentX:
     case EffectKind::kMomentY:
-      return inside("x", x, 0, L, true) && inside("y", y, 0, b, false);
+      return inside("y", y, 0, b, false) && inside("x", x, at_y, at_y + L, true);
     case EffectKind::kStripMoment:
-      return inside("x", x, 0, L, true) && strip();
+      return inside("x", x, mid, mid + L, true) && strip();
     case EffectKind::kSectionMoment:
-      return inside("x", x, 0, L, true);
+      return inside("x", x, mid, mid + L, true);
     case EffectKind::kReaction:
       return support_ok();
     case EffectKind::kStripReaction:
@@ -95,7 +98,7 @@ std::vector<EffectConfig> DefaultEffects(const DeckConfig& deck, const std::vect
   const int spans = static_cast<int>(deck.spans.size());
   const double b = deck.width;
   for (int s = 1; s <= spans; ++s) {
-    const double mid = SupportX(deck, s) + 0.5 * deck.spans[s - 1];
+    const double mid = deck.LineStart(b / 2) + SupportX(deck, s) + 0.5 * deck.spans[s - 1];
     for (int g = 1; g <= girders; ++g) {
       std::string label = "M:S";
       label += std::to_string(s);
@@ -108,12 +111,13 @@ std::vector<EffectConfig> DefaultEffects(const DeckConfig& deck, const std::vect
   for (int s = 1; s <= spans; ++s) {
     std::string label = "M:S";
     label += std::to_string(s);
-    add(EffectKind::kSectionMoment, label)->x = SupportX(deck, s) + 0.5 * deck.spans[s - 1];
+    add(EffectKind::kSectionMoment, label)->x =
+        deck.LineStart(b / 2) + SupportX(deck, s) + 0.5 * deck.spans[s - 1];
   }
   for (int j = 2; j <= spans; ++j) {
     std::string label = "M:P";
     label += std::to_string(j);
-    add(EffectKind::kSectionMoment, label)->x = SupportX(deck, j);
+    add(EffectKind::kSectionMoment, label)->x = deck.LineStart(b / 2) + SupportX(deck, j);
   }
   for (int j = 1; j <= spans + 1; ++j) {
     std::string label = "R:P";

@@ -1,5 +1,7 @@
 #include "deck/fe/fe_deck.hpp"
 
+#include "deck/fe/block_solve.hpp"
+
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/MatOp/SymShiftInvert.h>
 #include <Spectra/SymGEigsShiftSolver.h>
@@ -36,11 +38,14 @@ namespace bridgemc {
 void FeMeshDivisions(const DeckConfig& config, std::vector<int>* per_span, int* across) {
   const double h =
       config.fe.element_size > 0 ? config.fe.element_size : internal::StartingElementSize(config);
+  // Even counts: a node column at every mid-span (the default sections' moments are then the
+  // elements' end forces there, fe_effects.cpp) and a node row on the centreline.
+  const auto even = [](int n) { return n + n % 2; };
   per_span->clear();
   for (double l : config.spans)
-    per_span->push_back(std::max(2, static_cast<int>(std::ceil(l / h - 1e-9))));
-  *across =
-      std::max(limits::kMinFeElementsAcross, static_cast<int>(std::ceil(config.width / h - 1e-9)));
+    per_span->push_back(std::max(2, even(static_cast<int>(std::ceil(l / h - 1e-9)))));
+  *across = std::max(limits::kMinFeElementsAcross,
+                     even(static_cast<int>(std::ceil(config.width / h - 1e-9))));
 }
 
 }  // namespace bridgemc
@@ -128,10 +133,11 @@ FeDeck::FeDeck(const DeckConfig& config) : config_(config) {
 }
 
 void FeDeck::Build() {
-  std::vector<int> per_span;
+  std::vector<int>& per_span = per_span_;
   int across = 0;
   FeMeshDivisions(config_, &per_span, &across);
   mesh_ = MakePlateMesh(config_.spans, config_.width, config_.fe.skew_deg, per_span, across);
+  line_ = LineMesh(config_.spans, per_span, LineMesh::Shape::kLinear);
   if (mesh_.nodes() > limits::kMaxFeNodes)
     throw ConfigError("deck.mesh.element_size",
                       "the mesh would have " + std::to_string(mesh_.nodes()) +
@@ -163,7 +169,10 @@ void FeDeck::Assemble() {
   // The largest element eigenvalue bounds the assembled problem's (the element eigenvalue
   // theorem): the condition's numerator.
   const int per_row = mesh_.columns() - 1;
-  std::vector<Eigen::Matrix<double, 12, 12>> span_K(sections_.size()), span_M(sections_.size());
+  std::vector<Eigen::Matrix<double, 12, 12>>& span_K = span_K_;
+  std::vector<Eigen::Matrix<double, 12, 12>>& span_M = span_M_;
+  span_K.assign(sections_.size(), {});
+  span_M.assign(sections_.size(), {});
   element_bound_ = 0;
   for (std::size_t k = 0; k < sections_.size(); ++k) {
     double x[4], y[4];
@@ -173,7 +182,8 @@ void FeDeck::Assemble() {
         span_K[k], span_M[k], Eigen::EigenvaluesOnly);
     element_bound_ = std::max(element_bound_, ge.eigenvalues().maxCoeff());
   }
-  std::vector<int> span_of_column;
+  std::vector<int>& span_of_column = span_of_column_;
+  span_of_column.clear();
   for (std::size_t k = 0; k + 1 < mesh_.support_column.size(); ++k)
     for (int i = mesh_.support_column[k]; i < mesh_.support_column[k + 1]; ++i)
       span_of_column.push_back(static_cast<int>(k));
@@ -308,6 +318,17 @@ void FeDeck::SolveModes() {
       if (free_[d] >= 0) modes_(d, static_cast<int>(r)) = sign * vectors(free_[d], i);
   }
   condition_ = element_bound_ / (omega_(0) * omega_(0));
+}
+
+Eigen::MatrixXd FeDeck::SolveAll(const Eigen::MatrixXd& G) const {
+  Eigen::MatrixXd rhs(free_count_, G.cols());
+  for (int d = 0; d < dofs(); ++d)
+    if (free_[d] >= 0) rhs.row(free_[d]) = G.row(d);
+  const Eigen::MatrixXd u = BlockSolve(factor_, rhs);
+  Eigen::MatrixXd all = Eigen::MatrixXd::Zero(dofs(), G.cols());
+  for (int d = 0; d < dofs(); ++d)
+    if (free_[d] >= 0) all.row(d) = u.row(free_[d]);
+  return all;
 }
 
 Eigen::VectorXd FeDeck::Solve(const Eigen::VectorXd& f) const {

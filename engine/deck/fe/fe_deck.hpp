@@ -1,8 +1,9 @@
 // The finite-element deck (deck.model "finite_element"): a Reissner-Mindlin slab of MITC4
 // elements (mitc4.hpp) on a structured mesh of parallelograms (plate_mesh.hpp), resting on its
 // support lines (skewed by deck.skew_deg); its lowest modes from a sparse shift-invert Lanczos
-// solver (Spectra over Eigen). Girders, bearings and the crossing on it are the next parts of the
-// finite-element deck (docs/fe_deck.md).
+// solver (Spectra over Eigen); what a crossing reads of it along the wheels' lines, its static
+// flexibility and its effects (fe_tracks.cpp, fe_effects.cpp). Girders and bearings are the next
+// parts of the finite-element deck (docs/fe_deck.md).
 //
 // Why Spectra: it is header-only over Eigen (which the engine already uses), solves the
 // generalised problem K x = lambda M x in shift-invert mode with Eigen's sparse LU, returns
@@ -24,7 +25,15 @@
 //     paper's orthotropic deck's modes within 0.5 % of the converged Ritz plate up to mode 70
 //     (tests/test_fe_deck.cpp);
 //  5. a plate given by its rigidities without a shear rigidity is Kirchhoff's plate: its shear
-//     rigidity is a penalty (Section) whose shear deformation no mode resolves measurably.
+//     rigidity is a penalty (Section) whose shear deformation no mode resolves measurably;
+//  6. a crossing's line y = const meets the elements of one row of the mesh (two rows on a row
+//     boundary, where both interpolate alike), and along it every element's bilinear field is
+//     linear in x between the node columns: the line mesh (line_mesh()) is the node columns at
+//     y = 0 with linear shapes, a wheel at x standing at x - LineStart(y) on it, and the tracks,
+//     residual tracks and residual pairs are exact on it (deck.hpp, invariant 2);
+//  7. the static unknowns of the effects' functionals are every DOF (dofs(), the held ones
+//     included: a reaction's functional is its held rows of the stiffness); a load term's psi is
+//     a weight per node row (LoadTermWeight interpolates it linearly in y, as the elements do).
 #pragma once
 
 #include <Eigen/Dense>
@@ -35,6 +44,9 @@
 #include "bridgemc/deck.hpp"
 #include "deck/fe/mitc4.hpp"
 #include "deck/fe/plate_mesh.hpp"
+#include "deck/line_mesh.hpp"
+#include "deck/mode_track.hpp"
+#include "effects/effect_functionals.hpp"
 
 namespace bridgemc::internal {
 
@@ -48,7 +60,7 @@ PlateSection Section(const DeckConfig& config, int span, const std::vector<int>&
 double StartingElementSize(const DeckConfig& config);
 constexpr double kMeshTolerance = 0.0025;
 
-class FeDeck final : public DeckModes {
+class FeDeck final : public Deck {
  public:
   // Meshes, assembles and solves the deck: its modes by config.modes (count or fmax_hz; one of
   // them must be set); without mesh.element_size, the mesh of invariant 4 (config() then holds
@@ -67,7 +79,21 @@ class FeDeck final : public DeckModes {
   void Evaluate(double x, double y, double* phi, double* dphidx,
                 double* dphidy = nullptr) const override;
   double Value(int mode, double x, double y) const override;
-  double LineStart(double y) const override { return y * mesh_.tan_skew; }
+
+  // What a crossing reads (deck.hpp; invariants 6 and 7).
+  std::vector<std::vector<double>> QuasiStaticPeaks(const std::vector<EffectConfig>& effects,
+                                                    const VehicleModel& vehicle,
+                                                    const std::vector<double>& paths_y,
+                                                    double step) const override;
+  const LineMesh& line_mesh() const override { return line_; }
+  ModeTrack Track(double y) const override;
+  EffectFunctionals CompileEffects(const std::vector<EffectConfig>& effects) const override;
+  Eigen::MatrixXd ModalCoefficients(const Eigen::MatrixXd& G) const override;
+  Eigen::MatrixXd ModalInertia(const Eigen::MatrixXd& mass) const override;
+  ModeTrack ResidualTrack(const Eigen::MatrixXd& G, double track_y) const override;
+  ModeTrack ZeroTrack(int rows, double track_y) const override;
+  std::vector<Eigen::MatrixXd> ResidualPairs(const std::vector<double>& track_y) const override;
+  double LoadTermWeight(const Eigen::VectorXd& psi, double y) const override;
 
   const PlateMesh& mesh() const { return mesh_; }
   // The plate section of span k (every element of the span has it).
@@ -94,6 +120,8 @@ class FeDeck final : public DeckModes {
   Eigen::VectorXd PointLoad(double x, double y, double P) const;
   // Deflection (every DOF vector u) at (x, y) by the element's interpolation.
   double DeflectionAt(const Eigen::Ref<const Eigen::VectorXd>& u, double x, double y) const;
+  // K^-1 on every column of G (every DOF; entries on held DOFs ignored, zero in the result).
+  Eigen::MatrixXd SolveAll(const Eigen::MatrixXd& G) const;
 
  private:
   // Meshes at config_'s element size, assembles and solves (the constructor's stages).
@@ -106,10 +134,32 @@ class FeDeck final : public DeckModes {
     double N[4] = {}, dNr[4] = {}, dNs[4] = {};
   };
   bool WeightsAt(double x, double y, PointWeights* p) const;
+  // The line y = const between node rows: the row below (j) and the weight of the row above
+  // (invariant 6); the values of every column of V (every DOF x r) at the line's node columns,
+  // as a track's DOFs (r x 2 columns, the slope DOFs zero).
+  void LineRow(double y, int* j, double* eta) const;
+  Eigen::MatrixXd OnLine(const Eigen::MatrixXd& V, double y) const;
+  // Effects (fe_effects.cpp): the forces of the elements on one side of node column c
+  // (left: the elements ending there) on its nodes, weighted by node row (weights) and by DOF
+  // (comp: w, bx, by), as functionals of the stiffness and of the mass.
+  void ColumnForces(int c, bool left, const std::vector<double>& weights, const double comp[3],
+                    double sign, Eigen::Ref<Eigen::VectorXd> G,
+                    Eigen::Ref<Eigen::VectorXd> mass) const;
+  // The moments (M_x, M_y, M_xy: Db times the curvatures) at (x, y) as functionals of every DOF;
+  // on an element boundary the mean of the elements meeting there.
+  void MomentFunctionals(double x, double y, Eigen::Ref<Eigen::MatrixXd> m) const;
+  // Per node row: the share of [y0, y1] in its hat's integral (1 inside, 1/2 at a strip's edge
+  // on a node; all 1 for the whole width).
+  std::vector<double> StripRowWeights(double y0, double y1) const;
 
   DeckConfig config_;
   PlateMesh mesh_;
   std::vector<PlateSection> sections_;  // per span
+  std::vector<int> per_span_;           // elements along each span
+  std::vector<int> span_of_column_;     // per element column: its span
+  // Per span: its elements' stiffness and mass (congruent parallelograms of one section).
+  std::vector<Eigen::Matrix<double, 12, 12>> span_K_, span_M_;
+  LineMesh line_;  // invariant 6
   std::vector<int> free_;
   // Per support line: its nodes' w DOFs (held); the full stiffness's rows of them (for
   // SupportForces).

@@ -1,8 +1,8 @@
 // A deck as the rest of the engine sees it: its modes, what a crossing reads of them along the
 // wheels' lines, its static flexibility (the static correction of the truncated modes) and its
 // effects as functionals. A crossing (crossing.hpp) and a case (case_runner.hpp) use a deck only
-// through this interface, so a new deck model is one more implementation of it: the Ritz plate
-// (deck/ritz_plate.hpp) is the one there is; a finite-element deck goes beside it.
+// through this interface, so a deck model is one implementation of it: the Ritz plate
+// (deck/ritz_plate.hpp) and the finite-element deck (deck/fe/fe_deck.hpp).
 //
 // What every implementation keeps (the crossing's invariants rest on them):
 //  1. modes sorted by frequency and mass-normalised (integral of m phi_m phi_n = delta_mn), each
@@ -32,7 +32,7 @@
 namespace bridgemc {
 
 namespace internal {
-class BeamBasis;
+class LineMesh;
 class ModeTrack;
 struct EffectFunctionals;
 }  // namespace internal
@@ -71,8 +71,8 @@ class DeckModes {
   // phi_n(x, y) of one mode.
   virtual double Value(int mode, double x, double y) const = 0;
   // The x where the line y = const enters the deck (its first support line there: 0 unless the
-  // supports are skewed).
-  virtual double LineStart(double y) const = 0;
+  // supports are skewed; DeckConfig::LineStart).
+  double LineStart(double y) const { return config().LineStart(y); }
   // The mode's dominant shape, from its values on lines along and across the deck.
   ModeShapeInfo Describe(int mode) const;
 };
@@ -88,8 +88,9 @@ class Deck : public DeckModes {
       const std::vector<double>& paths_y, double step) const = 0;
 
   // What a crossing reads (engine only).
-  // The element mesh along x that the tracks are Hermite forms on.
-  virtual const internal::BeamBasis& line_mesh() const = 0;
+  // The element mesh along x that the tracks are forms on (deck/line_mesh.hpp); a wheel at x on
+  // the line y stands at x - LineStart(y) on it.
+  virtual const internal::LineMesh& line_mesh() const = 0;
   // The kept modes along the line y = const (invariant 2).
   virtual internal::ModeTrack Track(double y) const = 0;
   // The effects as functionals of the deck's static unknowns (effects.hpp's formula).
@@ -107,16 +108,16 @@ class Deck : public DeckModes {
   virtual internal::ModeTrack ResidualTrack(const Eigen::MatrixXd& G, double track_y) const = 0;
   // A track of `rows` zero rows (no static correction).
   virtual internal::ModeTrack ZeroTrack(int rows, double track_y) const = 0;
-  // Residual static flexibility between the lines track_y[a] and track_y[b], a <= b, in bicubic
-  // Hermite form on line_mesh(): the pairs in the order (0,0), (0,1), .., (1,1), ...
+  // Residual static flexibility between the lines track_y[a] and track_y[b], a <= b, in the
+  // tensor form of line_mesh()'s shapes (bicubic Hermite, or bilinear): the pairs in the order
+  // (0,0), (0,1), .., (1,1), ...
   virtual std::vector<Eigen::MatrixXd> ResidualPairs(const std::vector<double>& track_y) const = 0;
   // The transverse weight at y of a load term's psi (internal::EffectFunctionals::LoadTerm).
   virtual double LoadTermWeight(const Eigen::VectorXd& psi, double y) const = 0;
 };
 
-// The deck `config` describes, its modes computed: the Ritz plate. Throws ConfigError naming the
-// field of a deck that cannot be built, and for a finite-element deck (deck.model), whose
-// crossings are not built yet.
+// The deck `config` describes, its modes computed: the Ritz plate or the finite-element deck
+// (deck.model). Throws ConfigError naming the field of a deck that cannot be built.
 std::shared_ptr<const Deck> MakeDeck(const DeckConfig& config);
 // The modes of the deck `config` describes, whichever its model (deck.model).
 std::shared_ptr<const DeckModes> MakeDeckModes(const DeckConfig& config);

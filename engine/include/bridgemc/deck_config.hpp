@@ -120,13 +120,24 @@ struct DeckConfig {
   // element deck reads its slabs); a plate given by its rigidities uses the first six.
   FiniteElementSlab fe;
 
+  // Sum of the spans: the deck's length along every line y = const.
   double length() const;
+  // From x = 0 to the deck's farthest point along x: the length, and width x tan(skew) more on a
+  // deck skewed by a positive angle (the last support line at y = width). A crossing runs until
+  // its last wheel has passed it.
+  double extent() const;
+  // Where the line y = const enters the deck: y tan(skew) on a skewed finite-element deck, else 0
+  // (support k crosses the line at LineStart(y) + the first k spans). The one owner of the skew's
+  // geometry outside the mesh.
+  double LineStart(double y) const;
+  // Sections across a skewed deck run along its support lines: the one "at x" passes through
+  // (x, width / 2) (the centre of the parallelogram for x = mid-span + LineStart(width / 2)).
   double mass_per_area() const { return density * thickness; }
   bool IsValid(std::string* error) const;
 };
 
 // The mesh a finite-element deck gets (deck/fe/fe_deck.hpp, invariant 4): elements per span and
-// across the width.
+// across the width, each an even count (a node column at mid-span, a node row on the centreline).
 void FeMeshDivisions(const DeckConfig& config, std::vector<int>* per_span, int* across);
 
 // Reads a deck; every error is a ConfigError naming the field (from `path`).
