@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 
 #include "bridgemc/config_error.hpp"
 #include "deck/fe/fe_deck.hpp"
@@ -253,4 +254,39 @@ TEST_CASE(
   WARN("paper deck, FE against Ritz: deflections, sections, reactions, shears within "
        << 100 * held << " %; moments per width and strip moments within " << 100 * reported
        << " %");
+}
+
+TEST_CASE(
+    "finite-element crossing: the deflection right under the examples' point load converges "
+    "with the mesh as the Reissner-Mindlin plate's logarithm says",
+    "[physics]") {
+  // The examples' quasi-static deflection at the centre with the 100 kN force there: at the
+  // mesh the deck chooses and at 0.1 m elements. A Reissner-Mindlin plate's deflection under a
+  // point force is singular, w ~ P ln(1 / r) / (2 pi kappa G h): refining from h1 to h2 adds about
+  // P ln(h1 / h2) / (2 pi kappa G h) (2.4e-6 m here) to what the bending part converges to.
+  // Measured: square 3.0523 -> 3.0554 mm (+0.10 %), skewed 2.0365 -> 2.0410 mm (+0.22 %): the
+  // deflection under the load is the mesh's to within 0.5 % (the 3 %).
+  const double P = 1e5, G = 30e9 / 2.4, h = 0.6, kappa = 5.0 / 6;
+  for (const char* file : {"rect_slab.json", "skew_slab.json"}) {
+    double w[2] = {0, 0}, size[2] = {0, 0};
+    for (int fine = 0; fine < 2; ++fine) {
+      CaseConfig c = Slab(file, {});
+      const double xc = 10 + c.deck.LineStart(5.0);
+      c.effects = {Effect(EffectKind::kDeflection, "w:C", xc, 5)};
+      if (fine) c.deck.fe.element_size = 0.1;
+      testcase::Runner run(c);
+      std::vector<double> v(1), forces(1);
+      run.crossing->StaticEffects(xc, v.data(), nullptr, forces.data());
+      w[fine] = v[0];
+      size[fine] = run.crossing->deck().config().fe.element_size;
+    }
+    const double singular =
+        P * std::log(size[0] / size[1]) / (2 * std::numbers::pi * kappa * G * h);
+    INFO(file << ": w under the load " << w[0] << " m at " << size[0] << " m elements, " << w[1]
+              << " m at " << size[1] << " m; the singular part's share of the change " << singular
+              << " m");
+    CHECK(w[1] < w[0]);  // downward, and more so on the finer mesh
+    CHECK(std::abs(w[1] / w[0] - 1) < 0.005);
+    CHECK(std::abs(w[0] - w[1]) > 0.5 * singular);
+  }
 }

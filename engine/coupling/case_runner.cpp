@@ -108,7 +108,15 @@ CaseRunner::CaseRunner(const CaseConfig& config, std::shared_ptr<const Deck> mod
   // static solves lose digits in proportion (measured on the paper's deck with nu_xy 0: a
   // reaction moved 3e-6 relative at a condition of 9e11 and 4e-5 at 9e12, against 1e-9 or less
   // up to 9e10).
-  if (const double c = modes_->stiffness_condition(); c > limits::kWarnStiffnessCondition)
+  const double c = modes_->stiffness_condition();
+  if (c > limits::kWarnStiffnessCondition && config_.deck.model == DeckModel::kFiniteElement)
+    warnings_.push_back(
+        "deck: the finite-element stiffness's largest eigenvalue is at most " + Num(c) +
+        " times its smallest (the largest element eigenvalue over the lowest mode's; a plate by "
+        "its rigidities without shear_rigidity stiffens its shear by a penalty, docs/fe_deck.md): "
+        "rounding may move results by up to about " +
+        Num(c * 2.2e-16) + " relative");
+  else if (c > limits::kWarnStiffnessCondition)
     warnings_.push_back("deck: the rigidities D_x = " + Num(config_.deck.D_x) +
                         ", D_y = " + Num(config_.deck.D_y) + ", D_xy = " + Num(config_.deck.D_xy) +
                         " N m make the Ritz stiffness's largest eigenvalue " + Num(c) +
@@ -305,6 +313,32 @@ std::vector<std::string> CaseRunner::CheckSpeed(double speed_kmh, bool rough,
   return warnings;
 }
 
+namespace {
+
+// A finite-element deck's share (deck/fe/fe_deck.hpp) at the mesh its element size gives (the
+// starting mesh when it is chosen: a finer one is bounded by kMaxFeNodes): the sparse stiffness
+// and mass, a Cholesky factor and the eigen-solver's LU (their fill bounded as a band of the
+// mesh's shorter side), the Lanczos basis, and per wheel line its tracks and the residual pairs
+// (dense, two DOFs per node column).
+double FeDeckBytes(const DeckConfig& deck, double tracks, double modes, double points) {
+  std::vector<int> per_span;
+  int across = 0;
+  FeMeshDivisions(deck, &per_span, &across);
+  double columns = 1;
+  for (int n : per_span) columns += n;
+  const double rows = across + 1.0, dofs = 3 * columns * rows;
+  const double band = 3 * std::min(columns, rows) + 3;
+  double bytes = 2 * 12 * 27 * dofs;                     // K and M (compressed columns)
+  bytes += 2 * 12 * dofs * band;                         // the factors
+  bytes += 8 * dofs * (2 * modes + 21);                  // the Lanczos basis (ncv vectors)
+  const double line = 2 * columns;                       // a line's DOFs
+  bytes += 8 * tracks * line * (modes + points);         // mode and residual tracks
+  bytes += 8 * tracks * (tracks + 1) / 2 * line * line;  // residual pairs
+  return bytes;
+}
+
+}  // namespace
+
 double PlannedMemoryBytes(const CaseConfig& c, int threads, double history_steps) {
   const double n = static_cast<double>(c.deck.basis.beam_modes) * c.deck.basis.transverse_terms;
   const double elements = static_cast<double>(c.deck.spans.size()) * c.deck.basis.elements_per_span;
@@ -315,10 +349,17 @@ double PlannedMemoryBytes(const CaseConfig& c, int threads, double history_steps
   for (const TrafficEntry& e : c.traffic)
     contacts += e.own_vehicle ? e.vehicle.ContactCount() : c.vehicle.ContactCount();
   const double tracks = std::min(contacts, 2.0 * c.deck.basis.transverse_terms + contacts);
-  double bytes = 8 * 4 * n * n;                          // Ritz stiffness, its factor, eigensolver
-  bytes += 8 * 4 * ndof * ndof;                          // the beam eigenproblem
-  bytes += 8 * tracks * ndof * (modes + points);         // mode and residual tracks
-  bytes += 8 * tracks * (tracks + 1) / 2 * ndof * ndof;  // residual pairs
+  double bytes = 0;
+  if (c.deck.model == DeckModel::kFiniteElement) {
+    // Modes up to fmax_hz are planned as 200 (the paper deck's accurate default keeps about 85).
+    bytes =
+        FeDeckBytes(c.deck, contacts, c.deck.modes.count > 0 ? c.deck.modes.count : 200.0, points);
+  } else {
+    bytes = 8 * 4 * n * n;                                 // Ritz stiffness, factor, eigensolver
+    bytes += 8 * 4 * ndof * ndof;                          // the beam eigenproblem
+    bytes += 8 * tracks * ndof * (modes + points);         // mode and residual tracks
+    bytes += 8 * tracks * (tracks + 1) / 2 * ndof * ndof;  // residual pairs
+  }
   const double terms =
       c.road.phases.empty() && c.road.terms == 0
           ? std::ceil(c.road.n_max * c.road.EffectivePeriod(c.deck.length(), RoadCover(c)))
