@@ -132,6 +132,8 @@ TEST_CASE(
         c.vehicle = paper.vehicle;
         c.load_paths = Path(5.0);
         c.deck.modes.count = modes;
+        c.deck.fe.element_size =
+            0.5;  // exactness does not depend on the mesh; a coarse one is quick
         c.solver.static_correction = correction;
         testcase::Runner run(c);
         const Crossing& crossing = *run.crossing;
