@@ -8,7 +8,8 @@
 // the end support's reaction R:P1, whose DAF is below 1; <= 0.06 % for the effects of
 // docs/accuracy.md's table), a quarter of the tolerance it judges. (At equal modes and step the
 // model matched an independent plate finite-element code within 0.004 %, so the discretisation is
-// the error left; a finite-element deck, issue 25, will give an independent reference in the test.)
+// the error left.) The last test holds the chosen settings to an independent reference: the
+// finite-element deck.
 #include <algorithm>
 #include <catch2/catch.hpp>
 
@@ -123,4 +124,65 @@ TEST_CASE("the stated defaults of 0.6 are coarser than a 1 % tolerance, and are 
   CHECK(chosen.accuracy().dt_chosen);
   CHECK(chosen.config().deck.modes.fmax_hz == Approx(1.25 * 100 / 3.6 * 2.83));
   CHECK(chosen.config().solver.dt == 0.00044);  // 0.452 ms, to two digits
+}
+
+TEST_CASE(
+    "with no modes and no time step stated, the paper case's DAFs against an independent "
+    "reference: its deck as finite elements, converged",
+    "[long]") {
+  // The reference above is the Ritz plate itself, converged in modes and step: it shares the
+  // plate's static basis. This one is another discretisation of the same Kirchhoff plate: the
+  // finite-element deck (MITC4, the paper's rigidities, no shear deformation; docs/fe_deck.md)
+  // at 0.2 m elements, 110 modes (to 125 Hz: road content reaches 79 Hz at 100 km/h) and dt =
+  // 0.25 ms. Its own convergence (measured, class C at 100 km/h): 0.3 -> 0.2 m moves the DAFs of
+  // S2G3, M:S2, M:P2, R:P2, V:P2 by <= 0.11 % and Mx:S2G3's by 0.63 %; the static Mx:S2G3 is
+  // within 0.1 % from 0.3 to 0.17 m, where the Ritz plate's moves 4 % from 20 to 40 static
+  // terms. Long form (BRIDGEMC_LONG=1): smooth, B and C at 60 and 100 km/h, 0.2 m; short form
+  // (CI): class C at 100 km/h on 0.3 m elements.
+  //
+  // Held: every deflection, section moment, reaction and shear within 1 % (measured, long form:
+  // within 0.06, 0.14, 0.30, 0.17, 0.34, 0.26 % on smooth / B / C at 60 / 100 km/h; short form
+  // 0.40 %). Reported, not held: the moments per width and the strip moments. The issue's 1.5 %
+  // for Mx:S2G3 is NOT reached everywhere: -0.03, +0.25, -1.3, -1.4, -5.3, -0.36 % (class C at
+  // 60 km/h: 0.976 against 1.031); the worst moment per width 5.3 %, the strips 1.3 %. The Ritz
+  // plate's static basis (20 transverse terms) is the error there (issue 24's second item); the
+  // strips differ by their definition at edges between nodes as well (docs/fe_deck.md).
+  const char* long_form = std::getenv("BRIDGEMC_LONG");
+  const bool full = long_form && std::string(long_form) == "1";
+  const std::vector<std::string> roads =
+      full ? std::vector<std::string>{"smooth", "B", "C"} : std::vector<std::string>{"C"};
+  const std::vector<double> speeds = full ? std::vector<double>{60, 100} : std::vector<double>{100};
+  for (const std::string& road : roads) {
+    for (double speed : speeds) {
+      std::vector<std::string> labels;
+      const auto dafs = Dafs(PaperAt(road, speed), 2, &labels);
+      CaseConfig fe = PaperAt(road, speed, 110, 2.5e-4);
+      fe.deck.model = DeckModel::kFiniteElement;
+      fe.deck.basis = RitzBasis{};
+      fe.deck.fe.from_material = false;  // the plate by its rigidities
+      fe.deck.fe.element_size = full ? 0.2 : 0.3;
+      std::vector<std::string> fe_labels;
+      const auto ref = Dafs(fe, 2, &fe_labels);
+      REQUIRE(fe_labels == labels);
+      double held = 0, mx = 0, strips = 0, mx_chosen = 0, mx_ref = 0;
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        const std::string& l = labels[i];
+        const double d = std::abs(dafs[i] / ref[i] - 1);
+        INFO(road << " at " << speed << " km/h, " << l << ": " << dafs[i] << " against " << ref[i]);
+        if (l == "Mx:S2G3") mx_chosen = dafs[i], mx_ref = ref[i];
+        if (l.rfind("Mx:", 0) == 0) {
+          mx = std::max(mx, d);
+        } else if (l.rfind("M:", 0) == 0 && l.find('G') != std::string::npos) {
+          strips = std::max(strips, d);
+        } else {
+          held = std::max(held, d);
+          CHECK(d <= 0.01);
+        }
+      }
+      WARN(road << " at " << speed << " km/h against the finite-element reference: deflections, "
+                << "sections, reactions, shears within " << 100 * held << " %; moments per width "
+                << 100 * mx << " % (Mx:S2G3 " << mx_chosen << " against " << mx_ref
+                << "), strip moments " << 100 * strips << " % (not held)");
+    }
+  }
 }

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <numbers>
 
 #include "bridgemc/config_error.hpp"
@@ -291,4 +292,34 @@ TEST_CASE(
     CHECK(std::abs(w[1] / w[0] - 1) < 0.005);
     CHECK(std::abs(w[0] - w[1]) > 0.5 * singular);
   }
+}
+
+TEST_CASE(
+    "finite-element crossing: bridgemc converge refines a finite-element deck's mesh instead of a "
+    "static basis",
+    "[cli]") {
+  // The skewed example slab with the paper's truck on a class C road: the third refinement is
+  // elements 1 / sqrt(2) the chosen size (the Ritz plate's is ten more static terms, which a
+  // finite-element deck has not). Measured: every DAF moves by < 0.12 % under each refinement.
+  testutil::TempDir dir;
+  nlohmann::json j =
+      nlohmann::json::parse(std::ifstream(testutil::Source("examples/decks/skew_slab.json")));
+  j["vehicle"] = testutil::PaperJson()["vehicle"];
+  j["load_paths"] = {{{"name", "lane"}, {"y", 3.0}}};
+  j["road"] = {{"class", "C"}, {"seed", 1}};
+  j.erase("effects");
+  testutil::WriteJson(dir.File("skew_truck.json"), j);
+  const auto r =
+      testutil::Run(std::string(BRIDGEMC_EXE) + " converge " + dir.File("skew_truck.json") +
+                    " --roads 3 --effects S1G3,M:S1,R:P1,V:P2 --json");
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json c = nlohmann::json::parse(r.std_out);
+  REQUIRE(c["refinements"].size() == 3);
+  CHECK(c["refinements"][2]["name"] == "mesh");
+  CHECK(c["within_tolerance"] == true);
+  for (const nlohmann::json& e : c["effects"])
+    for (const char* name : {"modes", "dt", "mesh"}) {
+      INFO(e["effect"] << " " << name << ": " << e[name].dump());
+      CHECK(std::abs(e[name]["mean_change"].get<double>()) < 0.005);
+    }
 }

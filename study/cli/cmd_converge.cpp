@@ -2,7 +2,8 @@
 //
 // The convergence check of a case's settings, as a command: the case at its settings (chosen
 // from its DAF tolerance, or stated) and three times refined, one setting at a time (modes to
-// 1.5 times as high, half the step, ten more static terms), each on the same N random roads
+// 1.5 times as high, half the step, ten more static terms or, on a finite-element deck, elements
+// 1 / sqrt(2) the size), each on the same N random roads
 // (paired: the road's draw is common, so the change is the settings' alone). Per effect and
 // refinement: the mean change of the DAF with its 95 % interval over the roads and the largest
 // change, and whether the settings are within the case's tolerance (accuracy.hpp).
@@ -82,11 +83,20 @@ int RunConverge(const std::vector<std::string>& args) {
   refined[1] = {"dt", base.config(), ""};
   refined[1].config.solver.dt = base.config().solver.dt / 2;
   refined[1].what = "dt = " + Num(refined[1].config.solver.dt) + " s";
-  refined[2] = {"static_terms", base.config(), ""};
-  const int terms =
-      std::min(base.config().deck.basis.StaticTerms() + 10, limits::kMaxTransverseTerms);
-  refined[2].config.deck.basis.static_transverse_terms = terms;
-  refined[2].what = std::to_string(terms) + " static terms";
+  if (config.deck.model == DeckModel::kFiniteElement) {
+    // A finite-element deck's static resolution is its mesh: elements 1 / sqrt(2) the size the
+    // deck has (its chosen one, or the given), twice the nodes, within kMaxFeNodes.
+    refined[2] = {"mesh", base.config(), ""};
+    const double h = base.modes()->config().fe.element_size / std::sqrt(2.0);
+    refined[2].config.deck.fe.element_size = h;
+    refined[2].what = "elements of " + Num(h) + " m";
+  } else {
+    refined[2] = {"static_terms", base.config(), ""};
+    const int terms =
+        std::min(base.config().deck.basis.StaticTerms() + 10, limits::kMaxTransverseTerms);
+    refined[2].config.deck.basis.static_transverse_terms = terms;
+    refined[2].what = std::to_string(terms) + " static terms";
+  }
 
   const auto crossing = base.MakeCrossingFor(choice.mass, choice.path_y, config.run.speed_kmh);
   std::vector<std::unique_ptr<CaseRunner>> runners;

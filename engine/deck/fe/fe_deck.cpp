@@ -281,9 +281,12 @@ void FeDeck::SolveModes() {
     lambda = eigs.eigenvalues();
     vectors = eigs.eigenvectors();
     // fmax: enough modes found once the highest is beyond it (or the mesh has no more).
-    if (sel.count > 0 || std::sqrt(std::max(0.0, lambda(lambda.size() - 1))) > wmax || nev >= n - 2)
-      break;
-    nev *= 2;
+    const double top = std::sqrt(std::max(0.0, lambda.maxCoeff()));
+    if (sel.count > 0 || top > wmax || nev >= n - 2) break;
+    // A plate's mode count grows about in proportion to the frequency (Weyl: N ~ area omega
+    // sqrt(m / D) / 4 pi): ask for that many, 15 % more, in one more solve (doubling took up to
+    // three: the paper deck's 110 modes 3 min against 49 s).
+    nev = std::max(nev + 8, static_cast<int>(std::ceil(1.15 * nev * wmax / std::max(top, 1e-9))));
   }
   // Ascending (Spectra's SmallestAlge order), every eigenvalue positive.
   std::vector<int> order(static_cast<std::size_t>(lambda.size()));
