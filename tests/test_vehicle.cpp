@@ -1,6 +1,7 @@
 // Vehicles: matrices from virtual work, checked against an independent energy, and the statics.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
 
 #include "bridgemc/case_config.hpp"
 #include "bridgemc/config_error.hpp"
@@ -152,6 +153,37 @@ TEST_CASE("the run-up time: the slowest transient decays to 1 %", "[unit][physic
   f.type = VehicleType::kMovingForce;
   f.loads = {{0.0, 0.0, 1e5}};
   CHECK(VehicleRunUpTime(BuildVehicle(f)) == 0.0);
+}
+
+TEST_CASE(
+    "a vehicle's modes: the damped oscillator's f_n and f_d, and the DOF that holds each mode",
+    "[unit][physics]") {
+  // The sprung mass on k and c is M z'' + c z' + k z = 0: f_n = sqrt(k / M) / 2 pi, f_d = f_n
+  // sqrt(1 - zeta^2), zeta = c / (2 sqrt(k M)), and its one DOF holds the whole mode.
+  VehicleConfig v;
+  v.type = VehicleType::kSprungMass;
+  v.sprung = {5750.0, 1.595e6, 2e4, 0.0};
+  const std::vector<VehicleMode> m = VehicleModes(BuildVehicle(v));
+  REQUIRE(m.size() == 1);
+  const double fn = std::sqrt(1.595e6 / 5750.0) / (2 * std::numbers::pi);
+  const double zeta = 2e4 / (2 * std::sqrt(1.595e6 * 5750.0));
+  CHECK(m[0].frequency_hz == Approx(fn).epsilon(1e-12));
+  CHECK(m[0].damping_ratio == Approx(zeta).epsilon(1e-12));
+  CHECK(m[0].damped_hz == Approx(fn * std::sqrt(1 - zeta * zeta)).epsilon(1e-12));
+  CHECK(m[0].dominant_dof == 0);
+  CHECK(m[0].dominant_share == Approx(1.0));
+  // The HS20-44's slowest mode is its trailer's roll (issue 26: the README called it the
+  // tractor's): alpha_t1 holds > 99 % of its kinetic energy; the paper truck's three lowest are
+  // its body's pitch, roll and bounce.
+  const VehicleModel hs = BuildVehicle(ReadVehicleConfig(Json("hs20_44")));
+  const std::vector<VehicleMode> h = VehicleModes(hs);
+  CHECK(hs.dof_names.at(static_cast<std::size_t>(h[0].dominant_dof)) == "alpha_t1");
+  CHECK(h[0].dominant_share > 0.99);
+  const VehicleModel paper = BuildVehicle(ReadVehicleConfig(Json("paper_truck")));
+  const std::vector<VehicleMode> p = VehicleModes(paper);
+  const char* expected[] = {"theta_v", "alpha_v", "z_v"};
+  for (int i = 0; i < 3; ++i)
+    CHECK(paper.dof_names.at(static_cast<std::size_t>(p[i].dominant_dof)) == expected[i]);
 }
 
 // ---- The vehicle library and articulated vehicles ----

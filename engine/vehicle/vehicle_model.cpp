@@ -252,12 +252,21 @@ std::vector<VehicleMode> VehicleModes(const VehicleModel& v) {
   A.topRightCorner(n, n).setIdentity();
   A.bottomLeftCorner(n, n) = -Minv * K;
   A.bottomRightCorner(n, n) = -Minv * C;
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
   for (int i = 0; i < 2 * n; ++i) {
     const std::complex<double> l = es.eigenvalues()(i);
     if (l.imag() < 0) continue;  // one of each conjugate pair
     const double r = std::abs(l);
-    modes.push_back({r / (2 * std::numbers::pi), r > 0 ? -l.real() / r : 1.0, -l.real()});
+    VehicleMode m{r / (2 * std::numbers::pi), r > 0 ? -l.real() / r : 1.0, -l.real(),
+                  l.imag() / (2 * std::numbers::pi)};
+    double total = 0, best = -1;
+    for (int d = 0; d < n; ++d) {
+      const double e = v.M(d, d) * std::norm(es.eigenvectors()(d, i));
+      total += e;
+      if (e > best) best = e, m.dominant_dof = d;
+    }
+    m.dominant_share = total > 0 ? best / total : 0;
+    modes.push_back(m);
   }
   std::sort(modes.begin(), modes.end(), [](const VehicleMode& a, const VehicleMode& b) {
     return a.frequency_hz < b.frequency_hz;

@@ -31,7 +31,11 @@ Json Describe(const std::string& name, const VehicleConfig& config) {
   j["axle_loads_kN"] = loads;
   Json modes = Json::array();
   for (const VehicleMode& m : VehicleModes(v))
-    modes.push_back({{"frequency_hz", m.frequency_hz}, {"damping_ratio", m.damping_ratio}});
+    modes.push_back({{"frequency_hz", m.frequency_hz},
+                     {"damped_hz", m.damped_hz},
+                     {"damping_ratio", m.damping_ratio},
+                     {"dominant_dof", v.dof_names.at(static_cast<std::size_t>(m.dominant_dof))},
+                     {"dominant_share", m.dominant_share}});
   j["modes"] = modes;
   try {
     j["run_up_s"] = VehicleRunUpTime(v);
@@ -82,11 +86,19 @@ int RunVehicles(const std::vector<std::string>& args) {
     else
       std::printf("run-up (1 %% of the slowest mode's start transient): %.2f s\n",
                   j["run_up_s"].get<double>());
-    std::printf("\n mode     f (Hz)   damping ratio\n");
+    std::printf(
+        "\n mode   f_n (Hz)   f_d (Hz)   damping ratio   mostly (share of its kinetic energy)\n");
     int m = 0;
     for (const auto& mode : j["modes"])
-      std::printf("%5d %10.3f %15.4f\n", ++m, mode["frequency_hz"].get<double>(),
-                  mode["damping_ratio"].get<double>());
+      std::printf("%5d %10.3f %10.3f %15.4f   %s (%.0f %%)\n", ++m,
+                  mode["frequency_hz"].get<double>(), mode["damped_hz"].get<double>(),
+                  mode["damping_ratio"].get<double>(),
+                  mode["dominant_dof"].get<std::string>().c_str(),
+                  100 * mode["dominant_share"].get<double>());
+    std::printf(
+        "f_n = |lambda| / 2 pi, the undamped natural frequency; f_d = Im(lambda) / 2 pi = f_n "
+        "sqrt(1 - zeta^2), the frequency of its free decay (lambda: the eigenvalues of the "
+        "vehicle on its tyres on a rigid road)\n");
     return kOk;
   }
   Json list = Json::array();
@@ -97,7 +109,7 @@ int RunVehicles(const std::vector<std::string>& args) {
     return kOk;
   }
   std::printf("%-12s %-14s %5s %6s %9s  %-32s %s\n", "name", "type", "axles", "DOFs", "gross kN",
-              "axle loads (kN)", "f (Hz), lowest three");
+              "axle loads (kN)", "f_n (Hz), lowest three");
   for (const auto& j : list) {
     Json f = Json::array();
     for (std::size_t i = 0; i < j["modes"].size() && i < 3; ++i)

@@ -57,9 +57,14 @@ VehicleModel BuildVehicle(const VehicleConfig& config);
 // state matrix [0 I; -M^-1 K, -M^-1 C] (K and C with the tyres), one per conjugate pair (or per
 // real root), sorted by frequency.
 struct VehicleMode {
-  double frequency_hz = 0;   // |lambda| / 2 pi (the undamped frequency of the pair)
+  double frequency_hz = 0;   // |lambda| / 2 pi (the undamped natural frequency of the pair)
   double damping_ratio = 0;  // -Re(lambda) / |lambda|
   double decay_rate = 0;     // sigma = -Re(lambda) (1/s)
+  double damped_hz = 0;      // Im(lambda) / 2 pi: the frequency a free decay oscillates at
+  // The DOF holding the largest share of the mode's kinetic energy, M_ii |v_i|^2 over the sum
+  // (unit-consistent across translations and rotations), and that share.
+  int dominant_dof = -1;
+  double dominant_share = 0;
 };
 std::vector<VehicleMode> VehicleModes(const VehicleModel& vehicle);
 
