@@ -3,7 +3,6 @@
 #include "deck/fe/block_solve.hpp"
 
 #include <Spectra/MatOp/SparseSymMatProd.h>
-#include <Spectra/MatOp/SymShiftInvert.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 
 #include <algorithm>
@@ -28,6 +27,34 @@ void Corners(const PlateMesh& m, int e, double x[4], double y[4]) {
     x[a] = m.X(i, j), y[a] = m.y[j];
   }
 }
+
+// Spectra's shift-invert operator y = (K - sigma M)^-1 x over a sparse Cholesky (LDL^T) factor:
+// K - sigma M is symmetric positive definite for the sigma < 0 the deck uses (the supports hold
+// every rigid motion), so it needs no pivoting LU (Spectra's SymShiftInvert uses Eigen's SparseLU
+// for two sparse matrices). Half the factor to store and to traverse at every Lanczos step.
+class LdltShiftInvert {
+ public:
+  using Scalar = double;
+  LdltShiftInvert(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M)
+      : K_(K), M_(M) {}
+  Eigen::Index rows() const { return K_.rows(); }
+  Eigen::Index cols() const { return K_.cols(); }
+  void set_shift(double sigma) {
+    const Eigen::SparseMatrix<double> A = K_ - sigma * M_;
+    factor_.compute(A);
+    if (factor_.info() != Eigen::Success)
+      throw ConfigError("deck", "the shifted finite-element stiffness is not positive definite");
+  }
+  void perform_op(const double* x, double* y) const {
+    Eigen::Map<Eigen::VectorXd>(y, rows()) =
+        factor_.solve(Eigen::Map<const Eigen::VectorXd>(x, rows()));
+  }
+
+ private:
+  const Eigen::SparseMatrix<double>& K_;
+  const Eigen::SparseMatrix<double>& M_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor_;
+};
 
 }  // namespace
 
@@ -257,7 +284,7 @@ void FeDeck::SolveModes() {
                                               " modes asked, the mesh has " + std::to_string(n) +
                                               " unknowns (at most " + std::to_string(n - 2) +
                                               " modes): give a smaller mesh.element_size");
-  using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
+  using Op = LdltShiftInvert;
   using BOp = Spectra::SparseSymMatProd<double>;
   // Shift-invert about sigma < 0 (K is positive definite: the supports hold every rigid motion):
   // the eigenvalues nearest it are the lowest.

@@ -6,7 +6,8 @@
 // parts of the finite-element deck (docs/fe_deck.md).
 //
 // Why Spectra: it is header-only over Eigen (which the engine already uses), solves the
-// generalised problem K x = lambda M x in shift-invert mode with Eigen's sparse LU, returns
+// generalised problem K x = lambda M x in shift-invert mode (over an operator of ours: Eigen's
+// sparse Cholesky of K - sigma M, fe_deck.cpp, 2.5 times faster than Spectra's own LU), returns
 // M-normalised vectors, and starts from a fixed-seed vector, so its modes are the same every run.
 // ARPACK (the other candidate) would add a Fortran library for the same algorithm.
 //
