@@ -53,7 +53,8 @@ else()
 endif()
 target_compile_definitions(bridgemc_tests PRIVATE
   BRIDGEMC_EXE="${test_program}"
-  BRIDGEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  BRIDGEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BRIDGEMC_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(bridgemc_tests bridgemc)
 # The MPI tests (test_mpi.cpp, label "mpi") run mpirun, with a misbehaving worker of their own.
 if(BRIDGEMC_MPI_FOUND)

@@ -8,6 +8,19 @@ using nlohmann::json;
 using testutil::Exe;
 using testutil::Run;
 
+TEST_CASE("bridgemc --version prints the project's version, and the help lists every command",
+          "[cli]") {
+  // The version CMake's project() gives is the one a study file records (study_runner.cpp).
+  const auto v = Run(Exe() + " --version");
+  CHECK(v.exit_code == 0);
+  CHECK(v.std_out == std::string("bridgemc ") + BRIDGEMC_PROJECT_VERSION + "\n");
+  const auto h = Run(Exe() + " --help");
+  CHECK(h.exit_code == 0);
+  for (const char* command : {"modes", "vehicles", "simulate", "converge", "bench", "run", "resume",
+                              "status", "report", "verify", "replay", "--version"})
+    CHECK_THAT(h.std_out, Catch::Contains(command));
+}
+
 TEST_CASE("bridgemc modes prints a table and ascending JSON frequencies", "[cli]") {
   const std::string cfg = testutil::Source("examples/paper.json");
   const auto table = Run(Exe() + " modes " + cfg);

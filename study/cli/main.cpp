@@ -25,10 +25,11 @@ const char* kUsage =
     "  simulate CONFIG   one coupled crossing: DAF at every point, wheel forces\n"
     "  converge CONFIG   its settings against finer ones, on common random roads\n"
     "  bench [CONFIG]    speed of the engine: sims/s and ns per time step\n"
-    "  study run|resume|status|report\n"
-    "                    Monte Carlo studies over random roads, stored in SQLite\n"
+    "  study run|resume|status|report|verify|replay\n"
+    "                    Monte Carlo studies over random roads, stored in SQLite: run, resume,\n"
+    "                    watch, report, check every stored number, replay one sample\n"
     "\n"
-    "bridgemc <command> --help shows a command's options.";
+    "bridgemc <command> --help shows a command's options; bridgemc --version its version.";
 
 }  // namespace
 
@@ -61,6 +62,10 @@ int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::cout << kUsage << std::endl;
     return argc < 2 ? kBadInput : kOk;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::cout << "bridgemc " << BRIDGEMC_VERSION << std::endl;
+    return kOk;
   }
   const std::string name = argv[1];
   auto it = commands.find(name);
