@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <numbers>
 #include <string>
@@ -71,6 +72,45 @@ inline double MaxRelativeDafChange(const RunSummary& a, const RunSummary& b) {
   for (std::size_t i = 0; i < a.points.size(); ++i)
     worst = std::max(worst, std::abs(b.points[i].daf / a.points[i].daf - 1));
   return worst;
+}
+
+// Two doubles, bit for bit.
+inline bool Same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Every number of two summaries, bit for bit (the batch tests: a run's numbers whatever batch,
+// lane, deck model ran it); `what` names the first that differs.
+inline bool Identical(const RunSummary& a, const RunSummary& b, std::string* what) {
+  auto differ = [&](const std::string& w) {
+    *what = w;
+    return false;
+  };
+  if (a.ok != b.ok || a.error != b.error) return differ("ok/error: " + a.error + " | " + b.error);
+  if (a.steps != b.steps || a.lift_off_steps != b.lift_off_steps) return differ("steps/lift-off");
+  if (!Same(a.w_max_abs_deck, b.w_max_abs_deck) || !Same(a.max_contact_N, b.max_contact_N) ||
+      !Same(a.mean_iterations, b.mean_iterations))
+    return differ("deck max / contact max / iterations");
+  if (a.points.size() != b.points.size() || a.effects.size() != b.effects.size() ||
+      a.wheels.size() != b.wheels.size())
+    return differ("sizes");
+  for (std::size_t p = 0; p < a.points.size(); ++p) {
+    const auto &x = a.points[p], &y = b.points[p];
+    if (!Same(x.daf, y.daf) || !Same(x.w_dyn_max_abs, y.w_dyn_max_abs) ||
+        !Same(x.t_at_max, y.t_at_max))
+      return differ("point " + x.label);
+  }
+  for (std::size_t e = 0; e < a.effects.size(); ++e) {
+    const auto &x = a.effects[e], &y = b.effects[e];
+    if (!Same(x.daf, y.daf) || !Same(x.dyn_max, y.dyn_max) || !Same(x.dyn_min, y.dyn_min) ||
+        !Same(x.sta_max, y.sta_max) || !Same(x.sta_min, y.sta_min))
+      return differ("effect " + x.label);
+  }
+  for (std::size_t j = 0; j < a.wheels.size(); ++j) {
+    const auto &x = a.wheels[j], &y = b.wheels[j];
+    if (!Same(x.max_N, y.max_N) || !Same(x.min_N, y.min_N) || !Same(x.dlc, y.dlc) ||
+        x.lift_off_steps != y.lift_off_steps)
+      return differ("wheel " + x.wheel);
+  }
+  return true;
 }
 
 }  // namespace testcase

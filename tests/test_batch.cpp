@@ -17,38 +17,7 @@
 using namespace bridgemc;
 using namespace bridgemc::internal;
 using nlohmann::json;
-
-namespace {
-
-bool Same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-// Every number of two summaries, bit for bit.
-bool Identical(const RunSummary& a, const RunSummary& b, std::string* what) {
-  auto differ = [&](const std::string& w) {
-    *what = w;
-    return false;
-  };
-  if (a.ok != b.ok || a.error != b.error) return differ("ok/error: " + a.error + " | " + b.error);
-  if (a.steps != b.steps || a.lift_off_steps != b.lift_off_steps) return differ("steps/lift-off");
-  if (!Same(a.w_max_abs_deck, b.w_max_abs_deck) || !Same(a.max_contact_N, b.max_contact_N) ||
-      !Same(a.mean_iterations, b.mean_iterations))
-    return differ("deck max / contact max / iterations");
-  for (std::size_t p = 0; p < a.points.size(); ++p) {
-    const auto &x = a.points[p], &y = b.points[p];
-    if (!Same(x.daf, y.daf) || !Same(x.w_dyn_max_abs, y.w_dyn_max_abs) ||
-        !Same(x.t_at_max, y.t_at_max))
-      return differ("point " + x.label);
-  }
-  for (std::size_t j = 0; j < a.wheels.size(); ++j) {
-    const auto &x = a.wheels[j], &y = b.wheels[j];
-    if (!Same(x.max_N, y.max_N) || !Same(x.min_N, y.min_N) || !Same(x.dlc, y.dlc) ||
-        x.lift_off_steps != y.lift_off_steps)
-      return differ("wheel " + x.wheel);
-  }
-  return true;
-}
-
-}  // namespace
+using testcase::Same;
 
 TEST_CASE("a run's numbers are the same bits whatever batch it runs in", "[unit][physics]") {
   struct Variant {
@@ -96,7 +65,7 @@ TEST_CASE("a run's numbers are the same bits whatever batch it runs in", "[unit]
       for (std::size_t l = 0; l < batch.size(); ++l) {
         std::string what;
         INFO("sample " << batch[l] << " in a batch of " << batch.size() << " at lane " << l);
-        CHECK(Identical(alone[batch[l]], out[l], &what));
+        CHECK(testcase::Identical(alone[batch[l]], out[l], &what));
         INFO(what);
       }
     }
@@ -123,7 +92,7 @@ TEST_CASE("a failed lane fails alone, its batch mates run on", "[unit]") {
   CHECK(out[2].ok);
   CHECK(out[3].ok);
   std::string what;
-  CHECK(Identical(good, out[2], &what));
+  CHECK(testcase::Identical(good, out[2], &what));
 }
 
 TEST_CASE("a study's samples are the same bits at batch 1, 3, 8 and 16, on 1 or 2 threads, resumed",

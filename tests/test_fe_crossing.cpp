@@ -6,7 +6,6 @@
 // the same orthotropic plate).
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <numbers>
 
@@ -204,17 +203,11 @@ TEST_CASE(
   std::vector<RoadSample> shuffled = {roads[3], roads[0], roads[5], roads[1], roads[4], roads[2]};
   const int order[] = {3, 0, 5, 1, 4, 2};
   run.runner.RunBatch(*run.crossing, 80, shuffled, &ws, out);
-  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
   for (int l = 0; l < n; ++l) {
-    const RunSummary &a = alone[order[l]], &b = out[l];
-    INFO("sample " << order[l] << " at lane " << l);
-    REQUIRE(a.effects.size() == b.effects.size());
-    for (std::size_t e = 0; e < a.effects.size(); ++e) {
-      CHECK(same(a.effects[e].dyn_max, b.effects[e].dyn_max));
-      CHECK(same(a.effects[e].dyn_min, b.effects[e].dyn_min));
-      CHECK(same(a.effects[e].daf, b.effects[e].daf));
-    }
-    CHECK(same(a.max_contact_N, b.max_contact_N));
+    std::string what;
+    const bool same = testcase::Identical(alone[order[l]], out[l], &what);
+    INFO("sample " << order[l] << " at lane " << l << ": " << what);
+    CHECK(same);
   }
 }
 

@@ -321,12 +321,10 @@ namespace {
 // mesh's shorter side), the Lanczos basis, and per wheel line its tracks and the residual pairs
 // (dense, two DOFs per node column).
 double FeDeckBytes(const DeckConfig& deck, double tracks, double modes, double points) {
-  std::vector<int> per_span;
-  int across = 0;
-  FeMeshDivisions(deck, &per_span, &across);
-  double columns = 1;
-  for (int n : per_span) columns += n;
-  const double rows = across + 1.0, dofs = 3 * columns * rows;
+  long mesh_columns = 0, mesh_rows = 0;
+  FeMeshSize(deck, &mesh_columns, &mesh_rows);
+  const double columns = static_cast<double>(mesh_columns), rows = static_cast<double>(mesh_rows);
+  const double dofs = 3 * columns * rows;
   const double band = 3 * std::min(columns, rows) + 3;
   double bytes = 2 * 12 * 27 * dofs;                     // K and M (compressed columns)
   bytes += 2 * 12 * dofs * band;                         // the factors

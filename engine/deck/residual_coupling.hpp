@@ -22,10 +22,15 @@ class ResidualCoupling {
   // no static correction).
   ResidualCoupling(const Deck& deck, const std::vector<double>& track_y, bool on = true);
 
+  // Where the pair of lines (a, b), a <= b, of `tracks` lines stands in Deck::ResidualPairs: the
+  // upper triangle row by row, (0,0), (0,1), .., (1,1), ... The one owner of that order.
+  static int PairIndex(int a, int b, int tracks) { return a * tracks - a * (a - 1) / 2 + (b - a); }
+
   // R between a wheel on track ta at a and a wheel on track tb at b (m/N).
   double Evaluate(int ta, const MeshPoint& a, int tb, const MeshPoint& b) const {
     const bool swap = ta > tb;
-    const Eigen::MatrixXd& Q = pairs_[swap ? Index(tb, ta) : Index(ta, tb)];
+    const Eigen::MatrixXd& Q =
+        pairs_[swap ? PairIndex(tb, ta, tracks_) : PairIndex(ta, tb, tracks_)];
     const MeshPoint& r = swap ? b : a;  // row side
     const MeshPoint& c = swap ? a : b;  // column side
     const int ld = static_cast<int>(Q.rows());
@@ -39,7 +44,6 @@ class ResidualCoupling {
   }
 
  private:
-  int Index(int a, int b) const { return a * tracks_ - a * (a - 1) / 2 + (b - a); }
   int tracks_ = 0;
   std::vector<Eigen::MatrixXd> pairs_;  // upper triangle of track pairs, row-major by pair
 };

@@ -6,6 +6,12 @@
 
 namespace bridgemc::internal {
 
+void RequireResolvedSide(const EffectConfig& c) {
+  if (c.side == ShearSide::kAuto)
+    throw ConfigError("effects", "the side of section shear " + c.label +
+                                     " is still \"auto\": the case runner resolves it");
+}
+
 EffectFunctionals CompileEffects(const StaticBasis& st, const DeckConfig& deck,
                                  const std::vector<EffectConfig>& effects) {
   const int ne = static_cast<int>(effects.size());
@@ -60,9 +66,7 @@ EffectFunctionals CompileEffects(const StaticBasis& st, const DeckConfig& deck,
       }
       case EffectKind::kSectionShear: {
         const int node = st.mesh().support_nodes()[c.support - 1];
-        if (c.side == ShearSide::kAuto)
-          throw ConfigError("effects", "the side of section shear " + c.label +
-                                           " is still \"auto\": the case runner resolves it");
+        RequireResolvedSide(c);
         if (c.side == ShearSide::kRight) {
           end(i, node, 0, 1.0, full);  // V(x_j+) = G_right(N_j)
         } else {

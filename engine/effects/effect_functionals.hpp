@@ -28,6 +28,10 @@ struct EffectFunctionals {
   };
   std::vector<LoadTerm> loads;
 };
+// A section shear's side must be resolved (left or right) before its functional is compiled;
+// throws ConfigError for one still "auto" (CaseRunner resolves them).
+void RequireResolvedSide(const EffectConfig& effect);
+
 EffectFunctionals CompileEffects(const StaticBasis& statics, const DeckConfig& deck,
                                  const std::vector<EffectConfig>& effects);
 

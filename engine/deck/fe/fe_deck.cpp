@@ -18,16 +18,6 @@ namespace bridgemc::internal {
 
 namespace {
 
-// The element's corner coordinates.
-void Corners(const PlateMesh& m, int e, double x[4], double y[4]) {
-  int nodes[4];
-  m.ElementNodes(e, nodes);
-  for (int a = 0; a < 4; ++a) {
-    const int i = nodes[a] % m.columns(), j = nodes[a] / m.columns();
-    x[a] = m.X(i, j), y[a] = m.y[j];
-  }
-}
-
 // Spectra's shift-invert operator y = (K - sigma M)^-1 x over a sparse Cholesky (LDL^T) factor:
 // K - sigma M is symmetric positive definite for the sigma < 0 the deck uses (the supports hold
 // every rigid motion), so it needs no pivoting LU (Spectra's SymShiftInvert uses Eigen's SparseLU
@@ -75,6 +65,15 @@ void FeMeshDivisions(const DeckConfig& config, std::vector<int>* per_span, int* 
                      even(static_cast<int>(std::ceil(config.width / h - 1e-9))));
 }
 
+void FeMeshSize(const DeckConfig& config, long* columns, long* rows) {
+  std::vector<int> per_span;
+  int across = 0;
+  FeMeshDivisions(config, &per_span, &across);
+  *columns = 1;
+  for (int n : per_span) *columns += n;
+  *rows = across + 1;
+}
+
 }  // namespace bridgemc
 
 namespace bridgemc::internal {
@@ -112,12 +111,9 @@ namespace {
 long NodesAt(const DeckConfig& c, double h) {
   DeckConfig sized = c;
   sized.fe.element_size = h;
-  std::vector<int> per_span;
-  int across = 0;
-  FeMeshDivisions(sized, &per_span, &across);
-  long columns = 1;
-  for (int n : per_span) columns += n;
-  return columns * (across + 1);
+  long columns = 0, rows = 0;
+  FeMeshSize(sized, &columns, &rows);
+  return columns * rows;
 }
 
 }  // namespace
@@ -203,7 +199,7 @@ void FeDeck::Assemble() {
   element_bound_ = 0;
   for (std::size_t k = 0; k < sections_.size(); ++k) {
     double x[4], y[4];
-    Corners(mesh_, mesh_.support_column[k], x, y);
+    mesh_.Corners(mesh_.support_column[k], x, y);
     Mitc4Matrices(x, y, sections_[k], &span_K[k], &span_M[k]);
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> ge(
         span_K[k], span_M[k], Eigen::EigenvaluesOnly);
@@ -407,7 +403,7 @@ void FeDeck::Evaluate(double x, double y, double* phi, double* dphidx, double* d
     return;
   }
   double xe[4], ye[4];
-  Corners(mesh_, p.element, xe, ye);
+  mesh_.Corners(p.element, xe, ye);
   const Eigen::Matrix2d Ji = Mitc4Jacobian(xe, ye, p.dNr, p.dNs).inverse();
   for (int m = 0; m < nm; ++m) {
     double w = 0, wx = 0, wy = 0;

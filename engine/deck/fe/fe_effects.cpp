@@ -87,30 +87,25 @@ void FeDeck::MomentFunctionals(double x, double y, Eigen::Ref<Eigen::MatrixXd> m
     }
   if (seen.empty()) throw ConfigError("effects", "a moment's point is off the deck");
   const int per_row = mesh_.columns() - 1;
+  const double share = 1.0 / static_cast<double>(seen.size());
   for (int e : seen) {
-    const int i = e % per_row, j = e / per_row;
     // The point's own local coordinates in this element (on its boundary for all but one).
-    const double u = x - y * mesh_.tan_skew;
-    const double r =
-        std::clamp(2 * (u - mesh_.u[i]) / (mesh_.u[i + 1] - mesh_.u[i]) - 1, -1.0, 1.0);
-    const double s =
-        std::clamp(2 * (y - mesh_.y[j]) / (mesh_.y[j + 1] - mesh_.y[j]) - 1, -1.0, 1.0);
+    double r = 0, s = 0;
+    mesh_.Local(e, x, y, &r, &s);
+    r = std::clamp(r, -1.0, 1.0), s = std::clamp(s, -1.0, 1.0);
     double N[4], dNr[4], dNs[4], xe[4], ye[4];
     Mitc4Shape(r, s, N, dNr, dNs);
     int nodes[4];
     mesh_.ElementNodes(e, nodes);
-    for (int a = 0; a < 4; ++a) {
-      const int ci = nodes[a] % mesh_.columns(), rj = nodes[a] / mesh_.columns();
-      xe[a] = mesh_.X(ci, rj), ye[a] = mesh_.y[rj];
-    }
+    mesh_.Corners(e, xe, ye);
     const Eigen::Matrix2d Ji = Mitc4Jacobian(xe, ye, dNr, dNs).inverse();
-    const Eigen::Matrix3d& Db = sections_[static_cast<std::size_t>(span_of_column_[i])].Db;
+    const Eigen::Matrix3d& Db =
+        sections_[static_cast<std::size_t>(span_of_column_[e % per_row])].Db;
     for (int a = 0; a < 4; ++a) {
       const double nx = Ji(0, 0) * dNr[a] + Ji(0, 1) * dNs[a];
       const double ny = Ji(1, 0) * dNr[a] + Ji(1, 1) * dNs[a];
       // Curvatures k = (bx,x, by,y, bx,y + by,x) (mitc4.hpp) per unit bx (nx, 0, ny) and by
       // (0, ny, nx) of node a, times Db.
-      const double share = 1.0 / static_cast<double>(seen.size());
       for (int row = 0; row < 3; ++row) {
         m(row, kPerNode * nodes[a] + 1) += share * (Db(row, 0) * nx + Db(row, 2) * ny);
         m(row, kPerNode * nodes[a] + 2) += share * (Db(row, 1) * ny + Db(row, 2) * nx);
@@ -195,9 +190,7 @@ EffectFunctionals FeDeck::CompileEffects(const std::vector<EffectConfig>& effect
       }
       case EffectKind::kSectionShear: {
         const int column = mesh_.support_column[static_cast<std::size_t>(c.support - 1)];
-        if (c.side == ShearSide::kAuto)
-          throw ConfigError("effects", "the side of section shear " + c.label +
-                                           " is still \"auto\": the case runner resolves it");
+        RequireResolvedSide(c);
         if (c.side == ShearSide::kRight) {
           ColumnForces(column, false, whole, w_dof, 1.0, f.G.col(i), f.Mass.col(i));
           if (column + 1 < mesh_.columns()) f.loads.push_back({i, column, 0, 1.0, psi_of(whole)});

@@ -9,6 +9,7 @@
 #include "deck/fe/block_solve.hpp"
 #include "deck/fe/fe_deck.hpp"
 #include "deck/moving_peaks.hpp"
+#include "deck/residual_coupling.hpp"
 
 namespace bridgemc::internal {
 
@@ -87,8 +88,8 @@ std::vector<Eigen::MatrixXd> FeDeck::ResidualPairs(const std::vector<double>& tr
       }
       const Eigen::MatrixXd U = BlockSolve(factor_, F);
       for (int a = 0; a <= b; ++a) {
-        const int index = a * tracks - a * (a - 1) / 2 + (b - a);  // ResidualCoupling's order
-        Eigen::MatrixXd& Q = pairs[static_cast<std::size_t>(index)];
+        Eigen::MatrixXd& Q =
+            pairs[static_cast<std::size_t>(ResidualCoupling::PairIndex(a, b, tracks))];
         for (int i = 0; i < cols; ++i) {
           const int lo = free_[WDof(mesh_.Node(i, row[a]))];
           const int hi = free_[WDof(mesh_.Node(i, row[a] + 1))];

@@ -41,10 +41,24 @@ bool PlateMesh::Locate(double x, double yy, int* element, double* r, double* s) 
   const int j = std::clamp(
       static_cast<int>(std::upper_bound(y.begin(), y.end(), yy) - y.begin()) - 1, 0, rows() - 2);
   *element = j * (columns() - 1) + i;
-  // Each element is a parallelogram: r, s are affine in (u, y).
+  Local(*element, x, yy, r, s);
+  return true;
+}
+
+void PlateMesh::Corners(int e, double x[4], double yy[4]) const {
+  int nodes[4];
+  ElementNodes(e, nodes);
+  for (int a = 0; a < 4; ++a) {
+    const int i = nodes[a] % columns(), j = nodes[a] / columns();
+    x[a] = X(i, j), yy[a] = y[j];
+  }
+}
+
+void PlateMesh::Local(int e, double x, double yy, double* r, double* s) const {
+  const int per_row = columns() - 1, i = e % per_row, j = e / per_row;
+  const double uu = x - yy * tan_skew;
   *r = 2 * (uu - u[i]) / (u[i + 1] - u[i]) - 1;
   *s = 2 * (yy - y[j]) / (y[j + 1] - y[j]) - 1;
-  return true;
 }
 
 }  // namespace bridgemc::internal

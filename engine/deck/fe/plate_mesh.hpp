@@ -31,8 +31,12 @@ struct PlateMesh {
   double X(int i, int j) const { return u[i] + y[j] * tan_skew; }
   // The element holding (x, y) and its local coordinates r, s in [-1, 1]; false outside the deck.
   bool Locate(double x, double yy, int* element, double* r, double* s) const;
-  // The element's four nodes (invariant 3).
+  // The element's four nodes (invariant 3) and their coordinates.
   void ElementNodes(int e, int nodes[4]) const;
+  void Corners(int e, double x[4], double y[4]) const;
+  // The local coordinates r, s of (x, y) in element e (in [-1, 1] inside it): each element is a
+  // parallelogram, so they are affine in (x - y tan(skew), y).
+  void Local(int e, double x, double yy, double* r, double* s) const;
 };
 
 // `per_span[k]` elements along span k (of length spans[k]) and `across` elements over the width.

@@ -139,6 +139,8 @@ struct DeckConfig {
 // The mesh a finite-element deck gets (deck/fe/fe_deck.hpp, invariant 4): elements per span and
 // across the width, each an even count (a node column at mid-span, a node row on the centreline).
 void FeMeshDivisions(const DeckConfig& config, std::vector<int>* per_span, int* across);
+// That mesh's node columns (along the deck) and rows (across it).
+void FeMeshSize(const DeckConfig& config, long* columns, long* rows);
 
 // Reads a deck; every error is a ConfigError naming the field (from `path`).
 DeckConfig ReadDeckConfig(const Json& json, const std::string& path = "deck");
