@@ -550,6 +550,11 @@ Json WithChosenSettings(const StudyConfig& config, const Json& resolved) {
   if (config.accuracy.dt_chosen) base["solver"]["dt"] = config.base.solver.dt;
   if (!config.base.accuracy.chosen.empty())
     base["accuracy"]["chosen"] = config.base.accuracy.chosen;
+  // The static basis across, stated (deck_config.hpp): a later default does not move its numbers.
+  const RitzBasis& basis = config.base.deck.basis;
+  if (config.base.deck.model == DeckModel::kRitzPlate && !basis.StaticLegendre() &&
+      basis.static_elements_across == 0)
+    base["deck"]["basis"]["static_elements_across"] = basis.StaticElements(config.base.deck.width);
   return j;
 }
 
@@ -563,6 +568,22 @@ StudyConfig ParseStoredStudyConfig(const std::string& config_json, const std::st
       base["deck"]["modes"] = Json{{"count", 25}};
     if (!base.contains("solver")) base["solver"] = Json::object();
     if (base["solver"].is_object() && !base["solver"].contains("dt")) base["solver"]["dt"] = 1e-3;
+    // A Ritz deck's file written before the static basis had elements across (bridgemc 0.9 and
+    // older) states neither choice: it ran with max(20, transverse_terms) Legendre terms.
+    if (base.contains("deck") && base["deck"].is_object()) {
+      Json& deck = base["deck"];
+      const bool fe = deck.contains("model") && deck["model"] == "finite_element";
+      if (!fe && !deck.contains("basis")) deck["basis"] = Json::object();
+      Json& b = fe ? deck : deck["basis"];
+      if (!fe && b.is_object() && !b.contains("static_transverse_terms") &&
+          !b.contains("static_elements_across")) {
+        const int terms =
+            b.contains("transverse_terms") && b["transverse_terms"].is_number_integer()
+                ? b["transverse_terms"].get<int>()
+                : RitzBasis{}.transverse_terms;
+        b["static_transverse_terms"] = std::max(20, terms);
+      }
+    }
   }
   return ParseStudyConfig(j);
 }

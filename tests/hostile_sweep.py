@@ -166,6 +166,11 @@ def case_cases(work):
     del ray["deck"]["damping_ratio"]
     ray["deck"]["rayleigh_damping"] = {"f1_hz": 4.0, "zeta1": 0.02, "f2_hz": 40.0, "zeta2": 0.02}
     cases += field_cases(work, ray, lambda path: path[:2] == ["deck", "rayleigh_damping"])
+    # The static basis's elements across in place of paper.json's Legendre terms.
+    elements = paper()
+    del elements["deck"]["basis"]["static_transverse_terms"]
+    elements["deck"]["basis"]["static_elements_across"] = 36
+    cases += field_cases(work, elements, lambda path: path[-1] == "static_elements_across")
     # Two-way traffic meeting on the deck: its numbers, and its direction as anything but one.
     two = paper()
     two["load_paths"] = [{"name": "lane 1", "y": 3.43}, {"name": "lane 2", "y": 10.29}]

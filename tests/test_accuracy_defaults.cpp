@@ -25,6 +25,7 @@ CaseConfig PaperAt(const std::string& road, double speed_kmh, int modes = 0, dou
   CaseConfig c = testcase::Paper();
   c.deck.modes.count = modes;
   c.deck.modes.fmax_hz = 0;
+  c.deck.basis.static_transverse_terms = 0;  // paper.json pins 0.9's Legendre basis
   c.solver.dt = dt;
   c.run.speed_kmh = speed_kmh;
   c.road.iso_class = road == "smooth" ? "" : road;
@@ -140,13 +141,13 @@ TEST_CASE(
   // terms. Long form (BRIDGEMC_LONG=1): smooth, B and C at 60 and 100 km/h, 0.2 m; short form
   // (CI): class C at 100 km/h on 0.3 m elements.
   //
-  // Held: every deflection, section moment, reaction and shear within 1 % (measured, long form:
-  // within 0.06, 0.14, 0.30, 0.17, 0.34, 0.26 % on smooth / B / C at 60 / 100 km/h; short form
-  // 0.40 %). Reported, not held: the moments per width and the strip moments. The issue's 1.5 %
-  // for Mx:S2G3 is NOT reached everywhere: -0.03, +0.25, -1.3, -1.4, -5.3, -0.36 % (class C at
-  // 60 km/h: 0.976 against 1.031); the worst moment per width 5.3 %, the strips 1.3 %. The Ritz
-  // plate's static basis (20 transverse terms) is the error there (issue 24's second item); the
-  // strips differ by their definition at edges between nodes as well (docs/fe_deck.md).
+  // Held: every default effect within 1 % (the issue: S2G3, M:S2, M:P2, R:P2, V:P2 within 1 %,
+  // Mx:S2G3 within 1.5 %). Measured, long form, smooth / B / C at 60 / 100 km/h: deflections,
+  // section moments, reactions and shears within 0.06, 0.13, 0.30, 0.17, 0.34, 0.26 %; moments
+  // per width 0.02, 0.03, 0.17, 0.24, 0.32, 0.16 % (Mx:S2G3 on class C at 60 km/h 1.0272 against
+  // 1.0305); strip moments 0.01, 0.13, 0.20, 0.18, 0.35, 0.22 %. With bridgemc 0.9's static basis
+  // (20 Legendre terms across) the moments per width were 5.3 % off there (0.976) and the strips
+  // 1.3 %: the static basis's elements across (static_basis.hpp) are what closed it.
   const char* long_form = std::getenv("BRIDGEMC_LONG");
   const bool full = long_form && std::string(long_form) == "1";
   const std::vector<std::string> roads =
@@ -176,13 +177,16 @@ TEST_CASE(
           strips = std::max(strips, d);
         } else {
           held = std::max(held, d);
-          CHECK(d <= 0.01);
         }
+        // The short form's 0.3 m reference is itself 0.63 % off in Mx:S2G3's DAF (above): its
+        // moments per width are held to the issue's 1.5 % (measured 0.87 %).
+        const bool per_width = l.rfind("Mx:", 0) == 0 || l.rfind("My:", 0) == 0;
+        CHECK(d <= (per_width && !full ? 0.015 : 0.01));
       }
       WARN(road << " at " << speed << " km/h against the finite-element reference: deflections, "
                 << "sections, reactions, shears within " << 100 * held << " %; moments per width "
                 << 100 * mx << " % (Mx:S2G3 " << mx_chosen << " against " << mx_ref
-                << "), strip moments " << 100 * strips << " % (not held)");
+                << "), strip moments " << 100 * strips << " %");
     }
   }
 }

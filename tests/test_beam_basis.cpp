@@ -1,10 +1,13 @@
 // The continuous-beam basis against closed forms: simply supported single span (beta L = n pi)
 // and the 24 + 30 + 24 m continuous beam (values given in the issue, five significant digits).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "deck/beam_basis.hpp"
+#include "deck/transverse_basis.hpp"
 
 using bridgemc::internal::BeamBasis;
 using bridgemc::internal::HermiteShape;
@@ -70,4 +73,83 @@ TEST_CASE("Hermite shape functions interpolate values and slopes", "[unit]") {
     CHECK(dv == Approx(df(s * h)).margin(1e-12));
     CHECK(ddv == Approx(ddf(s * h)).margin(1e-12));
   }
+}
+
+TEST_CASE("the static basis's elements across are exact for cubics, and their Gram matrices exact",
+          "[unit]") {
+  // transverse_basis.hpp: cubic Hermite elements across [0, b]. A cubic f is represented exactly
+  // by its nodal values and slopes, so every value, derivative and integral of the expansion is
+  // f's own (closed forms, to rounding); the constant 1 is the projection of the whole width's
+  // indicator; the Legendre polynomials of degree <= 3 are represented exactly, degree 7 only
+  // approximately (its interpolant's error is O(h^4), and not zero: the check can fail).
+  using bridgemc::internal::TransverseBasis;
+  const double b = 3.0;
+  const TransverseBasis t = TransverseBasis::Elements(b, 6);
+  REQUIRE(t.count() == 14);
+  REQUIRE_FALSE(t.legendre());
+  auto f = [](double y) { return y * y * y - 2 * y + 0.5; };
+  auto df = [](double y) { return 3 * y * y - 2; };
+  Eigen::VectorXd c(t.count());
+  for (int j = 0; j <= 6; ++j) c(2 * j) = f(j * 0.5), c(2 * j + 1) = df(j * 0.5);
+  std::vector<double> v(t.count()), d1(t.count()), d2(t.count());
+  for (double y : {0.0, 0.2, 0.5, 1.37, 2.5, 2.99, 3.0}) {
+    t.Evaluate(y, v.data(), d1.data(), d2.data());
+    double sv = 0, s1 = 0, s2 = 0;
+    for (int k = 0; k < t.count(); ++k) sv += c(k) * v[k], s1 += c(k) * d1[k], s2 += c(k) * d2[k];
+    INFO("y = " << y);
+    CHECK(sv == Approx(f(y)).epsilon(1e-12));
+    CHECK(s1 == Approx(df(y)).epsilon(1e-12));
+    CHECK(s2 == Approx(6 * y).margin(1e-12));
+  }
+  // Closed forms over [0, 3]: int f^2, int f''^2 = 12 b^3, int f' f' and int f'' f.
+  auto F2 = [](double y) {  // antiderivative of f^2 = y^6 - 4 y^4 + y^3 + 4 y^2 - 2 y + 1/4
+    return std::pow(y, 7) / 7 - 4 * std::pow(y, 5) / 5 + std::pow(y, 4) / 4 + 4 * y * y * y / 3 -
+           y * y + y / 4;
+  };
+  auto D2 = [](double y) { return 9 * std::pow(y, 5) / 5 - 4 * y * y * y + 4 * y; };
+  auto DF = [](double y) { return 6 * std::pow(y, 5) / 5 - 4 * y * y * y + 1.5 * y * y; };
+  CHECK(c.dot(t.value_gram() * c) == Approx(F2(b) - F2(0)).epsilon(1e-12));
+  CHECK(c.dot(t.curvature_gram() * c) == Approx(12 * b * b * b).epsilon(1e-12));
+  CHECK(c.dot(t.slope_gram() * c) == Approx(D2(b) - D2(0)).epsilon(1e-12));
+  CHECK(c.dot(t.curvature_value() * c) == Approx(DF(b) - DF(0)).epsilon(1e-12));
+  // A strip's integral, its edges inside elements.
+  auto Fi = [](double y) { return std::pow(y, 4) / 4 - y * y + y / 2; };
+  CHECK(t.Integrals(0.7, 2.2).dot(c) == Approx(Fi(2.2) - Fi(0.7)).epsilon(1e-12));
+  // The whole width's indicator projects onto the constant 1: values 1, slopes 0.
+  const Eigen::VectorXd one = t.Project(t.Integrals(0, b));
+  for (int j = 0; j <= 6; ++j) {
+    CHECK(one(2 * j) == Approx(1.0).epsilon(1e-12));
+    CHECK(one(2 * j + 1) == Approx(0.0).margin(1e-12));
+  }
+  // Legendre terms: degree <= 3 exact, degree 7 approximately (on 24 elements of 0.125 m: the
+  // interpolant's O(h^4) error, measured 1.9e-3 of its largest value).
+  const TransverseBasis legendre(b, 8), fine = TransverseBasis::Elements(b, 24);
+  std::vector<double> lv(8), fv(fine.count());
+  double worst_low = 0, worst_7 = 0, scale_7 = 0;
+  for (const TransverseBasis* e : {&t, &fine}) {
+    const Eigen::MatrixXd R = e->Represent(legendre);
+    for (double y = 0; y <= b; y += 0.01) {
+      e->Evaluate(y, fv.data(), nullptr, nullptr);
+      legendre.Evaluate(y, lv.data(), nullptr, nullptr);
+      for (int k = 0; k < 8; ++k) {
+        double s = 0;
+        for (int j = 0; j < e->count(); ++j) s += R(j, k) * fv[j];
+        if (k <= 3) worst_low = std::max(worst_low, std::abs(s - lv[k]));
+        if (k == 7 && e == &fine)
+          worst_7 = std::max(worst_7, std::abs(s - lv[k])),
+          scale_7 = std::max(scale_7, std::abs(lv[k]));
+      }
+    }
+  }
+  CHECK(worst_low < 1e-12);
+  CHECK(worst_7 > 1e-6 * scale_7);
+  CHECK(worst_7 < 0.01 * scale_7);
+  // At an interior node the second derivative is the mean of its two elements' (invariant 3):
+  // node 2's value function has y'' = -6 / h^2 at both sides, its slope function +4 / h at the
+  // left element's end and -4 / h at the right's start (mean 0).
+  t.Evaluate(1.0, v.data(), d1.data(), d2.data());
+  const double h = 0.5;
+  CHECK(d2[4] == Approx(-6 / (h * h)));
+  CHECK(d2[5] == Approx(0.0).margin(1e-12));
+  CHECK(d1[5] == Approx(1.0));
 }

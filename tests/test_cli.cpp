@@ -293,7 +293,8 @@ TEST_CASE(
   // Paired runs on common roads (docs/accuracy.md): 25 modes and 1 ms against modes to 1.5 x
   // their reach, dt / 2 and ten more static terms. The pier's reaction moves by more than the
   // tolerance when the modes are refined (measured 4-9 %: its dynamic part above 29 Hz); with
-  // the settings chosen it moves by less than half of it.
+  // the settings chosen (and the default static basis, whose elements across converge a moment
+  // beside a wheel: Mx:S2G3 is checked with them) it moves by less than half of it.
   testutil::TempDir dir;
   json j = testutil::PaperJson();
   const auto stated = Run(Exe() + " converge " + testutil::Source("examples/paper.json") +
@@ -309,14 +310,15 @@ TEST_CASE(
   CHECK(s["settings"]["modes_chosen"] == false);
   j["deck"].erase("modes");
   j["solver"].erase("dt");
+  j["deck"]["basis"].erase("static_transverse_terms");  // the static basis's elements
   testutil::WriteJson(dir.File("auto.json"), j);
   const auto chosen = Run(Exe() + " converge " + dir.File("auto.json") +
-                          " --roads 3 --effects R:P2,V:P2,M:P2 --json");
+                          " --roads 3 --effects R:P2,V:P2,M:P2,Mx:S2G3 --json");
   const json c = json::parse(chosen.std_out);
   CHECK(c["settings"]["modes_chosen"] == true);
   CHECK(c["settings"]["dt_chosen"] == true);
   for (const json& e : c["effects"]) {
-    for (const char* r : {"modes", "dt", "static_terms"}) {
+    for (const char* r : {"modes", "dt", "static_elements"}) {
       INFO(e["effect"] << " " << r << ": " << e[r].dump());
       CHECK(std::abs(e[r]["mean_change"].get<double>()) < 0.005);
     }

@@ -375,34 +375,48 @@ TEST_CASE(
   CHECK(observer.worst_ < 1e-6 * weight);
 }
 
-TEST_CASE("the static reference of every default effect converges with the transverse basis",
+TEST_CASE("the static reference of every default effect converges with the static basis's elements",
           "[physics]") {
-  // The quasi-static extremes of load case 1 (the path nearest an edge) with the default 20
-  // Legendre terms against 32, relative to each effect's largest magnitude. Measured: deflections
-  // within 0.03 %; section moments, reactions and shears 1e-7 (the width integral sees the
-  // constant term alone); strip moments 0.33 % (a strip's edges cut the transverse series);
-  // moments per unit width 2.4 % at the far girders G5, where they are small, 0.14 % at G1
-  // under the load path. Tolerances: 0.1 % (the issue's) for deflections and width integrals,
-  // 0.5 % for strips, 3 % for moments per unit width.
+  // The quasi-static extremes of load case 1 (the path nearest an edge) with the default static
+  // basis (36 cubic elements across, static_basis.hpp) against 72, relative to each effect's
+  // largest magnitude. Measured: deflections, section moments, reactions and shears 2.8e-6,
+  // strip moments 1.9e-4, moments per width 3.0e-4. Tolerances: a tenth of the 1 % DAF tolerance
+  // for the moments per width and the strips (1e-3), a hundredth for the rest (1e-4).
+  // Legendre's 20 terms (0.9's default, kept where stated) against the same 72 elements: moments
+  // per width up to 3.2 % off; the check that they are > 2 % off shows the test can tell.
   CaseConfig c = testcase::Paper();
-  CaseConfig fine = c;
-  fine.deck.basis.static_transverse_terms = 32;
-  const CaseRunner a(c), b(fine);
+  c.deck.basis.static_transverse_terms = 0;  // paper.json pins 0.9's Legendre basis
+  CaseConfig fine = c, legendre = c;
+  fine.deck.basis.static_elements_across = 72;
+  legendre.deck.basis.static_transverse_terms = 20;
+  const CaseRunner a(c), b(fine), l(legendre);
   const auto ca = a.MakeCrossingFor(0, c.load_paths[0].y);
   const auto cb = b.MakeCrossingFor(0, c.load_paths[0].y);
-  const StaticReference &ra = ca->static_reference(), &rb = cb->static_reference();
+  const auto cl = l.MakeCrossingFor(0, c.load_paths[0].y);
+  const StaticReference &ra = ca->static_reference(), &rb = cb->static_reference(),
+                        &rl = cl->static_reference();
   const auto& effects = ca->effects();
   REQUIRE(effects.size() == 58);
+  double worst_kind[3] = {0, 0, 0}, worst_legendre = 0;
   for (std::size_t e = 0; e < effects.size(); ++e) {
     const double scale = std::max(std::abs(rb.max[e]), std::abs(rb.min[e]));
-    const double diff =
-        std::max(std::abs(ra.max[e] - rb.max[e]), std::abs(ra.min[e] - rb.min[e])) / scale;
+    auto off = [&](const StaticReference& r) {
+      return std::max(std::abs(r.max[e] - rb.max[e]), std::abs(r.min[e] - rb.min[e])) / scale;
+    };
+    const double diff = off(ra);
     const EffectKind k = effects[e].kind;
     const bool per_width = k == EffectKind::kMomentX || k == EffectKind::kMomentY;
     const bool strip = k == EffectKind::kStripMoment || k == EffectKind::kStripReaction;
-    INFO(effects[e].label << ": 20 against 32 terms differ by " << diff);
-    CHECK(diff < (per_width ? 0.03 : strip ? 0.005 : 0.001));
+    const int kind = per_width ? 2 : strip ? 1 : 0;
+    worst_kind[kind] = std::max(worst_kind[kind], diff);
+    if (per_width) worst_legendre = std::max(worst_legendre, off(rl));
+    INFO(effects[e].label << ": 36 against 72 elements differ by " << diff);
+    CHECK(diff < (per_width || strip ? 1e-3 : 1e-4));
   }
+  WARN("36 against 72 elements across: deflections, sections, reactions, shears "
+       << worst_kind[0] << ", strips " << worst_kind[1] << ", moments per width " << worst_kind[2]
+       << "; 20 Legendre terms: moments per width " << worst_legendre);
+  CHECK(worst_legendre > 0.02);
   // Against an independent, converged plate FE (the issue's figures): S1G4 0.4395 mm and S1G3
   // 1.0905 mm, to 0.1 %.
   for (const auto& [label, reference] : {std::pair{"S1G4", 0.4395e-3}, {"S1G3", 1.0905e-3}}) {
@@ -411,6 +425,19 @@ TEST_CASE("the static reference of every default effect converges with the trans
       INFO(label);
       CHECK(ra.w_max_abs[e] == Approx(reference).epsilon(0.001));
     }
+  }
+  // Load case 3, the moment per width at midspan between the wheels (0.9 m beside each): the
+  // finite-element deck of the same plate (tests/test_accuracy_defaults.cpp's reference) gives
+  // 153.28 / 153.35 / 153.46 / 153.26 kN m/m at 0.3 / 0.25 / 0.209 / 0.17 m elements. Held to
+  // 0.5 % of 153.3 (measured: 153.68, +0.25 %; 20 Legendre terms: 159.56, +4.1 %).
+  const auto c3 = a.MakeCrossingFor(0, c.load_paths[2].y);
+  const auto l3 = l.MakeCrossingFor(0, c.load_paths[2].y);
+  for (std::size_t e = 0; e < effects.size(); ++e) {
+    if (effects[e].label != "Mx:S2G3") continue;
+    const double mx = c3->static_reference().max[e], mx_l = l3->static_reference().max[e];
+    WARN("Mx:S2G3 static under load case 3: " << mx << " N m/m (20 Legendre terms " << mx_l << ")");
+    CHECK(mx == Approx(153.3e3).epsilon(0.005));
+    CHECK(std::abs(mx_l / 153.3e3 - 1) > 0.02);
   }
 }
 

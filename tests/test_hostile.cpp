@@ -153,6 +153,15 @@ TEST_CASE("sizes without bounds are refused in seconds, not run for days", "[cli
            2, "beam_modes x transverse_terms = 8000 must be <= 1500");
     Expect(Run(Case(dir, [](json& j) { j["deck"]["basis"]["elements_per_span"] = 401; })), 2,
            "deck.basis.elements_per_span: must be <= 400");
+    Expect(Run(Case(dir,
+                    [](json& j) {
+                      j["deck"]["basis"].erase("static_transverse_terms");
+                      j["deck"]["basis"]["static_elements_across"] = 100000;
+                    })),
+           2, "deck.basis.static_elements_across: must be <= 200");
+    // Both ways of choosing the static basis at once: refused, naming both.
+    Expect(Run(Case(dir, [](json& j) { j["deck"]["basis"]["static_elements_across"] = 40; })), 2,
+           "basis.static_elements_across: 40 and basis.static_transverse_terms: 20 both choose");
     Expect(Run(Exe() + " simulate " + Paper() + " --dt 1e-9"), 2, "solver.dt: must be >= 1e-06 s");
     Expect(Run(Exe() + " simulate " + Paper() + " --speed 0.001"), 2, "must be <= 4e+06");
   });

@@ -900,8 +900,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "a study that leaves its modes and step to its tolerance stores them, and resumes to the "
-    "bits of an uninterrupted run",
+    "a study that leaves its modes, step and static basis to bridgemc stores them, and resumes "
+    "to the bits of an uninterrupted run",
     "[study][cli]") {
   // accuracy.hpp, 4: the settings chosen at `study run` are written into the stored
   // configuration; `resume` reads them from there (not from the rule again), so a resumed
@@ -914,6 +914,7 @@ TEST_CASE(
   json base = testutil::PaperJson();
   base["deck"].erase("modes");
   base["solver"].erase("dt");
+  base["deck"]["basis"].erase("static_transverse_terms");  // the default static basis
   j["base"] = base;
   j["grid"] = {{"road_classes", {"C"}}, {"speeds_kmh", {60, 100}}, {"load_cases", {3}}};
   j["samples_per_cell"] = 4;
@@ -930,6 +931,7 @@ TEST_CASE(
           Approx(1.25 * 100 / 3.6 * 2.83));
     CHECK(stored["base"]["solver"]["dt"].get<double>() == 0.00044);
     CHECK(stored["base"]["accuracy"]["chosen"] == json::array({"dt", "modes"}));
+    CHECK(stored["base"]["deck"]["basis"]["static_elements_across"] == 36);
   }
   std::filesystem::copy_file(full, cut);
   {

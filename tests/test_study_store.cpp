@@ -530,7 +530,8 @@ TEST_CASE("a study of more effects than a results row holds stores each sample i
 
 TEST_CASE(
     "a study chooses its modes and step once, at its grid's top speed and roughest road, and "
-    "stores them, and a stored configuration of 0.7 that states neither is read as it ran",
+    "stores them with its static basis, and a stored configuration of 0.7 that states none of them "
+    "is read as it ran",
     "[unit]") {
   // accuracy.hpp, 4: the stored configuration states what was chosen, so a later rule cannot
   // change a file's samples; a file of bridgemc 0.7 or older whose configuration states no
@@ -539,9 +540,12 @@ TEST_CASE(
   json s = studytest::Study(2, {"A", "C"}, {60.0, 100.0});
   s["base"]["deck"].erase("modes");
   s["base"]["solver"].erase("dt");
+  s["base"]["deck"]["basis"].erase("static_transverse_terms");  // paper.json pins 0.9's basis
   testutil::WriteJson(dir.File("study.json"), s);
   json resolved;
   const auto config = study::LoadStudyConfig(dir.File("study.json"), &resolved);
+  // The static basis across is stated too (deck_config.hpp): 36 elements on 13.715 m.
+  CHECK(resolved["base"]["deck"]["basis"]["static_elements_across"] == 36);
   // At 100 km/h on class C (the roughest): modes to 1.25 x 27.8 m/s x 2.83 /m, dt 0.44 ms.
   CHECK(config.base.deck.modes.fmax_hz == Approx(1.25 * 100 / 3.6 * 2.83));
   CHECK(config.base.solver.dt == 0.00044);
@@ -557,6 +561,8 @@ TEST_CASE(
   CHECK(stored.base.solver.dt == config.base.solver.dt);
   CHECK(stored.accuracy.modes_chosen);
   CHECK(stored.accuracy.dt_chosen);
+  CHECK(stored.base.deck.basis.static_elements_across == 36);
+  CHECK_FALSE(stored.base.deck.basis.StaticLegendre());
   // A smooth grid needs only the floor: modes to 30 Hz, 1 ms.
   json smooth = s;
   smooth["grid"].erase("road_classes");
@@ -572,4 +578,7 @@ TEST_CASE(
   CHECK(legacy.base.solver.dt == 1e-3);
   CHECK_FALSE(legacy.accuracy.modes_chosen);
   CHECK_FALSE(legacy.accuracy.dt_chosen);
+  // ... and, stating no static basis, with 0.9's Legendre one: max(20, transverse_terms).
+  CHECK(legacy.base.deck.basis.StaticLegendre());
+  CHECK(legacy.base.deck.basis.static_transverse_terms == 20);
 }

@@ -194,6 +194,23 @@ std::vector<std::string> CoarserThanNeeded(const CaseConfig& c, const AccuracyCh
     warnings.push_back("solver.dt: " + Num(c.solver.dt) + " s is coarser than the " +
                        Num(a.needed_dt) + " s needed" + why +
                        " (leave solver.dt out to have it chosen)");
+  // A stated Legendre static basis (deck_config.hpp) does not converge for a moment beside a
+  // wheel, whatever the tolerance: said once, with the first such effect.
+  if (c.deck.model == DeckModel::kRitzPlate && c.deck.basis.StaticLegendre()) {
+    for (const EffectConfig& e : c.effects) {
+      if (e.kind != EffectKind::kMomentX && e.kind != EffectKind::kMomentY &&
+          e.kind != EffectKind::kStripMoment)
+        continue;
+      warnings.push_back(
+          "deck.basis.static_transverse_terms: " + std::to_string(c.deck.basis.StaticTerms()) +
+          " Legendre terms across do not converge for a moment per width or a strip moment near "
+          "a wheel (\"" +
+          e.label +
+          "\" and the like: on the paper's deck 20 terms put M_x 0.9 m beside a wheel 3.8 % above "
+          "converged, 40 terms 1 %); leave it out for the static basis's elements across");
+      break;
+    }
+  }
   return warnings;
 }
 

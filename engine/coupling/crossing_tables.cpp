@@ -77,10 +77,13 @@ void WheelTracks(const Deck& deck, const Traffic& traffic, const VehicleModel& v
     if (line == lines) {
       t->track_y.push_back(y);
       t->tracks.push_back(deck.Track(y));
-      t->residual_tracks.push_back(static_correction ? deck.ResidualTrack(G, y)
-                                                     : deck.ZeroTrack(t->no, y));
     }
     t->track_of.push_back(line);
+  }
+  if (static_correction) {
+    t->residual_tracks = deck.ResidualTracks(G, t->track_y);
+  } else {
+    for (double y : t->track_y) t->residual_tracks.push_back(deck.ZeroTrack(t->no, y));
   }
   t->contact_residual = ResidualCoupling(deck, t->track_y, static_correction);
   t->tracks_count = static_cast<int>(t->track_y.size());

@@ -125,6 +125,17 @@ bool RitzBasis::IsValid(std::string* error) const {
               "Legendre polynomials of higher degree lose their precision"))
     return false;
 
+  if (static_elements_across < 0)
+    return Fail(error, "basis.static_elements_across: must be >= 0 (0: the default)");
+  if (!AtMost(error, "basis.static_elements_across", static_elements_across,
+              lim::kMaxStaticElementsAcross))
+    return false;
+  if (static_elements_across > 0 && static_transverse_terms > 0)
+    return Fail(error, "basis.static_elements_across: " + std::to_string(static_elements_across) +
+                           " and basis.static_transverse_terms: " +
+                           std::to_string(static_transverse_terms) +
+                           " both choose the static basis across the width (elements or Legendre "
+                           "polynomials): state one");
   if (beam_modes * transverse_terms > lim::kMaxRitzSize)
     return Fail(error, "basis: beam_modes x transverse_terms = " +
                            std::to_string(beam_modes * transverse_terms) +
@@ -135,6 +146,17 @@ bool RitzBasis::IsValid(std::string* error) const {
 
 int RitzBasis::StaticTerms() const {
   return static_transverse_terms > 0 ? static_transverse_terms : std::max(20, transverse_terms);
+}
+
+int RitzBasis::StaticElements(double width) const {
+  // Edges of at most 0.4 m: 36 across the paper's deck, whose moments per width 0.9 m beside a
+  // wheel are then within 0.1 % of 72 across and 0.3 % of an independent plate FE
+  // (tests/test_effects.cpp); their DAFs within 0.05 %.
+  constexpr double kStaticElementEdge = 0.4;  // m
+  if (static_elements_across > 0) return static_elements_across;
+  int n = static_cast<int>(std::ceil(width / kStaticElementEdge - 1e-9));
+  n = std::max(8, n + (n % 2));
+  return std::min(n, lim::kMaxStaticElementsAcross);
 }
 
 double DeckConfig::length() const { return std::accumulate(spans.begin(), spans.end(), 0.0); }
@@ -245,6 +267,7 @@ void ReadBasis(ObjectReader r, RitzBasis* b) {
   r.Optional("transverse_terms", &b->transverse_terms);
   r.Optional("elements_per_span", &b->elements_per_span);
   r.Optional("static_transverse_terms", &b->static_transverse_terms);
+  r.Optional("static_elements_across", &b->static_elements_across);
   r.Finish();
 }
 

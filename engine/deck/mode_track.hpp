@@ -1,6 +1,6 @@
 // Values of a deck's modes (or of any rows of functions) along one straight line y = const, as
 // DOFs of the line's element mesh (line_mesh.hpp): what a crossing evaluates under every wheel at
-// every step. Every deck gives its tracks in this form (Deck::Track, Deck::ResidualTrack).
+// every step. Every deck gives its tracks in this form (Deck::Track, Deck::ResidualTracks).
 //
 // Invariant: the form is exact for the deck's shapes (line_mesh.hpp, invariant 3): Hermite cubics
 // in x for the Ritz plate, linear between the node columns for a finite-element deck.
@@ -14,7 +14,7 @@ namespace bridgemc::internal {
 
 // Mode values along one straight line y = const, as DOFs of the line mesh: two cache lines per
 // wheel and element for 25 modes. The rows
-// are the modes (Deck::Track) or evaluation points (Deck::ResidualTrack).
+// are the modes (Deck::Track) or evaluation points (Deck::ResidualTracks).
 class ModeTrack {
  public:
   ModeTrack() = default;

@@ -107,13 +107,23 @@ RitzPlate::RitzPlate(const DeckConfig& config)
   }
   // The static solver, and the kept modes in its basis (the same Hermite DOFs; its transverse
   // terms include the dynamics' ones, the rest are zero).
-  statics_ = std::make_unique<StaticBasis>(config, beam_, config.basis.StaticTerms());
+  statics_ = std::make_unique<StaticBasis>(config, beam_, StaticTransverse(config));
   const int ks = statics_->terms();
+  // R(j, k): the dynamics' Legendre term k in the static basis's transverse function j (the
+  // embedding for Legendre, the Hermite interpolant for elements: transverse_basis.hpp).
+  const Eigen::MatrixXd R = statics_->transverse().Represent(transverse_);
   static_modes_ = Eigen::MatrixXd::Zero(statics_->size(), kept);
   for (int mode = 0; mode < kept; ++mode)
     for (int d = 0; d < ndof; ++d)
-      for (int k = 0; k < std::min(ny, ks); ++k)
-        static_modes_(statics_->Index(d, k), mode) = shape_(d * ny + k, mode);
+      for (int j = 0; j < ks; ++j) {
+        if (statics_->transverse().legendre()) {
+          if (j < ny) static_modes_(statics_->Index(d, j), mode) = shape_(d * ny + j, mode);
+          continue;
+        }
+        double v = 0;
+        for (int k = 0; k < ny; ++k) v += R(j, k) * shape_(d * ny + k, mode);
+        static_modes_(statics_->Index(d, j), mode) = v;
+      }
   mass_static_modes_ = statics_->MassTimes(static_modes_);
 }
 
@@ -226,25 +236,31 @@ Eigen::MatrixXd RitzPlate::CoefficientsOfResponse(const Eigen::MatrixXd& U) cons
   return C;
 }
 
-ModeTrack RitzPlate::ResidualTrack(const Eigen::MatrixXd& G, double track_y) const {
+std::vector<ModeTrack> RitzPlate::ResidualTracks(const Eigen::MatrixXd& G,
+                                                 const std::vector<double>& track_y) const {
   const StaticBasis& st = *statics_;
   const int ks = st.terms(), ndof = static_cast<int>(beam_.nodal().rows());
-  std::vector<double> Y(ks);
-  st.transverse().Evaluate(track_y, Y.data(), nullptr, nullptr);
   const Eigen::MatrixXd U = st.Solve(G);  // the full static response's functional
   const Eigen::MatrixXd C = CoefficientsOfResponse(U);
-  const ModeTrack modes = Track(track_y);
-  Eigen::MatrixXd dofs(G.cols(), ndof);
-  for (int e = 0; e < G.cols(); ++e) {
-    for (int d = 0; d < ndof; ++d) {
-      double full = 0;
-      for (int k = 0; k < ks; ++k) full += U(st.Index(d, k), e) * Y[k];
-      double kept = 0;
-      for (int n = 0; n < count(); ++n) kept += C(e, n) * modes.dof(n, d) / (omega_(n) * omega_(n));
-      dofs(e, d) = full - kept;
+  std::vector<ModeTrack> tracks;
+  std::vector<double> Y(ks);
+  for (double y : track_y) {
+    st.transverse().Evaluate(y, Y.data(), nullptr, nullptr);
+    const ModeTrack modes = Track(y);
+    Eigen::MatrixXd dofs(G.cols(), ndof);
+    for (int e = 0; e < G.cols(); ++e) {
+      for (int d = 0; d < ndof; ++d) {
+        double full = 0;
+        for (int k = 0; k < ks; ++k) full += U(st.Index(d, k), e) * Y[k];
+        double kept = 0;
+        for (int n = 0; n < count(); ++n)
+          kept += C(e, n) * modes.dof(n, d) / (omega_(n) * omega_(n));
+        dofs(e, d) = full - kept;
+      }
     }
+    tracks.emplace_back(&beam_, std::move(dofs), y);
   }
-  return ModeTrack(&beam_, std::move(dofs), track_y);
+  return tracks;
 }
 
 std::vector<Eigen::MatrixXd> RitzPlate::ResidualPairs(const std::vector<double>& track_y) const {
@@ -286,6 +302,7 @@ std::vector<std::vector<double>> RitzPlate::QuasiStaticPeaks(
   const Eigen::MatrixXd u = st.Solve(f.G);
   const int n = static_cast<int>(effects.size()), terms = st.terms();
   std::vector<double> across(static_cast<std::size_t>(terms)), load(4 * terms);
+  std::vector<int> nonzero;
   auto add = [&](std::size_t ci, double x, double y, double* v) {
     const VehicleContact& c = vehicle.contacts[ci];
     if (!(x > 0 && x < config_.length())) return;
@@ -294,20 +311,27 @@ std::vector<std::vector<double>> RitzPlate::QuasiStaticPeaks(
     st.transverse().Evaluate(y, across.data(), nullptr, nullptr);
     const MeshPoint m = st.mesh().At(x);
     // The load's functional on the element's DOFs (Index(2 e + a, k) = first + a terms + k).
+    // Only its nonzero entries are summed (an element basis across has 4 at any y; a Legendre
+    // basis's exact zeros add nothing either way).
+    nonzero.clear();
     for (int a = 0; a < 4; ++a)
-      for (int k = 0; k < terms; ++k)
-        load[static_cast<std::size_t>(a * terms + k)] =
-            m.n[a] * across[static_cast<std::size_t>(k)];
+      for (int k = 0; k < terms; ++k) {
+        const int j = a * terms + k;
+        load[static_cast<std::size_t>(j)] = m.n[a] * across[static_cast<std::size_t>(k)];
+        if (load[static_cast<std::size_t>(j)] != 0) nonzero.push_back(j);
+      }
     const int first = st.Index(2 * m.element, 0);
     for (int i = 0; i < n; ++i) {
       // Downward wheel load W: the response is -W u . f, the element's own load +W lambda.
       const double* ui = u.col(i).data() + first;
       double uf = 0;
-      for (int j = 0; j < 4 * terms; ++j) uf += load[static_cast<std::size_t>(j)] * ui[j];
+      for (int j : nonzero) uf += load[static_cast<std::size_t>(j)] * ui[j];
       double value = -c.static_load * uf;
       for (const auto& t : f.loads) {
-        if (t.effect == i && t.element == m.element)
-          value += c.static_load * t.sign * m.n[t.local] * st.Transverse(t.psi, y);
+        if (t.effect != i || t.element != m.element) continue;
+        double weight = 0;  // st.Transverse(t.psi, y), from the terms already evaluated at y
+        for (int k = 0; k < terms; ++k) weight += t.psi(k) * across[static_cast<std::size_t>(k)];
+        value += c.static_load * t.sign * m.n[t.local] * weight;
       }
       v[i] += value;
     }

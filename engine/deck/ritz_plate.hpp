@@ -87,7 +87,8 @@ class RitzPlate final : public Deck {
   // sum_kept C(e, n) phi_n(x, y) / omega_n^2. Added to the modal response it makes the
   // quasi-static part of a run exact whatever the truncation (the static correction, or
   // mode-acceleration method). Maxwell-Betti: one solve per functional gives the whole track.
-  ModeTrack ResidualTrack(const Eigen::MatrixXd& G, double track_y) const override;
+  std::vector<ModeTrack> ResidualTracks(const Eigen::MatrixXd& G,
+                                        const std::vector<double>& track_y) const override;
   ModeTrack ZeroTrack(int rows, double track_y) const override {
     return ModeTrack(&beam_, Eigen::MatrixXd::Zero(rows, 2 * beam_.node_count()), track_y);
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bridgemc/config_error.hpp"
+#include "deck/fe/block_solve.hpp"
 
 namespace bridgemc::internal {
 
@@ -22,11 +23,17 @@ struct Gauss5 {
 
 }  // namespace
 
-StaticBasis::StaticBasis(const DeckConfig& deck, const BeamBasis& mesh, int terms)
+TransverseBasis StaticTransverse(const DeckConfig& deck) {
+  const RitzBasis& b = deck.basis;
+  if (b.StaticLegendre()) return TransverseBasis(deck.width, b.StaticTerms());
+  return TransverseBasis::Elements(deck.width, b.StaticElements(deck.width));
+}
+
+StaticBasis::StaticBasis(const DeckConfig& deck, const BeamBasis& mesh, TransverseBasis across)
     : mesh_(mesh),
-      transverse_(deck.width, terms),
+      transverse_(std::move(across)),
       x_dofs_(2 * mesh.node_count()),
-      terms_(terms),
+      terms_(transverse_.count()),
       Dx_(deck.D_x),
       Dy_(deck.D_y),
       nuDy_(deck.nu_xy * deck.D_y),
@@ -69,7 +76,7 @@ StaticBasis::StaticBasis(const DeckConfig& deck, const BeamBasis& mesh, int term
         for (int k = 0; k < terms_; ++k) {
           const int i = free_[Index(2 * e + a, k)];
           if (i < 0) continue;
-          for (int l = 0; l < terms_; ++l) {
+          for (int l : transverse_.couples(k)) {
             const int j = free_[Index(2 * e + b, l)];
             if (j < 0) continue;
             entries.emplace_back(i, j, Stiffness(elements_[e], a, k, b, l));
@@ -87,13 +94,14 @@ StaticBasis::StaticBasis(const DeckConfig& deck, const BeamBasis& mesh, int term
 
 double StaticBasis::Stiffness(const Element& e, int a, int k, int b, int l) const {
   // 1/2 [D_x w_xx^2 + 2 nu_xy D_y w_xx w_yy + D_y w_yy^2 + 4 D_xy w_xy^2] for w = N_a Y_k and
-  // v = N_b Y_l: the Legendre terms are orthonormal (integral of Y_k Y_l = delta_kl).
+  // v = N_b Y_l (for Legendre the value Gram is the identity: transverse_basis.hpp, 2).
   const TransverseBasis& t = transverse_;
   double v =
       Dy_ * e.E00[a][b] * t.curvature_gram()(k, l) +
       nuDy_ * (e.E20[a][b] * t.curvature_value()(l, k) + e.E20[b][a] * t.curvature_value()(k, l)) +
       4 * Dxy_ * e.E11[a][b] * t.slope_gram()(k, l);
-  if (k == l) v += Dx_ * e.E22[a][b];
+  const double g = t.value_gram()(k, l);
+  if (g != 0) v += Dx_ * e.E22[a][b] * g;
   return v;
 }
 
@@ -145,7 +153,7 @@ Eigen::VectorXd StaticBasis::Moment(double x, double y, bool along_x) const {
 
 Eigen::VectorXd StaticBasis::StripMomentDirect(double x, double y0, double y1) const {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(size());
-  const Eigen::VectorXd I0 = StripWeights(y0, y1);
+  const Eigen::VectorXd I0 = transverse_.Integrals(y0, y1);
   std::vector<double> d0(terms_), d1(terms_), v(terms_);
   transverse_.Evaluate(y0, v.data(), d0.data(), nullptr);
   transverse_.Evaluate(y1, v.data(), d1.data(), nullptr);
@@ -180,23 +188,19 @@ Eigen::VectorXd StaticBasis::EndForce(int element, int local, const Eigen::Vecto
 Eigen::VectorXd StaticBasis::EndMass(int element, int local, const Eigen::VectorXd& psi) const {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(size());
   const Element& e = elements_[element];
+  const Eigen::VectorXd mpsi = ValueGramTimes(psi);
   for (int a = 0; a < 4; ++a)
-    for (int k = 0; k < terms_; ++k) g(Index(2 * element + a, k)) += m_ * e.E00[a][local] * psi(k);
+    for (int k = 0; k < terms_; ++k) g(Index(2 * element + a, k)) += m_ * e.E00[a][local] * mpsi(k);
   return g;
 }
 
 Eigen::VectorXd StaticBasis::StripWeights(double y0, double y1) const {
-  Eigen::VectorXd psi = Eigen::VectorXd::Zero(terms_);
-  if (!(y1 > y0)) return psi;
-  Eigen::VectorXd eta, w;
-  GaussLegendre(terms_ + 1, &eta, &w);  // exact for the polynomials of degree < terms
-  std::vector<double> Y(terms_);
-  for (int q = 0; q < eta.size(); ++q) {
-    const double y = y0 + 0.5 * (y1 - y0) * (1 + eta(q));
-    transverse_.Evaluate(y, Y.data(), nullptr, nullptr);
-    for (int k = 0; k < terms_; ++k) psi(k) += 0.5 * (y1 - y0) * w(q) * Y[k];
-  }
-  return psi;
+  return transverse_.Project(transverse_.Integrals(y0, y1));
+}
+
+Eigen::VectorXd StaticBasis::ValueGramTimes(const Eigen::VectorXd& psi) const {
+  if (transverse_.legendre()) return psi;  // the identity (transverse_basis.hpp, 2)
+  return transverse_.value_gram() * psi;
 }
 
 double StaticBasis::Transverse(const Eigen::VectorXd& psi, double y) const {
@@ -215,7 +219,10 @@ Eigen::MatrixXd StaticBasis::MassTimes(const Eigen::MatrixXd& X) const {
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b < 4; ++b)
         for (int k = 0; k < terms_; ++k)
-          Y.row(Index(d0 + a, k)) += m_ * e.E00[a][b] * X.row(Index(d0 + b, k));
+          for (int l : transverse_.couples(k)) {
+            const double g = transverse_.value_gram()(k, l);
+            if (g != 0) Y.row(Index(d0 + a, k)) += m_ * e.E00[a][b] * g * X.row(Index(d0 + b, l));
+          }
   }
   return Y;
 }
@@ -225,7 +232,10 @@ Eigen::MatrixXd StaticBasis::Solve(const Eigen::MatrixXd& f) const {
   for (int i = 0; i < size(); ++i) {
     if (free_[i] >= 0) rhs.row(free_[i]) = f.row(i);
   }
-  const Eigen::MatrixXd x = chol_.solve(rhs);
+  // Legendre's keeps Eigen's own solve, so its numbers stay those of 0.9 (transverse_basis.hpp, 2);
+  // the elements' many unknowns solve a block of right-hand sides per traversal of L.
+  const Eigen::MatrixXd x =
+      transverse_.legendre() ? Eigen::MatrixXd(chol_.solve(rhs)) : BlockSolve(chol_, rhs);
   Eigen::MatrixXd u = Eigen::MatrixXd::Zero(size(), f.cols());
   for (int i = 0; i < size(); ++i) {
     if (free_[i] >= 0) u.row(i) = x.row(free_[i]);

@@ -1,21 +1,28 @@
 // The deck's static solver: the plate in its finest basis, every Hermite DOF of the element mesh
-// along x times `terms` Legendre polynomials across, assembled exactly and factored once (sparse
-// Cholesky). The quasi-static reference and the static correction of every effect come from it.
+// along x times the transverse functions across (transverse_basis.hpp: by default cubic Hermite
+// elements, a conforming C1 plate basis; Legendre polynomials where static_transverse_terms is
+// stated), assembled exactly and factored once (sparse Cholesky). The quasi-static reference and
+// the static correction of every effect come from it.
 //
 // Why a basis of its own: the dynamics keep the lowest modes of the Ritz basis (continuous-beam
 // modes x Legendre terms), whose 30 beam modes and 14 terms converge frequencies, but not a point
 // load's static response: a deflection at the far girders is 0.3-0.6 % off with 14 terms, and a
 // moment converges like 1/N in the beam modes. Here every x DOF of the mesh is kept (the Hermite
-// beam element is nodally exact for any load) and 20 transverse terms converge a far girder's
-// deflection to 0.01 % (tests/test_effects.cpp shows the convergence).
+// beam element is nodally exact for any load), and across, where a wheel's moment field has a
+// kink under the load, elements follow it: the paper deck's M_x 0.9 m beside the wheels is within
+// 0.1 % of twice the elements with 36 (Legendre's 20 terms: 3.8 % high, 40 terms 1 %;
+// tests/test_effects.cpp shows both).
 //
 // A functional is a vector g over the basis with L(w) = g . u for w = sum u(d, k) N_d(x) Y_k(y),
-// d every Hermite DOF (2 per node, value then slope), k < terms. The basis holds modes too: a mode
-// shape is the same expansion with its coefficients (RitzPlate::static_modes).
+// d every Hermite DOF (2 per node, value then slope), k < terms. The kept modes are expressed in
+// it too (RitzPlate::static_modes): exactly for Legendre (its terms include the dynamics'), by
+// their Hermite interpolant across for elements (transverse_basis.hpp, Represent).
 //
 // Invariants: the stiffness is the exact integral of the strain energy density of DeckConfig over
-// the piecewise cubics and polynomials (Gauss quadrature of sufficient order); the response is zero
-// on every support line; Solve() is K^-1 on the DOFs off the supports.
+// the piecewise cubics and the transverse functions (Gauss quadrature of sufficient order); the
+// response is zero on every support line; Solve() is K^-1 on the DOFs off the supports; with
+// Legendre terms every operation is the one bridgemc 0.9 did (transverse_basis.hpp, 2), so a case
+// that states them keeps its bits.
 #pragma once
 
 #include <Eigen/Dense>
@@ -30,9 +37,14 @@
 
 namespace bridgemc::internal {
 
+// The static basis's transverse functions for a deck: Legendre when
+// deck.basis.static_transverse_terms is stated, else cubic Hermite elements across
+// (RitzBasis::StaticElements).
+TransverseBasis StaticTransverse(const DeckConfig& deck);
+
 class StaticBasis {
  public:
-  StaticBasis(const DeckConfig& deck, const BeamBasis& mesh, int terms);
+  StaticBasis(const DeckConfig& deck, const BeamBasis& mesh, TransverseBasis across);
 
   int x_dofs() const { return x_dofs_; }
   int terms() const { return terms_; }
@@ -52,8 +64,8 @@ class StaticBasis {
   // counterpart m integral over the element of w N_local psi.
   Eigen::VectorXd EndForce(int element, int local, const Eigen::VectorXd& psi) const;
   Eigen::VectorXd EndMass(int element, int local, const Eigen::VectorXd& psi) const;
-  // Legendre coefficients of the indicator of [y0, y1]: its projection onto the terms (exactly 1
-  // over the whole width).
+  // Transverse coefficients of the indicator of [y0, y1]: its L2 projection onto the terms
+  // (exactly 1 over the whole width in either kind of basis).
   Eigen::VectorXd StripWeights(double y0, double y1) const;
   // sum_k psi_k Y_k(y).
   double Transverse(const Eigen::VectorXd& psi, double y) const;
@@ -75,6 +87,8 @@ class StaticBasis {
   // The element(s) and local coordinates s of x: at a node the two elements it joins (s = 1 and
   // 0), whose curvatures along x jump there and are averaged; else the one element holding x.
   std::vector<std::pair<int, double>> ElementsAt(double x) const;
+  // The value Gram matrix times transverse coefficients (psi itself for Legendre).
+  Eigen::VectorXd ValueGramTimes(const Eigen::VectorXd& psi) const;
   // Ke((a, k), (b, l)) of element e.
   double Stiffness(const Element& e, int a, int k, int b, int l) const;
 

@@ -1,11 +1,13 @@
 #include "deck/transverse_basis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
 
 #include "deck/fixed_blocking.hpp"
+#include "deck/line_mesh.hpp"
 
 namespace bridgemc::internal {
 
@@ -38,16 +40,52 @@ TransverseBasis::TransverseBasis(double width, int count) : width_(width), count
   if (width <= 0 || count < 1) throw std::invalid_argument("TransverseBasis: bad arguments");
   Eigen::VectorXd eta, w;
   GaussLegendre(count + 1, &eta, &w);
+  std::vector<std::pair<double, double>> points;
+  for (int q = 0; q < eta.size(); ++q)
+    points.emplace_back(0.5 * width * (1 + eta(q)), 0.5 * width * w(q));
+  Integrate(points);
+  b0_ = Eigen::MatrixXd::Identity(count, count);  // invariant 2
+  couples_.assign(count, {});
+  for (int k = 0; k < count; ++k)
+    for (int l = 0; l < count; ++l) couples_[k].push_back(l);
+}
+
+TransverseBasis TransverseBasis::Elements(double width, int elements) {
+  PinEigenBlocking();
+  if (width <= 0 || elements < 1) throw std::invalid_argument("TransverseBasis: bad arguments");
+  TransverseBasis t;
+  t.width_ = width;
+  t.elements_ = elements;
+  t.count_ = 2 * (elements + 1);
+  Eigen::VectorXd eta, w;
+  GaussLegendre(5, &eta, &w);  // exact for the degree-6 products of two cubics
+  const double h = width / elements;
+  std::vector<std::pair<double, double>> points;
+  for (int e = 0; e < elements; ++e)
+    for (int q = 0; q < eta.size(); ++q)
+      points.emplace_back((e + 0.5 * (1 + eta(q))) * h, 0.5 * h * w(q));
+  t.Integrate(points);
+  t.b0_factor_.compute(t.b0_);
+  t.couples_.assign(t.count_, {});
+  for (int k = 0; k < t.count_; ++k)
+    for (int l = 0; l < t.count_; ++l)
+      if (std::abs(k / 2 - l / 2) <= 1) t.couples_[k].push_back(l);
+  return t;
+}
+
+void TransverseBasis::Integrate(const std::vector<std::pair<double, double>>& points) {
+  const int count = count_;
+  const bool value = !legendre();
+  b0_ = Eigen::MatrixXd::Zero(count, count);
   b2_ = Eigen::MatrixXd::Zero(count, count);
   b20_ = Eigen::MatrixXd::Zero(count, count);
   b11_ = Eigen::MatrixXd::Zero(count, count);
   std::vector<double> v(count), d1(count), d2(count);
-  for (int q = 0; q < eta.size(); ++q) {
-    const double y = 0.5 * width * (1 + eta(q));
-    const double wq = 0.5 * width * w(q);
+  for (const auto& [y, wq] : points) {
     Evaluate(y, v.data(), d1.data(), d2.data());
     for (int k = 0; k < count; ++k) {
       for (int l = 0; l < count; ++l) {
+        if (value) b0_(k, l) += wq * v[k] * v[l];
         b2_(k, l) += wq * d2[k] * d2[l];
         b20_(k, l) += wq * d2[k] * v[l];
         b11_(k, l) += wq * d1[k] * d1[l];
@@ -56,7 +94,89 @@ TransverseBasis::TransverseBasis(double width, int count) : width_(width), count
   }
 }
 
+Eigen::VectorXd TransverseBasis::Integrals(double y0, double y1) const {
+  Eigen::VectorXd psi = Eigen::VectorXd::Zero(count_);
+  y0 = std::max(y0, 0.0);
+  y1 = std::min(y1, width_);
+  if (!(y1 > y0)) return psi;
+  std::vector<double> Y(count_);
+  auto add = [&](double a, double b, int points) {
+    Eigen::VectorXd eta, w;
+    GaussLegendre(points, &eta, &w);
+    for (int q = 0; q < eta.size(); ++q) {
+      const double y = a + 0.5 * (b - a) * (1 + eta(q));
+      Evaluate(y, Y.data(), nullptr, nullptr);
+      for (int k = 0; k < count_; ++k) psi(k) += 0.5 * (b - a) * w(q) * Y[k];
+    }
+  };
+  if (legendre()) {
+    add(y0, y1, count_ + 1);  // exact for the polynomials of degree < count
+    return psi;
+  }
+  // Element by element over the pieces of [y0, y1] (3 points: exact for cubics).
+  const double h = width_ / elements_;
+  for (int e = 0; e < elements_; ++e) {
+    const double a = std::max(y0, e * h), b = std::min(y1, (e + 1) * h);
+    if (b > a) add(a, b, 3);
+  }
+  return psi;
+}
+
+Eigen::VectorXd TransverseBasis::Project(const Eigen::VectorXd& integrals) const {
+  if (legendre()) return integrals;
+  return b0_factor_.solve(integrals);
+}
+
+Eigen::MatrixXd TransverseBasis::Represent(const TransverseBasis& other) const {
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(count_, other.count());
+  if (legendre()) {
+    for (int k = 0; k < std::min(count_, other.count()); ++k) R(k, k) = 1.0;
+    return R;
+  }
+  std::vector<double> v(other.count()), d(other.count());
+  for (int j = 0; j <= elements_; ++j) {
+    other.Evaluate(j * width_ / elements_, v.data(), d.data(), nullptr);
+    for (int k = 0; k < other.count(); ++k) R(2 * j, k) = v[k], R(2 * j + 1, k) = d[k];
+  }
+  return R;
+}
+
 void TransverseBasis::Evaluate(double y, double* value, double* d1, double* d2) const {
+  if (legendre()) {
+    EvaluateLegendre(y, value, d1, d2);
+  } else {
+    EvaluateElements(y, value, d1, d2);
+  }
+}
+
+void TransverseBasis::EvaluateElements(double y, double* value, double* d1, double* d2) const {
+  for (int k = 0; k < count_; ++k) {
+    value[k] = 0;
+    if (d1) d1[k] = 0;
+    if (d2) d2[k] = 0;
+  }
+  const double h = width_ / elements_;
+  const double t = std::clamp(y / h, 0.0, static_cast<double>(elements_));
+  int e = std::min(static_cast<int>(std::floor(t)), elements_ - 1);
+  double s = t - e;
+  // At an interior node (within rounding) d2 is the mean of both elements' (invariant 3).
+  const int node = static_cast<int>(std::lround(t));
+  const bool at_node =
+      std::abs(t - node) <= 1e-12 * std::max(1.0, t) && node > 0 && node < elements_;
+  if (at_node) e = node, s = 0;
+  const HermiteShape hs = HermiteShape::At(s, h);
+  for (int a = 0; a < 4; ++a) {
+    value[2 * e + a] += hs.n[a];
+    if (d1) d1[2 * e + a] += hs.dn[a];
+    if (d2) d2[2 * e + a] += at_node ? 0.5 * hs.ddn[a] : hs.ddn[a];
+  }
+  if (at_node && d2) {
+    const HermiteShape left = HermiteShape::At(1.0, h);
+    for (int a = 0; a < 4; ++a) d2[2 * (e - 1) + a] += 0.5 * left.ddn[a];
+  }
+}
+
+void TransverseBasis::EvaluateLegendre(double y, double* value, double* d1, double* d2) const {
   // Legendre recurrence in eta = 2y/b - 1, with the first two derivatives carried along:
   // (k+1) P_{k+1} = (2k+1) eta P_k - k P_{k-1}, differentiated once and twice.
   const double eta = 2 * y / width_ - 1;

@@ -2,7 +2,8 @@
 //
 // The convergence check of a case's settings, as a command: the case at its settings (chosen
 // from its DAF tolerance, or stated) and three times refined, one setting at a time (modes to
-// 1.5 times as high, half the step, ten more static terms or, on a finite-element deck, elements
+// 1.5 times as high, half the step, twice the static basis's elements across (ten more static
+// Legendre terms where they are stated) or, on a finite-element deck, elements
 // 1 / sqrt(2) the size), each on the same N random roads
 // (paired: the road's draw is common, so the change is the settings' alone). Per effect and
 // refinement: the mean change of the DAF with its 95 % interval over the roads and the largest
@@ -26,7 +27,7 @@ namespace bridgemc::cli {
 namespace {
 
 struct Refinement {
-  const char* name;  // "modes", "dt", "static_terms"
+  const char* name;  // "modes", "dt", "static_terms", "static_elements", "mesh"
   CaseConfig config;
   std::string what;  // "modes to 147 Hz", ...
 };
@@ -90,12 +91,20 @@ int RunConverge(const std::vector<std::string>& args) {
     const double h = base.modes()->config().fe.element_size / std::sqrt(2.0);
     refined[2].config.deck.fe.element_size = h;
     refined[2].what = "elements of " + Num(h) + " m";
-  } else {
+  } else if (config.deck.basis.StaticLegendre()) {
+    // A stated Legendre static basis (deck_config.hpp): ten more terms.
     refined[2] = {"static_terms", base.config(), ""};
     const int terms =
         std::min(base.config().deck.basis.StaticTerms() + 10, limits::kMaxTransverseTerms);
     refined[2].config.deck.basis.static_transverse_terms = terms;
     refined[2].what = std::to_string(terms) + " static terms";
+  } else {
+    // The static basis's elements across: twice as many, within the bound.
+    refined[2] = {"static_elements", base.config(), ""};
+    const int elements = std::min(2 * config.deck.basis.StaticElements(config.deck.width),
+                                  limits::kMaxStaticElementsAcross);
+    refined[2].config.deck.basis.static_elements_across = elements;
+    refined[2].what = std::to_string(elements) + " static elements";
   }
 
   const auto crossing = base.MakeCrossingFor(choice.mass, choice.path_y, config.run.speed_kmh);

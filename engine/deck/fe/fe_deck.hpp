@@ -91,7 +91,8 @@ class FeDeck final : public Deck {
   EffectFunctionals CompileEffects(const std::vector<EffectConfig>& effects) const override;
   Eigen::MatrixXd ModalCoefficients(const Eigen::MatrixXd& G) const override;
   Eigen::MatrixXd ModalInertia(const Eigen::MatrixXd& mass) const override;
-  ModeTrack ResidualTrack(const Eigen::MatrixXd& G, double track_y) const override;
+  std::vector<ModeTrack> ResidualTracks(const Eigen::MatrixXd& G,
+                                        const std::vector<double>& track_y) const override;
   ModeTrack ZeroTrack(int rows, double track_y) const override;
   std::vector<Eigen::MatrixXd> ResidualPairs(const std::vector<double>& track_y) const override;
   double LoadTermWeight(const Eigen::VectorXd& psi, double y) const override;

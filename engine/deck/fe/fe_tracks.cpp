@@ -48,13 +48,16 @@ Eigen::MatrixXd FeDeck::ModalInertia(const Eigen::MatrixXd& mass) const {
   return mass.transpose() * modes_;
 }
 
-ModeTrack FeDeck::ResidualTrack(const Eigen::MatrixXd& G, double track_y) const {
+std::vector<ModeTrack> FeDeck::ResidualTracks(const Eigen::MatrixXd& G,
+                                              const std::vector<double>& track_y) const {
   // Row e at node column i: g_e . K^-1 f_i (f_i the unit upward force at the column on the line:
   // the elements' bilinear weights) less the kept modes' sum_n C(e, n) phi_n / omega_n^2.
-  const Eigen::MatrixXd full = OnLine(SolveAll(G), track_y);
+  const Eigen::MatrixXd U = SolveAll(G);
   Eigen::MatrixXd C = ModalCoefficients(G);
   for (int n = 0; n < count(); ++n) C.col(n) /= omega_(n) * omega_(n);
-  return ModeTrack(&line_, full - C * OnLine(modes_, track_y), track_y);
+  std::vector<ModeTrack> tracks;
+  for (double y : track_y) tracks.emplace_back(&line_, OnLine(U, y) - C * OnLine(modes_, y), y);
+  return tracks;
 }
 
 std::vector<Eigen::MatrixXd> FeDeck::ResidualPairs(const std::vector<double>& track_y) const {

@@ -7,7 +7,7 @@
 // What every implementation keeps (the crossing's invariants rest on them):
 //  1. modes sorted by frequency and mass-normalised (integral of m phi_m phi_n = delta_mn), each
 //     with a fixed sign, so results are reproducible;
-//  2. Track(y), ResidualTrack(G, y) and ResidualPairs are exact representations of the kept modes
+//  2. Track(y), ResidualTracks(G, ys) and ResidualPairs are exact representations of the kept modes
 //     and of the full static response along the line (or state their error where they are made);
 //  3. ModalCoefficients and the residual flexibility together make the quasi-static part of every
 //     effect exact whatever the number of kept modes (the mode-acceleration method): the kept
@@ -102,10 +102,11 @@ class Deck : public DeckModes {
   // The modal inertia coefficients of inertia functionals `mass` (columns over the static
   // unknowns): mu(e, n) = mass_e . phi_n, ne x count.
   virtual Eigen::MatrixXd ModalInertia(const Eigen::MatrixXd& mass) const = 0;
-  // Residual static flexibility of functionals G along the line y = track_y: row e, as a
-  // function of x, is functional e of the deflection under a unit upward force at (x, track_y)
-  // that the kept modes miss (invariant 3).
-  virtual internal::ModeTrack ResidualTrack(const Eigen::MatrixXd& G, double track_y) const = 0;
+  // Residual static flexibility of functionals G along each line y = track_y[i] (one solve of G
+  // for them all): row e, as a function of x, is functional e of the deflection under a unit
+  // upward force at (x, track_y[i]) that the kept modes miss (invariant 3).
+  virtual std::vector<internal::ModeTrack> ResidualTracks(
+      const Eigen::MatrixXd& G, const std::vector<double>& track_y) const = 0;
   // A track of `rows` zero rows (no static correction).
   virtual internal::ModeTrack ZeroTrack(int rows, double track_y) const = 0;
   // Residual static flexibility between the lines track_y[a] and track_y[b], a <= b, in the

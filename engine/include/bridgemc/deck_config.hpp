@@ -25,13 +25,24 @@ struct RitzBasis {
   int transverse_terms = 14;
   // Cubic Hermite elements per span that discretise the continuous-beam modes.
   int elements_per_span = 40;
-  // Legendre terms of the static solver (static_basis.hpp), which computes the quasi-static
-  // reference and the static correction; 0 means max(20, transverse_terms): 20 converge a far
-  // girder's static deflection to 0.01 %.
+  // The static solver's transverse functions (static_basis.hpp), which compute the quasi-static
+  // reference and the static correction. By default cubic Hermite elements across
+  // (static_elements_across; 0: StaticElements' rule), which resolve the moments beside a wheel;
+  // a stated static_transverse_terms > 0 takes that many Legendre polynomials instead (the basis
+  // of bridgemc 0.9 and older, with max(20, transverse_terms) there: a stored study of that
+  // version that stated neither is read with it, study_config.cpp).
   int static_transverse_terms = 0;
+  int static_elements_across = 0;
 
   bool IsValid(std::string* error) const;
+  // Legendre polynomials in the static basis (static_transverse_terms stated).
+  bool StaticLegendre() const { return static_transverse_terms > 0; }
+  // Their count: static_transverse_terms, or 0.9's default max(20, transverse_terms).
   int StaticTerms() const;
+  // The elements across a deck of this width: static_elements_across, or the default: edges of
+  // at most 0.4 m (deck_config.cpp says why), an even count (a node on the centreline), at least
+  // 8, at most kMaxStaticElementsAcross.
+  int StaticElements(double width) const;
 };
 
 // How the deck is modelled: the Rayleigh-Ritz orthotropic plate (the fast path for a uniform

@@ -36,6 +36,9 @@ constexpr double kMinRigidity = 1.0e-3, kMaxRigidity = 1.0e15;  // N m
 constexpr int kMaxBeamModes = 200;
 constexpr int kMaxTransverseTerms = 40;  // Legendre degree 39 stays well conditioned in doubles
 constexpr int kMaxRitzSize = 1500;
+// The static basis's cubic Hermite elements across the width (static_basis.hpp): 200 across a
+// 50 m deck are 0.25 m (the sparse static solve holds 2 x 201 functions per x DOF).
+constexpr int kMaxStaticElementsAcross = 200;
 // Hermite elements over the whole deck: the beam eigenproblem is 2 x elements square.
 constexpr int kMaxElementsPerSpan = 400;
 constexpr int kMaxElements = 1200;
