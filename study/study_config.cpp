@@ -550,6 +550,11 @@ Json WithChosenSettings(const StudyConfig& config, const Json& resolved) {
   if (config.accuracy.dt_chosen) base["solver"]["dt"] = config.base.solver.dt;
   if (!config.base.accuracy.chosen.empty())
     base["accuracy"]["chosen"] = config.base.accuracy.chosen;
+  // The run-up's rule, stated (solver_config.hpp, RunUpRule), where the approach is "auto".
+  const SolverConfig& solver = config.base.solver;
+  if (solver.approach_auto)
+    base["solver"]["run_up"] = Json{{"decay", solver.run_up.decay},
+                                    {"modes", solver.run_up.excited_only ? "excited" : "all"}};
   // The static basis across, stated (deck_config.hpp): a later default does not move its numbers.
   const RitzBasis& basis = config.base.deck.basis;
   if (config.base.deck.model == DeckModel::kRitzPlate && !basis.StaticLegendre() &&
@@ -568,6 +573,14 @@ StudyConfig ParseStoredStudyConfig(const std::string& config_json, const std::st
       base["deck"]["modes"] = Json{{"count", 25}};
     if (!base.contains("solver")) base["solver"] = Json::object();
     if (base["solver"].is_object() && !base["solver"].contains("dt")) base["solver"]["dt"] = 1e-3;
+    // A file written before the run-up had a rule of its own (bridgemc 0.9 and older) ran an
+    // "auto" approach with 0.01 of every mode's start transient.
+    if (base["solver"].is_object() && !base["solver"].contains("run_up")) {
+      const bool stated = base["solver"].contains("approach") &&
+                          !base["solver"]["approach"].is_string() &&
+                          !base["solver"]["approach"].is_null();
+      if (!stated) base["solver"]["run_up"] = Json{{"decay", 0.01}, {"modes", "all"}};
+    }
     // A Ritz deck's file written before the static basis had elements across (bridgemc 0.9 and
     // older) states neither choice: it ran with max(20, transverse_terms) Legendre terms.
     if (base.contains("deck") && base["deck"].is_object()) {

@@ -159,6 +159,24 @@ TEST_CASE("sizes without bounds are refused in seconds, not run for days", "[cli
                       j["deck"]["basis"]["static_elements_across"] = 100000;
                     })),
            2, "deck.basis.static_elements_across: must be <= 200");
+    // A run-up rule with a stated approach would be ignored: refused; a rule out of range too.
+    Expect(Run(Case(dir,
+                    [](json& j) {
+                      j["solver"]["run_up"] = {{"decay", 0.01}};
+                    })),
+           2, "solver.run_up: sets the rule of an \"auto\" approach");
+    Expect(Run(Case(dir,
+                    [](json& j) {
+                      j["solver"]["approach"] = "auto";
+                      j["solver"]["run_up"] = {{"decay", 2.0}};
+                    })),
+           2, "solver.run_up.decay: must be in [1e-9, 0.5]");
+    Expect(Run(Case(dir,
+                    [](json& j) {
+                      j["solver"]["approach"] = "auto";
+                      j["solver"]["run_up"] = {{"modes", "some"}};
+                    })),
+           2, "solver.run_up.modes: must be \"excited\" or \"all\"");
     // Both ways of choosing the static basis at once: refused, naming both.
     Expect(Run(Case(dir, [](json& j) { j["deck"]["basis"]["static_elements_across"] = 40; })), 2,
            "basis.static_elements_across: 40 and basis.static_transverse_terms: 20 both choose");

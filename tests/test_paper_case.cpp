@@ -197,16 +197,16 @@ TEST_CASE("a run that blows up is a failure with its reason, never a number", "[
 TEST_CASE("the run-up: the truck reaches the deck in its stationary response", "[physics]") {
   // Class C, 100 km/h, load case 3, the road's period pinned at 600 m so that every run below
   // drives the same profile. With the run-up (solver.approach "auto": the speed times
-  // ln(100) / sigma of the truck's slowest mode) the start transient has decayed to 1 % when
-  // the front axle reaches the deck: a run-up half as long again changes a DAF by little, while
-  // the paper's start (at rest, front axle at x = 0) changes it by far more. Measured over 4
+  // ln(1000) / sigma of the truck's slowest excited mode) the start transient has decayed to 0.1 %
+  // when the front axle reaches the deck: a run-up half as long again changes a DAF by little,
+  // while the paper's start (at rest, front axle at x = 0) changes it by far more. Measured over 4
   // roads: the run-ups agree within 0.03 % (tolerance 0.2 %), the paper's start differs from
   // them by 3-13 % (asked: at least ten times the run-ups' difference).
   CaseConfig c = testcase::Paper();
   c.road.period = 600.0;
   c.solver.approach_auto = true;
   CaseConfig longer = c;
-  const double t_run = VehicleRunUpTime(BuildVehicle(c.vehicle));
+  const double t_run = VehicleRunUpTime(BuildVehicle(c.vehicle), true);
   longer.solver.approach_auto = false;
   longer.solver.approach = 1.5 * t_run * 100 / 3.6;
   CaseConfig paper = c;
@@ -234,4 +234,68 @@ TEST_CASE("the run-up: the truck reaches the deck in its stationary response", "
     least_paper = std::min(least_paper, start);
   }
   CHECK(least_paper > 10 * worst_run_up);
+}
+
+TEST_CASE("the run-up: every output within 0.2 % of a run-up three times as long", "[physics]") {
+  // The rule (VehicleRunUpTime): every mode the start excites decays to 0.1 %, ln(1000) / sigma.
+  // The paper's deck, class B at 80 km/h on a 2 km road (road.period pinned, so every run drives
+  // one profile where they overlap; long waves, so the road under the wheels at the start is
+  // centimetres high), 4 roads: every effect's DAF and every wheel's DLC and largest force with
+  // the run-up against a run-up three times as long. The approaches differ by whole steps
+  // (v dt), so every run samples the deck at the same positions: extremes sampled a fraction of a
+  // step apart differ by up to (2 pi f dt)^2 / 8 for content at f, ~0.8 % for a wheel force's
+  // 40 Hz at 1 ms, which would swamp what is measured here. Measured: the paper's truck 0.018 %
+  // (206 m), the H20-44 0.068 % (562 m), the HS20-44 0.13 % (453 m: its bounce's 20.4 s; the
+  // trailer's roll, not excited on one profile, is left out). bridgemc 0.9's rule (1 %,
+  // ln(100) / sigma of the slowest mode) moved them by more: 0.41 % (137 m) and 1.16 % (375 m);
+  // the HS20-44's 1280 m (its roll's) 4e-9. Asked > 0.2 % for one of them, so the test can tell
+  // the rules apart.
+  double worst_old_any = 0;
+  for (const char* name : {"paper_truck", "h20_44", "hs20_44"}) {
+    INFO(name);
+    CaseConfig c = testcase::Paper();
+    c.vehicle = ReadVehicleConfig(nlohmann::json(name));
+    c.road.iso_class = "B";
+    c.road.A_r = 0;
+    c.road.period = 2000.0;
+    c.solver.approach_auto = true;
+    const VehicleModel truck = BuildVehicle(c.vehicle);
+    const double v = 80 / 3.6, step = v * c.solver.dt;
+    const double run_up = VehicleRunUpTime(truck, true) * v;  // m
+    // bridgemc 0.9's: ln(100) / sigma over every mode.
+    double sigma = 1e300;
+    for (const VehicleMode& m : VehicleModes(truck)) sigma = std::min(sigma, m.decay_rate);
+    const double old_run_up = std::log(100.0) / sigma * v;
+    auto pinned = [&](double length) {
+      CaseConfig p = c;
+      p.solver.approach_auto = false;
+      p.solver.approach = run_up + std::round((length - run_up) / step) * step;
+      return p;
+    };
+    testcase::Runner a(c), ref(pinned(3 * run_up)), old(pinned(old_run_up));
+    CHECK(a.crossing->Approach(v) == Approx(run_up));
+    double worst = 0, worst_old = 0;
+    auto change = [](const RunSummary& x, const RunSummary& r) {
+      double w = 0;
+      for (std::size_t e = 0; e < x.effects.size(); ++e)
+        w = std::max(w, std::abs(x.effects[e].daf / r.effects[e].daf - 1));
+      for (std::size_t k = 0; k < x.wheels.size(); ++k) {
+        w = std::max(w, std::abs(x.wheels[k].dlc / r.wheels[k].dlc - 1));
+        w = std::max(w, std::abs(x.wheels[k].max_N / r.wheels[k].max_N - 1));
+      }
+      return w;
+    };
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const RunSummary ra = a.Run(80, seed), rr = ref.Run(80, seed), ro = old.Run(80, seed);
+      REQUIRE((ra.ok && rr.ok && ro.ok));
+      worst = std::max(worst, change(ra, rr));
+      worst_old = std::max(worst_old, change(ro, rr));
+    }
+    WARN(name << ": the run-up of " << run_up << " m changes an output by " << worst
+              << " against three times as long; 0.9's " << old_run_up << " m by " << worst_old);
+    CHECK(worst < 0.002);
+    CHECK(worst > 0);  // the runs differ
+    worst_old_any = std::max(worst_old_any, worst_old);
+  }
+  CHECK(worst_old_any > 0.002);
 }

@@ -541,9 +541,12 @@ TEST_CASE(
   s["base"]["deck"].erase("modes");
   s["base"]["solver"].erase("dt");
   s["base"]["deck"]["basis"].erase("static_transverse_terms");  // paper.json pins 0.9's basis
+  s["base"]["solver"]["approach"] = "auto";
   testutil::WriteJson(dir.File("study.json"), s);
   json resolved;
   const auto config = study::LoadStudyConfig(dir.File("study.json"), &resolved);
+  // The run-up's rule is stated (paper.json's approach 0 made "auto" here) ...
+  CHECK(resolved["base"]["solver"]["run_up"] == json({{"decay", 1e-3}, {"modes", "excited"}}));
   // The static basis across is stated too (deck_config.hpp): 36 elements on 13.715 m.
   CHECK(resolved["base"]["deck"]["basis"]["static_elements_across"] == 36);
   // At 100 km/h on class C (the roughest): modes to 1.25 x 27.8 m/s x 2.83 /m, dt 0.44 ms.
@@ -581,4 +584,10 @@ TEST_CASE(
   // ... and, stating no static basis, with 0.9's Legendre one: max(20, transverse_terms).
   CHECK(legacy.base.deck.basis.StaticLegendre());
   CHECK(legacy.base.deck.basis.static_transverse_terms == 20);
+  // ... and its "auto" approach with 0.9's run-up: 1 % of every mode's start transient.
+  CHECK(legacy.base.solver.approach_auto);
+  CHECK(legacy.base.solver.run_up.decay == 0.01);
+  CHECK_FALSE(legacy.base.solver.run_up.excited_only);
+  CHECK(stored.base.solver.run_up.decay == 1e-3);
+  CHECK(stored.base.solver.run_up.excited_only);
 }

@@ -136,26 +136,45 @@ TEST_CASE("a body the suspensions cannot hold is refused", "[unit]") {
   CHECK_THROWS_WITH(BuildVehicle(c), Catch::StartsWith("vehicle: cannot stand still"));
 }
 
-TEST_CASE("the run-up time: the slowest transient decays to 1 %", "[unit][physics]") {
+TEST_CASE("the run-up time: the slowest transient the road excites decays to 0.1 %",
+          "[unit][physics]") {
   // A sprung mass M on k and c is the oscillator M z'' + c z' + k z = 0: underdamped, its
-  // transient decays as exp(-c t / (2 M)), so it falls to 1 % at t = ln(100) 2 M / c.
+  // transient decays as exp(-c t / (2 M)), so it falls to 0.1 % at t = ln(1000) 2 M / c.
   VehicleConfig v;
   v.type = VehicleType::kSprungMass;
   v.sprung = {5750.0, 1.595e6, 2e4, 0.0};
-  CHECK(VehicleRunUpTime(BuildVehicle(v)) == Approx(std::log(100.0) * 2 * 5750.0 / 2e4));
+  CHECK(VehicleRunUpTime(BuildVehicle(v), true) == Approx(std::log(1000.0) * 2 * 5750.0 / 2e4));
   // Overdamped (c^2 > 4 k M): the slow root, (c - sqrt(c^2 - 4 k M)) / (2 M).
   v.sprung.c = 4e5;
   const double slow = (4e5 - std::sqrt(4e5 * 4e5 - 4 * 1.595e6 * 5750.0)) / (2 * 5750.0);
-  CHECK(VehicleRunUpTime(BuildVehicle(v)) == Approx(std::log(100.0) / slow));
+  CHECK(VehicleRunUpTime(BuildVehicle(v), true) == Approx(std::log(1000.0) / slow));
   // Without damping nothing decays: refused, with what to do instead.
   v.sprung.c = 0;
-  CHECK_THROWS_WITH(VehicleRunUpTime(BuildVehicle(v)),
+  CHECK_THROWS_WITH(VehicleRunUpTime(BuildVehicle(v), true),
                     Catch::Contains("give solver.approach in m"));
   // Moving forces have no transient.
   VehicleConfig f;
   f.type = VehicleType::kMovingForce;
   f.loads = {{0.0, 0.0, 1e5}};
-  CHECK(VehicleRunUpTime(BuildVehicle(f)) == 0.0);
+  CHECK(VehicleRunUpTime(BuildVehicle(f), true) == 0.0);
+  // The HS20-44 (symmetric about its centreline): with one profile under both wheel tracks an
+  // axle's wheels rise together, so no mode that rolls it is excited, and its run-up is its
+  // slowest excited mode's (the bounce, 2.14 Hz at 2.5 %: 20.4 s); on two profiles the trailer's
+  // roll (1.27 Hz, 1 % damped) sets it: 86.4 s. Every roll mode's excitation by axles is at
+  // rounding level, every other's far above it.
+  const VehicleModel hs = BuildVehicle(ReadVehicleConfig(Json("hs20_44")));
+  CHECK(VehicleRunUpTime(hs, true) == Approx(20.40).margin(0.01));
+  CHECK(VehicleRunUpTime(hs, false) == Approx(86.40).margin(0.01));
+  for (const VehicleMode& m : VehicleModes(hs)) {
+    const std::string dof = hs.dof_names[static_cast<std::size_t>(m.dominant_dof)];
+    INFO(m.frequency_hz << " Hz, mostly " << dof);
+    CHECK(m.excited_by_wheel > 1e-6);
+    if (dof.rfind("alpha", 0) == 0) {
+      CHECK(m.excited_by_axle < kRunUpExcited);
+    } else if (m.dominant_share > 0.9) {
+      CHECK(m.excited_by_axle > 1e-6);
+    }
+  }
 }
 
 TEST_CASE(

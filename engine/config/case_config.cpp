@@ -125,7 +125,7 @@ Traffic CaseConfig::TrafficFor(const VehicleConfig& base, double path_y, double 
     for (const LoadPath& p : load_paths) lane_y.push_back(p.y);
     t = Traffic(traffic, base, lane_y, path_y, speed_kmh / 3.6, deck.extent());
   }
-  if (solver.approach_auto) t.ComputeRunUps();
+  if (solver.approach_auto) t.ComputeRunUps(!road.two_tracks(), solver.run_up);
   return t;
 }
 

@@ -61,6 +61,10 @@ bool SolverConfig::IsValid(std::string* error) const {
   if (!AtMost(error, "solver.tail", tail, lim::kMaxTail, "s")) return false;
   if (!std::isfinite(approach) || approach < 0) return Fail(error, "solver.approach: must be >= 0");
   if (!AtMost(error, "solver.approach", approach, lim::kMaxApproach, "m")) return false;
+  if (!(run_up.decay >= 1e-9 && run_up.decay <= 0.5))
+    return Fail(error,
+                "solver.run_up.decay: must be in [1e-9, 0.5] (the start transient's "
+                "fraction left when the vehicle reaches the deck)");
   if (!std::isfinite(static_step) || static_step <= 0)
     return Fail(error, "solver.static_step: must be > 0");
   if (!AtLeast(error, "solver.static_step", static_step, lim::kMinStaticStep, "m") ||
@@ -103,6 +107,19 @@ SolverConfig ReadSolverConfig(ObjectReader r) {
       s.approach = r.Number("approach");
       s.approach_auto = false;
     }
+  }
+  if (r.Has("run_up")) {
+    if (!s.approach_auto)
+      throw ConfigError(r.Path("run_up"),
+                        "sets the rule of an \"auto\" approach, and solver.approach is a length");
+    ObjectReader u = r.Object("run_up");
+    u.Optional("decay", &s.run_up.decay);
+    std::string modes = "excited";
+    u.Optional("modes", &modes);
+    if (modes != "excited" && modes != "all")
+      throw ConfigError(u.Path("modes"), "must be \"excited\" or \"all\", got \"" + modes + "\"");
+    s.run_up.excited_only = modes == "excited";
+    u.Finish();
   }
   r.Optional("static_step", &s.static_step);
   r.Optional("static_correction", &s.static_correction);

@@ -36,7 +36,9 @@ Crossing::Crossing(std::shared_ptr<const Deck> deck, Traffic traffic,
       contact_(contact) {
   RequireValid(solver_);
   RequireValid(contact_);
-  if (solver_.approach_auto) traffic_.ComputeRunUps();
+  // A traffic from CaseConfig::TrafficFor has its run-ups for its road; one placed here does
+  // not know the road, and takes each wheel alone (the longer run-up, VehicleRunUpTime).
+  if (solver_.approach_auto) traffic_.ComputeRunUps(false, solver_.run_up);
   std::vector<int> vehicle_of;
   vehicle_ = CombineVehicles(traffic_, &vehicle_of);
   path_y_ = traffic_.vehicles()[0].path_y;
@@ -360,8 +362,9 @@ void Crossing::ComputeStaticReference(VehicleVariant* variant, bool tabulated) c
 
 std::shared_ptr<Crossing> MakeCrossing(const CaseConfig& config, std::shared_ptr<const Deck> deck,
                                        const VehicleConfig& vehicle, double path_y) {
-  return std::make_shared<Crossing>(std::move(deck), BuildVehicle(vehicle), path_y, config.effects,
-                                    config.solver, config.contact);
+  return std::make_shared<Crossing>(std::move(deck),
+                                    config.TrafficFor(vehicle, path_y, config.run.speed_kmh),
+                                    config.effects, config.solver, config.contact);
 }
 
 }  // namespace bridgemc

@@ -162,9 +162,9 @@ double Traffic::MeetingOffset(const TrafficEntry& e, const std::string& f,
   return s_lead - s_own;
 }
 
-void Traffic::ComputeRunUps() {
+void Traffic::ComputeRunUps(bool axles_shared, const RunUpRule& rule) {
   if (run_ups_) return;
-  for (auto& v : vehicles_) v.run_up = VehicleRunUpTime(v.model);
+  for (auto& v : vehicles_) v.run_up = VehicleRunUpTime(v.model, axles_shared, rule);
   run_ups_ = true;
 }
 

@@ -264,6 +264,42 @@ std::vector<VehicleMode> VehicleModes(const VehicleModel& v) {
   A.bottomLeftCorner(n, n) = -Minv * K;
   A.bottomRightCorner(n, n) = -Minv * C;
   const Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
+  // The start's excitation: a unit step of the road's height (k) or rate (c) under a group of
+  // wheels is the force f on the DOFs, B = [0; M^-1 f]; from rest the transient it leaves is
+  // e^{At} A^-1 B, whose modal amplitudes are (V^-1 B)_i / lambda_i.
+  const Eigen::MatrixXcd Vinv = es.eigenvectors().inverse();
+  auto excitation = [&](bool by_axle) {
+    std::vector<std::vector<int>> groups;
+    std::vector<double> at;
+    for (int j = 0; j < static_cast<int>(v.contacts.size()); ++j) {
+      std::size_t g = 0;
+      while (by_axle && g < at.size() && std::abs(at[g] - v.contacts[j].behind_front) > 1e-9) ++g;
+      if (!by_axle || g == at.size()) {
+        g = at.size();
+        at.push_back(v.contacts[j].behind_front);
+        groups.emplace_back();
+      }
+      groups[g].push_back(j);
+    }
+    Eigen::VectorXd amplitude = Eigen::VectorXd::Zero(2 * n);
+    for (const auto& group : groups) {
+      for (int rate = 0; rate < 2; ++rate) {
+        Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
+        for (int j : group) {
+          const VehicleContact& c = v.contacts[j];
+          if (c.dof >= 0) f(c.dof) += rate ? c.c_tyre : c.k_tyre;
+        }
+        Eigen::VectorXcd B = Eigen::VectorXcd::Zero(2 * n);
+        B.tail(n) = (Minv * f).cast<std::complex<double>>();
+        const Eigen::VectorXcd m = Vinv * B;
+        for (int i = 0; i < 2 * n; ++i)
+          amplitude(i) = std::max(amplitude(i), std::abs(m(i) / es.eigenvalues()(i)));
+      }
+    }
+    const double top = amplitude.maxCoeff();
+    return top > 0 ? Eigen::VectorXd(amplitude / top) : amplitude;
+  };
+  const Eigen::VectorXd by_axle = excitation(true), by_wheel = excitation(false);
   for (int i = 0; i < 2 * n; ++i) {
     const std::complex<double> l = es.eigenvalues()(i);
     if (l.imag() < 0) continue;  // one of each conjugate pair
@@ -277,6 +313,7 @@ std::vector<VehicleMode> VehicleModes(const VehicleModel& v) {
       if (e > best) best = e, m.dominant_dof = d;
     }
     m.dominant_share = total > 0 ? best / total : 0;
+    m.excited_by_axle = by_axle(i), m.excited_by_wheel = by_wheel(i);
     modes.push_back(m);
   }
   std::sort(modes.begin(), modes.end(), [](const VehicleMode& a, const VehicleMode& b) {
@@ -297,15 +334,20 @@ std::vector<double> AxleLoads(const VehicleModel& v) {
   return load;
 }
 
-double VehicleRunUpTime(const VehicleModel& v) {
+double VehicleRunUpTime(const VehicleModel& v, bool axles_shared, const RunUpRule& rule) {
   if (v.dof_count() == 0) return 0.0;
   double sigma = std::numeric_limits<double>::infinity();
-  for (const VehicleMode& m : VehicleModes(v)) sigma = std::min(sigma, m.decay_rate);
+  for (const VehicleMode& m : VehicleModes(v))
+    if (!rule.excited_only ||
+        (axles_shared ? m.excited_by_axle : m.excited_by_wheel) > kRunUpExcited)
+      sigma = std::min(sigma, m.decay_rate);
   if (!(sigma > 1e-9))
     throw ConfigError("vehicle",
                       "a mode of the vehicle has no damping, so its start transient "
                       "never decays: give solver.approach in m instead of \"auto\"");
-  return std::log(100.0) / sigma;
+  // log(1 / decay): 1 / 0.01 and 1 / 0.001 round to 100 and 1000 exactly, so 0.9's rule gives
+  // its run-ups to the bit.
+  return std::log(1.0 / rule.decay) / sigma;
 }
 
 }  // namespace bridgemc

@@ -4,14 +4,14 @@
 It is not a measured road: two wheel tracks 1.8 m apart drawn from ISO 8608's class C spectrum
 (G_d(0.1) = 256e-6 m^3, waviness 2, A_r = 0.02 pi^2 G_d(0.1)), coherent at long wavelengths
 (gamma^2 = 1 / (1 + (n / 0.15)^2)), with a 1.2 % grade and a 31.2 m level, at stations 0.1 m
-apart from x = -300 m to 150 m (deck coordinates: the first support at 0), written to 0.1 mm
+apart from x = -420 m to 150 m (deck coordinates: the first support at 0), written to 0.1 mm
 as a profilometer would. Replace it by your own record: `x,left,right` in m.
 """
 import math
 import random
 
 random.seed(8608)
-GD, PERIOD, NMAX = 256e-6, 450.0, 2.83
+GD, PERIOD, NMAX = 256e-6, 570.0, 2.83
 A_R = 0.02 * math.pi ** 2 * GD
 N = math.ceil(NMAX * PERIOD)
 dn = 1.0 / PERIOD
@@ -31,8 +31,8 @@ for i in range(1, N + 1):
 with open("profile.csv", "w") as out:
     out.write("# synthetic class C record (make_profile.py); x, left and right elevation in m\n")
     out.write("x,left,right\n")
-    for j in range(4501):
-        x = -300.0 + 0.1 * j
+    for j in range(5701):
+        x = -420.0 + 0.1 * j
         base = 31.2 + 0.012 * x
         zl = base + sum(a * math.cos(k * x + t) for k, a, t, _ in terms)
         zr = base + sum(a * math.cos(k * x + t) for k, a, _, t in terms)

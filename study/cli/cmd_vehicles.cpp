@@ -35,12 +35,18 @@ Json Describe(const std::string& name, const VehicleConfig& config) {
                      {"damped_hz", m.damped_hz},
                      {"damping_ratio", m.damping_ratio},
                      {"dominant_dof", v.dof_names.at(static_cast<std::size_t>(m.dominant_dof))},
-                     {"dominant_share", m.dominant_share}});
+                     {"dominant_share", m.dominant_share},
+                     {"excited_by_axle", m.excited_by_axle},
+                     {"excited_by_wheel", m.excited_by_wheel}});
   j["modes"] = modes;
-  try {
-    j["run_up_s"] = VehicleRunUpTime(v);
-  } catch (const ConfigError&) {
-    j["run_up_s"] = nullptr;  // an undamped mode: no run-up decays it
+  // On a road whose wheel tracks share one profile (road.tracks "shared", the default) and on
+  // two tracks.
+  for (const auto& [key, shared] : {std::pair{"run_up_s", true}, {"run_up_two_tracks_s", false}}) {
+    try {
+      j[key] = VehicleRunUpTime(v, shared);
+    } catch (const ConfigError&) {
+      j[key] = nullptr;  // an undamped mode: no run-up decays it
+    }
   }
   return j;
 }
@@ -81,20 +87,32 @@ int RunVehicles(const std::vector<std::string>& args) {
                 j["axles"].get<int>(), j["length_m"].get<double>(), j["gross_kN"].get<double>());
     std::printf("static axle loads (kN, front to rear): %s\n",
                 Joined(j["axle_loads_kN"], "%.1f").c_str());
-    if (j["run_up_s"].is_null())
-      std::printf("run-up: none decays an undamped mode (give solver.approach)\n");
-    else
-      std::printf("run-up (1 %% of the slowest mode's start transient): %.2f s\n",
-                  j["run_up_s"].get<double>());
+    auto run_up = [](const Json& t) {
+      char buf[64];
+      if (t.is_null()) return std::string("none decays an undamped mode (give solver.approach)");
+      std::snprintf(buf, sizeof buf, "%.2f s", t.get<double>());
+      return std::string(buf);
+    };
     std::printf(
-        "\n mode   f_n (Hz)   f_d (Hz)   damping ratio   mostly (share of its kinetic energy)\n");
+        "run-up (0.1 %% of the slowest start transient the road excites): %s with one profile "
+        "under both wheel tracks, %s with two\n",
+        run_up(j["run_up_s"]).c_str(), run_up(j["run_up_two_tracks_s"]).c_str());
+    std::printf(
+        "\n mode   f_n (Hz)   f_d (Hz)   damping ratio   excited by the road   mostly (share of "
+        "its kinetic energy)\n");
     int m = 0;
-    for (const auto& mode : j["modes"])
-      std::printf("%5d %10.3f %10.3f %15.4f   %s (%.0f %%)\n", ++m,
+    for (const auto& mode : j["modes"]) {
+      const bool axle = mode["excited_by_axle"].get<double>() > kRunUpExcited,
+                 wheel = mode["excited_by_wheel"].get<double>() > kRunUpExcited;
+      std::printf("%5d %10.3f %10.3f %15.4f   %-19s   %s (%.0f %%)\n", ++m,
                   mode["frequency_hz"].get<double>(), mode["damped_hz"].get<double>(),
                   mode["damping_ratio"].get<double>(),
+                  axle    ? "yes"
+                  : wheel ? "two tracks only"
+                          : "no",
                   mode["dominant_dof"].get<std::string>().c_str(),
                   100 * mode["dominant_share"].get<double>());
+    }
     std::printf(
         "f_n = |lambda| / 2 pi, the undamped natural frequency; f_d = Im(lambda) / 2 pi = f_n "
         "sqrt(1 - zeta^2), the frequency of its free decay (lambda: the eigenvalues of the "

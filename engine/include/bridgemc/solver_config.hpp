@@ -7,6 +7,15 @@
 namespace bridgemc {
 
 enum class Coupling { kDirect, kIterative };
+
+// How long an "auto" run-up lasts (VehicleRunUpTime): until the start transient of the slowest
+// mode it counts has decayed to `decay`, counting the modes the road's start excites
+// (`excited_only`) or every mode. The default is bridgemc 0.10's; 0.9 and older ran with
+// {0.01, every mode}, which a stored study of theirs is read with (study_config.cpp).
+struct RunUpRule {
+  double decay = 1e-3;
+  bool excited_only = true;
+};
 enum class ContactModel { kLinear, kUnilateral };
 
 struct ContactConfig {
@@ -37,10 +46,13 @@ struct SolverConfig {
   // Road driven before the deck, on which the vehicle's motion develops (m); 0 is the paper's
   // start with the front axle at x = 0. With approach_auto (JSON "approach": "auto", the default
   // when the key is absent) it is the run-up: the speed times the time in which the vehicle's
-  // slowest transient decays to 1 % (VehicleRunUpTime), so the truck reaches the deck in its
-  // stationary response to the road.
+  // slowest transient the road excites decays to 0.1 % (VehicleRunUpTime), so the truck reaches the
+  // deck in its stationary response to the road.
   double approach = 0.0;
   bool approach_auto = true;
+  // The run-up's rule (JSON "run_up": {"decay": 0.001, "modes": "excited" | "all"}), with
+  // approach_auto only.
+  RunUpRule run_up;
   // Spacing of the vehicle positions of the quasi-static reference (m).
   double static_step = 0.02;
   // Add the truncated modes' static flexibility to every output and under the wheels (the static

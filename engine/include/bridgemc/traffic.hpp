@@ -102,7 +102,8 @@ class Traffic {
 
   // Fills every vehicle's run_up (VehicleRunUpTime; throws ConfigError for an undamped mode),
   // once: a traffic placed by CaseConfig::TrafficFor comes to its Crossing with them.
-  void ComputeRunUps();
+  // `axles_shared`: the road's wheel tracks share one profile (VehicleRunUpTime).
+  void ComputeRunUps(bool axles_shared, const RunUpRule& rule);
   // Replaces vehicle v's model, its placement and run-up kept (a vehicle drawn per sample: its
   // run-up stays the configured vehicle's, so that the lanes of a batch start together).
   void SetModel(int v, VehicleModel model) { vehicles_.at(v).model = std::move(model); }

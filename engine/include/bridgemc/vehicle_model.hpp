@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bridgemc/solver_config.hpp"
 #include "bridgemc/vehicle_config.hpp"
 
 namespace bridgemc {
@@ -79,6 +80,14 @@ struct VehicleMode {
   // (unit-consistent across translations and rotations), and that share.
   int dominant_dof = -1;
   double dominant_share = 0;
+  // How much a start excites the mode: the largest modal amplitude of the free transient that a
+  // unit step of the road's height or rate under a group of wheels leaves, relative to the
+  // largest mode's (1 for that one). The groups: each axle's wheels together (`by_axle`: a road
+  // whose wheel tracks share one profile, so an axle's wheels rise together), or each wheel alone
+  // (`by_wheel`: two profiles). A mode the road cannot excite through its groups (the roll of a
+  // vehicle symmetric about its centreline, with the axles' wheels together) has ~1e-16.
+  double excited_by_axle = 0;
+  double excited_by_wheel = 0;
 };
 std::vector<VehicleMode> VehicleModes(const VehicleModel& vehicle);
 
@@ -86,10 +95,21 @@ std::vector<VehicleMode> VehicleModes(const VehicleModel& vehicle);
 // contact whose label is not a wheel of a chassis counts as an axle of its own).
 std::vector<double> AxleLoads(const VehicleModel& vehicle);
 
-// The run-up time (s): the vehicle on its tyres on a rigid road, its slowest damped mode's decay
-// rate sigma = min -Re(lambda) over the eigenvalues of its state matrix, and t = ln(100) / sigma,
-// in which that mode's start transient falls to 1 %. 0 for a vehicle without DOFs (moving forces);
-// throws ConfigError for a mode without damping (it never decays: give solver.approach in m).
-double VehicleRunUpTime(const VehicleModel& vehicle);
+// The run-up time (s): the vehicle on its tyres on a rigid road, the slowest decay rate
+// sigma = min -Re(lambda) over the modes its start excites (VehicleMode::excited_by_axle with
+// `axles_shared`, a road whose wheel tracks share one profile, else excited_by_wheel; excited:
+// above kRunUpExcited), and t = ln(1000) / sigma, in which every excited mode's start transient
+// falls to 0.1 %. Why 0.1 %: the start is the vehicle at rest with the road's height already
+// under its tyres, a transient of the order of the vehicle's dynamic response or larger, so 1 %
+// of it (the rule of bridgemc 0.9) moved DLCs and DAFs by up to 1.15 % (class B, a 2 km road;
+// tests/test_paper_case.cpp); 0.1 % keeps every output within 0.1 % of a run-up three times as
+// long. A mode the start does not excite is not excited by the road before the deck either (the
+// same groups of wheels rise together all the way): its decay does not matter. 0 for a vehicle
+// without DOFs (moving forces); throws ConfigError for an excited mode without damping (it never
+// decays: give solver.approach in m).
+// `rule` (solver_config.hpp) may ask another fraction, or every mode (bridgemc 0.9's rule:
+// {0.01, every mode}).
+inline constexpr double kRunUpExcited = 1e-9;
+double VehicleRunUpTime(const VehicleModel& vehicle, bool axles_shared, const RunUpRule& rule = {});
 
 }  // namespace bridgemc
