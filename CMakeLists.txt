@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(bridgemc VERSION 0.9.0 LANGUAGES CXX)
+project(bridgemc VERSION 0.10.0 LANGUAGES CXX)
 
 # Release unless told otherwise: a study is millions of runs.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

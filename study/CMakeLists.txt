@@ -58,7 +58,8 @@ add_executable(bridgemc
   cli/history_recorder.cpp
 )
 target_link_libraries(bridgemc PRIVATE bridgemc::study bridgemc::benchmarks Boost::program_options)
-target_compile_definitions(bridgemc PRIVATE BRIDGEMC_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(bridgemc PRIVATE BRIDGEMC_VERSION="${PROJECT_VERSION}"
+                                            BRIDGEMC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 # The program lands at build/bridgemc, where the README and the tests look for it.
 set_target_properties(bridgemc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS bridgemc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

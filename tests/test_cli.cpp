@@ -13,7 +13,11 @@ TEST_CASE("bridgemc --version prints the project's version, and the help lists e
   // The version CMake's project() gives is the one a study file records (study_runner.cpp).
   const auto v = Run(Exe() + " --version");
   CHECK(v.exit_code == 0);
-  CHECK(v.std_out == std::string("bridgemc ") + BRIDGEMC_PROJECT_VERSION + "\n");
+  // Its first line is the version; then the schema it writes and the build.
+  CHECK(v.std_out.rfind(std::string("bridgemc ") + BRIDGEMC_PROJECT_VERSION + "\n", 0) == 0);
+  CHECK_THAT(v.std_out, Catch::Contains("study file schema 7"));
+  CHECK_THAT(v.std_out, Catch::Contains("built "));
+  CHECK_THAT(v.std_out, Catch::Contains("Eigen 3."));
   const auto h = Run(Exe() + " --help");
   CHECK(h.exit_code == 0);
   for (const char* command : {"modes", "vehicles", "simulate", "converge", "bench", "run", "resume",

@@ -7,9 +7,12 @@
 #include <map>
 #include <new>
 
+#include <Eigen/Core>
+
 #include "bridgemc/config_error.hpp"
 #include "cli_common.hpp"
 #include "output_file.hpp"
+#include "schema.hpp"
 #if BRIDGEMC_HAVE_MPI
 #include "cluster_runner.hpp"
 #endif
@@ -64,7 +67,21 @@ int main(int argc, char** argv) {
     return argc < 2 ? kBadInput : kOk;
   }
   if (!std::strcmp(argv[1], "--version")) {
-    std::cout << "bridgemc " << BRIDGEMC_VERSION << std::endl;
+    // The program's version (the one a study file records), the study file's schema it writes,
+    // and what it was built with.
+#if defined(__clang__)
+    const std::string compiler = std::string("Clang ") + __clang_version__;
+#elif defined(__GNUC__)
+    const std::string compiler = std::string("GCC ") + __VERSION__;
+#else
+    const std::string compiler = "an unknown compiler";
+#endif
+    std::cout << "bridgemc " << BRIDGEMC_VERSION << "\n"
+              << "study file schema " << bridgemc::storage::kSchemaVersion
+              << " (older files are read, and brought to it when resumed)\n"
+              << "built " << BRIDGEMC_BUILD_TYPE << " with " << compiler << ", Eigen "
+              << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION
+              << std::endl;
     return kOk;
   }
   const std::string name = argv[1];
