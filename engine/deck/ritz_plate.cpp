@@ -105,21 +105,17 @@ RitzPlate::RitzPlate(const DeckConfig& config)
       for (int k = 0; k < ny; ++k) shape_(d * ny + k, mode) = S(d, k);
     }
   }
-  // The static solver, and the kept modes in its basis (the same Hermite DOFs; its transverse
-  // terms include the dynamics' ones, the rest are zero).
+  // The static solver, and the kept modes in its basis (the same Hermite DOFs along x; across,
+  // R(j, k) is the dynamics' Legendre term k in the static basis's function j: the embedding for
+  // Legendre terms, whose sums below are then exact copies (x 1 and x 0), the Hermite
+  // interpolant for elements: transverse_basis.hpp).
   statics_ = std::make_unique<StaticBasis>(config, beam_, StaticTransverse(config));
   const int ks = statics_->terms();
-  // R(j, k): the dynamics' Legendre term k in the static basis's transverse function j (the
-  // embedding for Legendre, the Hermite interpolant for elements: transverse_basis.hpp).
   const Eigen::MatrixXd R = statics_->transverse().Represent(transverse_);
   static_modes_ = Eigen::MatrixXd::Zero(statics_->size(), kept);
   for (int mode = 0; mode < kept; ++mode)
     for (int d = 0; d < ndof; ++d)
       for (int j = 0; j < ks; ++j) {
-        if (statics_->transverse().legendre()) {
-          if (j < ny) static_modes_(statics_->Index(d, j), mode) = shape_(d * ny + j, mode);
-          continue;
-        }
         double v = 0;
         for (int k = 0; k < ny; ++k) v += R(j, k) * shape_(d * ny + k, mode);
         static_modes_(statics_->Index(d, j), mode) = v;
