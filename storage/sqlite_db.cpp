@@ -1,6 +1,8 @@
 #include "sqlite_db.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <thread>
 
 namespace bridgemc::storage {
 
@@ -116,7 +118,42 @@ Database::Database(const std::string& path, Mode mode, const char* vfs) : path_(
     throw SqliteError(code, path + ": " + msg);
   }
   sqlite3_extended_result_codes(db_, 1);
-  sqlite3_busy_timeout(db_, 10000);
+  sqlite3_busy_handler(db_, &Database::OnBusy, this);
+}
+
+namespace {
+BusyWait g_busy_wait;
+}  // namespace
+
+void SetBusyWait(const BusyWait& wait) { g_busy_wait = wait; }
+const BusyWait& CurrentBusyWait() { return g_busy_wait; }
+
+int Database::OnBusy(void* self, int count) {
+  auto* d = static_cast<Database*>(self);
+  const auto now = std::chrono::steady_clock::now();
+  if (count == 0) d->busy_since_ = now, d->busy_warned_ = false;
+  const double waited = std::chrono::duration<double>(now - d->busy_since_).count();
+  const BusyWait& w = g_busy_wait;
+  if (waited >= w.limit_s) return 0;
+  if (!d->busy_warned_ && waited >= w.warn_after_s) {
+    d->busy_warned_ = true;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.0f s", waited);
+    const std::string message =
+        d->path_ + ": another connection has held a lock on the file for " + buf +
+        " (an open write transaction: a sqlite3 shell's BEGIN, another program); waiting for it, "
+        "up to " +
+        std::to_string(static_cast<long>(w.limit_s)) + " s in all";
+    if (w.warn) {
+      w.warn(message);
+    } else {
+      std::fprintf(stderr, "bridgemc: warning: %s\n", message.c_str());
+    }
+  }
+  // Back-off: 1 ms doubling to 100 ms.
+  const int ms = count < 7 ? 1 << count : 100;
+  std::this_thread::sleep_for(std::chrono::milliseconds(std::min(ms, 100)));
+  return 1;
 }
 
 Database::~Database() { sqlite3_close_v2(db_); }

@@ -5,6 +5,7 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -70,6 +71,20 @@ class Statement {
   std::string sql_;
 };
 
+// How a connection waits for another's lock (SQLITE_BUSY: another program's open write
+// transaction, a sqlite3 shell's BEGIN): it retries with back-off, says once after
+// `warn_after_s` that it is waiting (a study's writer would otherwise seem hung, and 0.9 gave up
+// after 10 s and stopped the study without a word), and gives up after `limit_s`, when the
+// statement fails with SQLITE_BUSY naming the file. Process-wide; tests shorten it.
+struct BusyWait {
+  double warn_after_s = 10;
+  double limit_s = 600;
+  // Receives the message; null: standard error.
+  void (*warn)(const std::string& message) = nullptr;
+};
+void SetBusyWait(const BusyWait& wait);
+const BusyWait& CurrentBusyWait();
+
 class Database {
  public:
   // kImmutable: read-only media with no journal beside the file (study_file.hpp): opened with
@@ -93,8 +108,12 @@ class Database {
   const std::string& path() const { return path_; }
 
  private:
+  // sqlite3_busy_handler's callback (BusyWait): 1 to retry, 0 to give up.
+  static int OnBusy(void* self, int count);
   sqlite3* db_ = nullptr;
   std::string path_;
+  std::chrono::steady_clock::time_point busy_since_;
+  bool busy_warned_ = false;
 };
 
 // BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed uncommitted (an exception on the way).

@@ -1,12 +1,17 @@
 // The study file: statistics against an independent computation, failed samples, the stopping
 // rule, refusing foreign files, and storage failures injected after N writes.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "fault_vfs.hpp"
 #include "schema.hpp"
+#include "sqlite_db.hpp"
 #include "study_helpers.hpp"
 
 using namespace bridgemc;
@@ -590,4 +595,55 @@ TEST_CASE(
   CHECK_FALSE(legacy.base.solver.run_up.excited_only);
   CHECK(stored.base.solver.run_up.decay == 1e-3);
   CHECK(stored.base.solver.run_up.excited_only);
+}
+
+namespace {
+std::vector<std::string> busy_warnings;
+void KeepBusyWarning(const std::string& m) { busy_warnings.push_back(m); }
+}  // namespace
+
+TEST_CASE(
+    "a connection held off by another's lock warns once, waits for it, and gives up only after "
+    "its limit, naming the file",
+    "[unit]") {
+  // sqlite_db.hpp, BusyWait: 0.9 waited 10 s (sqlite3_busy_timeout) and then stopped a study's
+  // writer with no word. Here the thresholds are shortened (warn after 0.2 s, give up after 5 s);
+  // another connection holds a write transaction for 0.6 s: one warning, then the write goes
+  // through. Held past a 0.3 s limit: SQLITE_BUSY with the file's name.
+  using storage::BusyWait;
+  using storage::Database;
+  testutil::TempDir dir;
+  const std::string path = dir.File("busy.sqlite");
+  {
+    Database d(path, Database::Mode::kReadWriteCreate);
+    d.Exec("CREATE TABLE t(x)");
+  }
+  const BusyWait saved = storage::CurrentBusyWait();
+  busy_warnings.clear();
+  storage::SetBusyWait({0.2, 5.0, &KeepBusyWarning});
+  Database holder(path, Database::Mode::kReadWrite), writer(path, Database::Mode::kReadWrite);
+  holder.Exec("BEGIN IMMEDIATE");
+  holder.Exec("INSERT INTO t VALUES (1)");
+  std::thread release([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));
+    holder.Exec("COMMIT");
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  writer.Exec("INSERT INTO t VALUES (2)");
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  release.join();
+  CHECK(waited >= 0.2);
+  REQUIRE(busy_warnings.size() == 1);
+  CHECK_THAT(busy_warnings[0], Catch::Contains("busy.sqlite") &&
+                                   Catch::Contains("another connection has held a lock"));
+  CHECK(writer.QueryInt("SELECT count(*) FROM t") == 2);
+  // Past the limit: the statement fails, naming the file.
+  storage::SetBusyWait({0.05, 0.3, &KeepBusyWarning});
+  holder.Exec("BEGIN IMMEDIATE");
+  CHECK_THROWS_WITH(writer.Exec("INSERT INTO t VALUES (3)"),
+                    Catch::Contains("busy.sqlite") && Catch::Contains("locked"));
+  holder.Exec("ROLLBACK");
+  CHECK(busy_warnings.size() == 2);
+  storage::SetBusyWait(saved);
 }
