@@ -262,10 +262,12 @@ TEST_CASE("the run-up: every output within 0.2 % of a run-up three times as long
     const VehicleModel truck = BuildVehicle(c.vehicle);
     const double v = 80 / 3.6, step = v * c.solver.dt;
     const double run_up = VehicleRunUpTime(truck, true) * v;  // m
-    // bridgemc 0.9's: ln(100) / sigma over every mode.
+    // bridgemc 0.9's rule as solver.run_up states it ({0.01, every mode}): ln(100) / sigma of
+    // the slowest mode.
+    const double old_run_up = VehicleRunUpTime(truck, true, RunUpRule{0.01, false}) * v;
     double sigma = 1e300;
     for (const VehicleMode& m : VehicleModes(truck)) sigma = std::min(sigma, m.decay_rate);
-    const double old_run_up = std::log(100.0) / sigma * v;
+    CHECK(old_run_up == Approx(std::log(100.0) / sigma * v).epsilon(1e-14));
     auto pinned = [&](double length) {
       CaseConfig p = c;
       p.solver.approach_auto = false;

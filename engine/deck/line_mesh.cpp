@@ -28,6 +28,21 @@ LineMesh::LineMesh(const std::vector<double>& spans, const std::vector<int>& per
   }
 }
 
+std::vector<std::pair<int, double>> LineMesh::ElementsAt(double x) const {
+  std::vector<std::pair<int, double>> at;
+  const int node = NodeAt(x);
+  if (node >= 0) {
+    if (node > 0) at.emplace_back(node - 1, 1.0);
+    if (node < element_count()) at.emplace_back(node, 0.0);
+  } else {
+    int e;
+    double s;
+    Locate(x, &e, &s);
+    at.emplace_back(e, s);
+  }
+  return at;
+}
+
 int LineMesh::NodeAt(double x) const {
   const auto it = std::lower_bound(node_x_.begin(), node_x_.end(), x);
   const double tol = 1e-9 * length();

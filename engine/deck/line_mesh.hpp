@@ -12,6 +12,7 @@
 //  3. the form is exact for the functions its deck puts on it (deck.hpp, invariant 2).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 namespace bridgemc::internal {
@@ -82,6 +83,10 @@ class LineMesh {
     *s = f < 0 ? 0.0 : (f > 1 ? 1.0 : f);
   }
   inline MeshPoint At(double x) const;
+  // The element(s) and local coordinates s of x: at a node (NodeAt) the elements it joins (s = 1
+  // in the one ending there, 0 in the one starting there), whose curvatures jump there and are
+  // averaged by their users; else the one element holding x.
+  std::vector<std::pair<int, double>> ElementsAt(double x) const;
 
  private:
   Shape shape_ = Shape::kHermite;

@@ -325,9 +325,8 @@ std::vector<std::vector<double>> RitzPlate::QuasiStaticPeaks(
       double value = -c.static_load * uf;
       for (const auto& t : f.loads) {
         if (t.effect != i || t.element != m.element) continue;
-        double weight = 0;  // st.Transverse(t.psi, y), from the terms already evaluated at y
-        for (int k = 0; k < terms; ++k) weight += t.psi(k) * across[static_cast<std::size_t>(k)];
-        value += c.static_load * t.sign * m.n[t.local] * weight;
+        // The load term's weight at y, from the terms already evaluated there.
+        value += c.static_load * t.sign * m.n[t.local] * st.Transverse(t.psi, across.data());
       }
       v[i] += value;
     }

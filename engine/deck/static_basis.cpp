@@ -115,28 +115,12 @@ Eigen::VectorXd StaticBasis::Value(double x, double y) const {
   return g;
 }
 
-std::vector<std::pair<int, double>> StaticBasis::ElementsAt(double x) const {
-  std::vector<std::pair<int, double>> at;
-  const int node = mesh_.NodeAt(x);
-  const int ne = mesh_.element_count();
-  if (node >= 0) {
-    if (node > 0) at.emplace_back(node - 1, 1.0);
-    if (node < ne) at.emplace_back(node, 0.0);
-  } else {
-    int e;
-    double s;
-    mesh_.Locate(x, &e, &s);
-    at.emplace_back(e, s);
-  }
-  return at;
-}
-
 Eigen::VectorXd StaticBasis::Moment(double x, double y, bool along_x) const {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(size());
   std::vector<double> Y(terms_), Ydd(terms_);
   transverse_.Evaluate(y, Y.data(), nullptr, Ydd.data());
-  // The element(s) of x, at a node each with weight 1/2 (ElementsAt).
-  const std::vector<std::pair<int, double>> at = ElementsAt(x);
+  // The element(s) of x, at a node each with weight 1/2 (LineMesh::ElementsAt).
+  const std::vector<std::pair<int, double>> at = mesh_.ElementsAt(x);
   const double share = 1.0 / static_cast<double>(at.size());
   for (const auto& [e, s] : at) {
     const HermiteShape hs = HermiteShape::At(s, mesh_.element_length(e));
@@ -157,7 +141,7 @@ Eigen::VectorXd StaticBasis::StripMomentDirect(double x, double y0, double y1) c
   std::vector<double> d0(terms_), d1(terms_), v(terms_);
   transverse_.Evaluate(y0, v.data(), d0.data(), nullptr);
   transverse_.Evaluate(y1, v.data(), d1.data(), nullptr);
-  const std::vector<std::pair<int, double>> at = ElementsAt(x);
+  const std::vector<std::pair<int, double>> at = mesh_.ElementsAt(x);
   const double share = 1.0 / static_cast<double>(at.size());
   for (const auto& [e, s] : at) {
     const HermiteShape hs = HermiteShape::At(s, mesh_.element_length(e));
@@ -206,6 +190,10 @@ Eigen::VectorXd StaticBasis::ValueGramTimes(const Eigen::VectorXd& psi) const {
 double StaticBasis::Transverse(const Eigen::VectorXd& psi, double y) const {
   std::vector<double> Y(terms_);
   transverse_.Evaluate(y, Y.data(), nullptr, nullptr);
+  return Transverse(psi, Y.data());
+}
+
+double StaticBasis::Transverse(const Eigen::VectorXd& psi, const double* Y) const {
   double v = 0;
   for (int k = 0; k < terms_; ++k) v += psi(k) * Y[k];
   return v;

@@ -67,8 +67,9 @@ class StaticBasis {
   // Transverse coefficients of the indicator of [y0, y1]: its L2 projection onto the terms
   // (exactly 1 over the whole width in either kind of basis).
   Eigen::VectorXd StripWeights(double y0, double y1) const;
-  // sum_k psi_k Y_k(y).
+  // sum_k psi_k Y_k(y); or with the terms already evaluated at y (Y: TransverseBasis::Evaluate's).
   double Transverse(const Eigen::VectorXd& psi, double y) const;
+  double Transverse(const Eigen::VectorXd& psi, const double* Y) const;
 
   // M X for the consistent mass matrix M (rho h N_a N_b over the elements times the orthonormal
   // transverse terms), X size x any.
@@ -84,9 +85,6 @@ class StaticBasis {
     double h;
     std::array<std::array<double, 4>, 4> E22, E00, E20, E11;
   };
-  // The element(s) and local coordinates s of x: at a node the two elements it joins (s = 1 and
-  // 0), whose curvatures along x jump there and are averaged; else the one element holding x.
-  std::vector<std::pair<int, double>> ElementsAt(double x) const;
   // The value Gram matrix times transverse coefficients (psi itself for Legendre).
   Eigen::VectorXd ValueGramTimes(const Eigen::VectorXd& psi) const;
   // Ke((a, k), (b, l)) of element e.

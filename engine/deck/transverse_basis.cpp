@@ -57,13 +57,15 @@ TransverseBasis TransverseBasis::Elements(double width, int elements) {
   t.width_ = width;
   t.elements_ = elements;
   t.count_ = 2 * (elements + 1);
+  t.mesh_ = LineMesh({width}, {elements}, LineMesh::Shape::kHermite);
   Eigen::VectorXd eta, w;
   GaussLegendre(5, &eta, &w);  // exact for the degree-6 products of two cubics
-  const double h = width / elements;
   std::vector<std::pair<double, double>> points;
-  for (int e = 0; e < elements; ++e)
+  for (int e = 0; e < elements; ++e) {
+    const double y0 = t.mesh_.node_x()[e], h = t.mesh_.element_length(e);
     for (int q = 0; q < eta.size(); ++q)
-      points.emplace_back((e + 0.5 * (1 + eta(q))) * h, 0.5 * h * w(q));
+      points.emplace_back(y0 + 0.5 * h * (1 + eta(q)), 0.5 * h * w(q));
+  }
   t.Integrate(points);
   t.b0_factor_.compute(t.b0_);
   t.couples_.assign(t.count_, {});
@@ -114,9 +116,9 @@ Eigen::VectorXd TransverseBasis::Integrals(double y0, double y1) const {
     return psi;
   }
   // Element by element over the pieces of [y0, y1] (3 points: exact for cubics).
-  const double h = width_ / elements_;
+  const std::vector<double>& node = mesh_.node_x();
   for (int e = 0; e < elements_; ++e) {
-    const double a = std::max(y0, e * h), b = std::min(y1, (e + 1) * h);
+    const double a = std::max(y0, node[e]), b = std::min(y1, node[e + 1]);
     if (b > a) add(a, b, 3);
   }
   return psi;
@@ -135,7 +137,7 @@ Eigen::MatrixXd TransverseBasis::Represent(const TransverseBasis& other) const {
   }
   std::vector<double> v(other.count()), d(other.count());
   for (int j = 0; j <= elements_; ++j) {
-    other.Evaluate(j * width_ / elements_, v.data(), d.data(), nullptr);
+    other.Evaluate(mesh_.node_x()[j], v.data(), d.data(), nullptr);
     for (int k = 0; k < other.count(); ++k) R(2 * j, k) = v[k], R(2 * j + 1, k) = d[k];
   }
   return R;
@@ -155,24 +157,20 @@ void TransverseBasis::EvaluateElements(double y, double* value, double* d1, doub
     if (d1) d1[k] = 0;
     if (d2) d2[k] = 0;
   }
-  const double h = width_ / elements_;
-  const double t = std::clamp(y / h, 0.0, static_cast<double>(elements_));
-  int e = std::min(static_cast<int>(std::floor(t)), elements_ - 1);
-  double s = t - e;
-  // At an interior node (within rounding) d2 is the mean of both elements' (invariant 3).
-  const int node = static_cast<int>(std::lround(t));
-  const bool at_node =
-      std::abs(t - node) <= 1e-12 * std::max(1.0, t) && node > 0 && node < elements_;
-  if (at_node) e = node, s = 0;
-  const HermiteShape hs = HermiteShape::At(s, h);
-  for (int a = 0; a < 4; ++a) {
-    value[2 * e + a] += hs.n[a];
-    if (d1) d1[2 * e + a] += hs.dn[a];
-    if (d2) d2[2 * e + a] += at_node ? 0.5 * hs.ddn[a] : hs.ddn[a];
-  }
-  if (at_node && d2) {
-    const HermiteShape left = HermiteShape::At(1.0, h);
-    for (int a = 0; a < 4; ++a) d2[2 * (e - 1) + a] += 0.5 * left.ddn[a];
+  // The element(s) of y: at an interior node both, d2 their mean (invariant 3); the value and the
+  // slope, continuous, from the first.
+  const std::vector<std::pair<int, double>> at = mesh_.ElementsAt(std::clamp(y, 0.0, width_));
+  const double share = 1.0 / static_cast<double>(at.size());
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const auto [e, s] = at[i];
+    const HermiteShape hs = HermiteShape::At(s, mesh_.element_length(e));
+    for (int a = 0; a < 4; ++a) {
+      if (i == 0) {
+        value[2 * e + a] += hs.n[a];
+        if (d1) d1[2 * e + a] += hs.dn[a];
+      }
+      if (d2) d2[2 * e + a] += at.size() > 1 ? share * hs.ddn[a] : hs.ddn[a];
+    }
   }
 }
 

@@ -26,6 +26,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "deck/line_mesh.hpp"
+
 namespace bridgemc::internal {
 
 class TransverseBasis {
@@ -72,6 +74,7 @@ class TransverseBasis {
   double width_ = 0;
   int count_ = 0;
   int elements_ = 0;  // 0: Legendre
+  LineMesh mesh_;     // the elements across (one span of `elements_`, Hermite shapes)
   Eigen::MatrixXd b0_, b2_, b20_, b11_;
   Eigen::LLT<Eigen::MatrixXd> b0_factor_;  // elements only
   std::vector<std::vector<int>> couples_;
