@@ -19,6 +19,7 @@ add_library(bridgemc_engine STATIC
   coupling/crossing.cpp
   coupling/crossing_batch.cpp
   coupling/crossing_tables.cpp
+  coupling/static_table.cpp
   deck/beam_basis.cpp
   deck/deck_config.cpp
   deck/deck_modes.cpp

@@ -36,6 +36,26 @@ bool CellStopper::Add(int index, bool ok, const std::vector<double>& daf) {
   return false;
 }
 
+long CellStopper::Expected() const {
+  if (stopped()) return n_used_;
+  if (!rule_.enabled() || prefix_ < rule_.min_samples || ok_ < 2) return budget_;
+  const double n = static_cast<double>(ok_);
+  long need = 0;
+  for (std::size_t p = 0; p < sum_.size(); ++p) {
+    const double sd = std::sqrt(std::max(0.0, (sum2_[p] - sum_[p] * sum_[p] / n) / (n - 1)));
+    if (rule_.ci95_half_width > 0)
+      need = std::max(need, SamplesForMeanInterval(sd, rule_.ci95_half_width));
+    if (rule_.p95_ci_width > 0)
+      need = std::max(need, SamplesForP95Interval(sd * std::sqrt(6.0) / M_PI, rule_.p95_ci_width,
+                                                  MinSamplesForP95Interval()));
+  }
+  // The rule looks at min_samples + k check_every only.
+  const long k = need <= rule_.min_samples
+                     ? 0
+                     : (need - rule_.min_samples + rule_.check_every - 1) / rule_.check_every;
+  return std::clamp<long>(rule_.min_samples + k * rule_.check_every, prefix_, budget_);
+}
+
 bool CellStopper::CheckpointMet() const {
   if (!rule_.enabled() || prefix_ < rule_.min_samples) return false;
   if ((prefix_ - rule_.min_samples) % rule_.check_every != 0) return false;

@@ -27,6 +27,13 @@ class CellStopper {
   int n_used() const { return n_used_; }
   // Length of the contiguous prefix seen so far.
   int prefix() const { return prefix_; }
+  int budget() const { return budget_; }
+  // The samples the cell is expected to use in all, for the progress shown (never for what
+  // runs): n_used once stopped; while open, from the prefix's spread, the larger over effects
+  // and rules of SamplesForMeanInterval and SamplesForP95Interval (daf_statistics.hpp; the
+  // Gumbel's scale from the spread's moments), rounded up to a checkpoint and kept within
+  // [prefix, budget]; the budget with the rule off or before min_samples (too few to tell).
+  long Expected() const;
   // Whether sample `index` is still needed.
   bool Needs(int index) const { return index < budget_ && (n_used_ < 0 || index < n_used_); }
 

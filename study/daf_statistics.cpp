@@ -13,6 +13,20 @@ double StudentT975(long dof) {
       boost::math::students_t_distribution<double>(static_cast<double>(dof)), 0.975);
 }
 
+long SamplesForMeanInterval(double sd, double half_width) {
+  if (!(sd > 0)) return 0;
+  return static_cast<long>(std::ceil(std::pow(1.959964 * sd / half_width, 2)));
+}
+
+long SamplesForP95Interval(double gumbel_scale, double width, long at_least) {
+  if (!(gumbel_scale > 0)) return 0;
+  const double p = 0.95;
+  // The Gumbel's density at its p quantile: F = exp(-e^-z) = p, f = e^-z F / scale.
+  const double f = -std::log(p) * p / gumbel_scale;
+  const double n = std::pow(2 * 1.959964 * std::sqrt(p * (1 - p)) / (f * width), 2);
+  return std::max(at_least, static_cast<long>(std::ceil(n)));
+}
+
 double Quantile(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) return std::numeric_limits<double>::quiet_NaN();
   const double h = (static_cast<double>(sorted.size()) - 1) * p;

@@ -58,4 +58,17 @@ double Quantile(const std::vector<double>& sorted, double p);
 // t(0.975, dof), the two-sided 95 % point of Student's t (Boost.Math).
 double StudentT975(long dof);
 
+// Samples a cell needs, estimated from a pilot of its samples (converge on a study):
+//  - for the 95 % interval of the mean DAF to be within +- half_width: (1.96 sd / half_width)^2
+//    (the normal approximation of the mean, sd the pilot's);
+//  - for the p95's two-sided order-statistic interval to be narrower than width: its
+//    asymptotic width 2 (1.96) sqrt(p (1 - p) / n) / f(x_p) set equal to width, f the density at
+//    the p95 of a Gumbel law of scale gumbel_scale (the DAF is a ratio of maxima; a normal law of
+//    the same spread would give 2.7 times fewer): n = (13.67 sd_G / width)^2 with sd_G the
+//    Gumbel's standard deviation, pi scale / sqrt(6); at least the n the interval needs
+//    (MinSamplesForP95Interval, 72). Checked against drawn Gumbel samples (test_statistics.cpp).
+// Both are estimates from a pilot's spread, as good as it is; 0 for a zero spread.
+long SamplesForMeanInterval(double sd, double half_width);
+long SamplesForP95Interval(double gumbel_scale, double width, long at_least);
+
 }  // namespace bridgemc::study

@@ -6,7 +6,8 @@
 namespace bridgemc::study {
 
 ResultWriter::ResultWriter(storage::StudyStore& store, const WriterConfig& config,
-                           std::vector<CellStopper> stoppers, std::function<void(long)> on_tick)
+                           std::vector<CellStopper> stoppers,
+                           std::function<void(long, long)> on_tick)
     : store_(store),
       config_(config),
       stoppers_(std::move(stoppers)),
@@ -82,7 +83,11 @@ void ResultWriter::Loop() {
       last_commit = clock::now();
     }
     batch.clear();
-    if (on_tick_) on_tick_(submitted_.load());
+    if (on_tick_) {
+      long spared = 0;
+      for (const CellStopper& s : stoppers_) spared += s.budget() - s.Expected();
+      on_tick_(submitted_.load(), spared);
+    }
     if (finishing) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (queue_.empty() || failed_) return;

@@ -31,9 +31,11 @@ namespace bridgemc::study {
 class ResultWriter {
  public:
   // stoppers: one per cell (by cell index), already fed with the samples the file holds.
-  // on_tick: called from the writer thread a few times a second with the samples submitted.
+  // on_tick: called from the writer thread a few times a second with the samples submitted
+  // and the samples the stopping rule is expected to spare (the cells' budgets less what they
+  // are expected to use: CellStopper::Expected; 0 without a rule), for the progress shown.
   ResultWriter(storage::StudyStore& store, const WriterConfig& config,
-               std::vector<CellStopper> stoppers, std::function<void(long)> on_tick);
+               std::vector<CellStopper> stoppers, std::function<void(long, long)> on_tick);
   ~ResultWriter();
 
   void Start();
@@ -65,7 +67,7 @@ class ResultWriter {
   WriterConfig config_;
   std::vector<CellStopper> stoppers_;           // writer thread only
   std::unique_ptr<std::atomic<int>[]> n_used_;  // per cell: -1 open, else n_used
-  std::function<void(long)> on_tick_;
+  std::function<void(long, long)> on_tick_;
 
   std::mutex mutex_;
   std::condition_variable cv_;

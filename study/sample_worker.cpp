@@ -10,6 +10,7 @@ namespace bridgemc::study {
 // One sample's drawn vehicles and speed, ready to run: its variant (when vehicles are drawn),
 // its speed, the values the file stores, and why it cannot run (a failed draw or vehicle).
 struct PreparedSample {
+  std::vector<VehicleModel> models;  // the drawn vehicles, until their variant is made
   VehicleVariant variant;
   bool has_variant = false;
   double speed_kmh = 0;
@@ -36,16 +37,38 @@ PreparedSample PrepareSample(const StudyConfig& config, const StudyPlan& plan, c
       gross.push_back(v.GrossMass());
       if (vp.draws_vehicle() && draw.ok) models.push_back(BuildVehicle(v));
     }
-    if (vp.draws_vehicle() && draw.ok) {
-      p.variant = plan.crossing(cell.index).MakeVariant(models);
-      p.has_variant = true;
-    }
+    if (vp.draws_vehicle() && draw.ok) p.models = std::move(models);
   } catch (const ConfigError& e) {
     p.error = std::string("drawn vehicle: ") + e.what();
   }
   if (!draw.ok) p.error = "vehicle_parameters: " + draw.error;
   p.parameters = StoredValues(vp, draw, gross);
   return p;
+}
+
+// The drawn vehicles of prepared samples as variants of `crossing`, all at once (their static
+// references in one pass: Crossing::MakeVariants, each the bits of its own).
+void MakeVariants(const Crossing& crossing, std::span<PreparedSample> prepared) {
+  std::vector<PreparedSample*> drawn;
+  std::vector<const std::vector<VehicleModel>*> sets;
+  for (PreparedSample& p : prepared) {
+    if (!p.error.empty() || p.models.empty()) continue;
+    drawn.push_back(&p);
+    sets.push_back(&p.models);
+  }
+  std::vector<VehicleVariant> variants(drawn.size());
+  std::vector<std::string> errors(drawn.size());
+  crossing.MakeVariants(sets, variants, errors);
+  for (std::size_t i = 0; i < drawn.size(); ++i) {
+    PreparedSample& p = *drawn[i];
+    p.models.clear();
+    if (!errors[i].empty()) {
+      p.error = "drawn vehicle: " + errors[i];
+      continue;
+    }
+    p.variant = std::move(variants[i]);
+    p.has_variant = true;
+  }
 }
 
 // Runs the prepared samples of one batch: in lockstep when they share the speed (each lane with
@@ -127,6 +150,7 @@ ReplayedSample ReplaySample(const StudyConfig& config, const StudyPlan& plan, co
   const RoadSample road = runner.DrawRoad(SampleAr(config, cell, index), random,
                                           plan.crossing(cell.index).road_tracks() / 2);
   PreparedSample prepared = PrepareSample(config, plan, cell, random);
+  MakeVariants(plan.crossing(cell.index), {&prepared, 1});
   ReplayedSample r;
   r.speed_kmh = prepared.speed_kmh;
   if (prepared.error.empty()) {
@@ -161,8 +185,8 @@ void SampleWorker::Run(const WorkItem& item, std::vector<storage::SampleRecord>*
   out->resize(first + lanes);
   storage::SampleRecord* records = out->data() + first;
   try {
-    // Stages: each lane's road and drawn vehicles from its counter, the batch in lockstep, the
-    // records.
+    // Stages: each lane's road and drawn vehicles from its counter, their variants, the batch
+    // in lockstep, the records.
     for (int l = 0; l < lanes; ++l) {
       const auto sample = static_cast<std::uint32_t>(item.samples[l]);
       const SampleRandom random = RandomFor(config_, cell, sample);
@@ -170,6 +194,7 @@ void SampleWorker::Run(const WorkItem& item, std::vector<storage::SampleRecord>*
           runner.DrawRoad(SampleAr(config_, cell, sample), random, crossing.road_tracks() / 2);
       prepared_[l] = PrepareSample(config_, plan_, cell, random);
     }
+    MakeVariants(crossing, std::span<PreparedSample>(prepared_).first(lanes));
     RunSamples(runner, crossing, config_.vehicle_parameters, cell,
                std::span<const RoadSample>(roads_).first(lanes),
                std::span<const PreparedSample>(prepared_).first(lanes), &ws_,
@@ -249,7 +274,7 @@ RunParts::RunParts(storage::StudyStore& store, const StudyConfig& config, const 
     : remaining(ReadRemaining(store, config, plan)),
       progress(*options.out, remaining.needed, options.tty),
       writer(store, config.writer, std::move(remaining.stoppers),
-             [this](long done) { progress.Update(done); }),
+             [this](long done, long spared) { progress.Update(done, spared); }),
       work(config, plan.cells(), remaining.have, options.batch),
       needed([this](int c, int i) { return writer.Needed(c, i); }) {
   writer.Start();

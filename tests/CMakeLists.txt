@@ -36,6 +36,7 @@ add_executable(bridgemc_tests
   test_hostile.cpp
   test_hostile_files.cpp
   test_batch.cpp
+  test_static_table.cpp
   test_effects.cpp
   test_wire.cpp
   test_mpi.cpp

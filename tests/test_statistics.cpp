@@ -276,3 +276,72 @@ TEST_CASE("the stopping rule on the p95's interval stops where the interval firs
     if (both.Add(i, true, values[i])) both_at = both.n_used();
   CHECK(both_at > stop_at);
 }
+
+TEST_CASE("the samples a pilot says a cell needs give the intervals asked for", "[unit]") {
+  // Gumbel DAFs (loc 1.1, scale 0.05: the spread of a rough-road cell): with the n that
+  // SamplesForP95Interval gives for a p95 interval 0.03 wide, 300 synthetic cells of n samples
+  // have a median interval width (Summarise's, the stored one) within 10 % of 0.03; with the n
+  // of SamplesForMeanInterval for +- 0.004, a median half-width within 5 % of it. A normal law
+  // of the same spread would ask 2.7 times fewer samples for the p95 (its interval 1.6 times
+  // too wide): the test tells the two apart.
+  using namespace bridgemc::study;
+  const double loc = 1.1, scale = 0.05, sd = scale * M_PI / std::sqrt(6.0);
+  const long n_p95 = SamplesForP95Interval(scale, 0.03, MinSamplesForP95Interval());
+  const long n_mean = SamplesForMeanInterval(sd, 0.004);
+  CHECK(n_p95 > 500);
+  CHECK(n_p95 < 1500);
+  CHECK(SamplesForP95Interval(scale, 1.0, MinSamplesForP95Interval()) == 72);
+  CHECK(SamplesForP95Interval(0.0, 0.03, 72) == 0);
+  std::mt19937_64 rng(2027);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto median_of = [&](long n, auto what) {
+    std::vector<double> widths, x(n);
+    for (int t = 0; t < 300; ++t) {
+      for (auto& v : x) v = loc - scale * std::log(-std::log(u(rng)));
+      widths.push_back(what(Summarise(x)));
+    }
+    std::nth_element(widths.begin(), widths.begin() + 150, widths.end());
+    return widths[150];
+  };
+  const double p95_width =
+      median_of(n_p95, [](const DafSummary& s) { return s.p95_ci_high - s.p95_ci_low; });
+  CHECK(p95_width == Approx(0.03).epsilon(0.10));
+  const double half = median_of(n_mean, [](const DafSummary& s) { return s.ci95_high - s.mean; });
+  CHECK(half == Approx(0.004).epsilon(0.05));
+}
+
+TEST_CASE("a cell's expected samples: from its prefix's spread, then where it stopped", "[unit]") {
+  // Normal DAFs of sd 0.08 and the rule +- 0.01 on the mean: (1.96 x 0.08 / 0.01)^2 = 246 samples
+  // in truth. From min_samples on, Expected() estimates it from the prefix (within 25 % of 246
+  // at 64 samples, a checkpoint, within [prefix, budget]); before min_samples it is the budget;
+  // once stopped, n_used, which lies within 25 % of 246 too. A rule on the p95's interval asks
+  // for at least the 72 it needs.
+  using namespace bridgemc::study;
+  StoppingRule rule;
+  rule.ci95_half_width = 0.01;
+  rule.min_samples = 32;
+  rule.check_every = 16;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> daf(1.3, 0.08);
+  CellStopper cell(rule, 1000, 1);
+  for (int i = 0; i < 31; ++i) cell.Add(i, true, {daf(rng)});
+  CHECK(cell.Expected() == 1000);
+  int i = 31;
+  for (; i < 64; ++i) cell.Add(i, true, {daf(rng)});
+  const long early = cell.Expected();
+  CHECK((early - 32) % 16 == 0);
+  CHECK(early == Approx(246).epsilon(0.25));
+  while (!cell.stopped()) cell.Add(i++, true, {daf(rng)});
+  CHECK(cell.Expected() == cell.n_used());
+  CHECK(cell.n_used() == Approx(246).epsilon(0.25));
+  StoppingRule p95;
+  p95.p95_ci_width = 10.0;  // met at once: the interval's 72 samples are what it needs
+  p95.min_samples = 32;
+  p95.check_every = 8;
+  CellStopper wide(p95, 500, 1);
+  for (int k = 0; k < 40; ++k) wide.Add(k, true, {daf(rng)});
+  CHECK(wide.Expected() == 72);
+  CellStopper off(StoppingRule{}, 300, 1);
+  for (int k = 0; k < 100; ++k) off.Add(k, true, {daf(rng)});
+  CHECK(off.Expected() == 300);
+}

@@ -949,3 +949,73 @@ TEST_CASE(
                                          "(chosen)"));
   CHECK(Run(Exe() + " study verify --db " + cut).exit_code == 0);
 }
+
+TEST_CASE(
+    "bridgemc converge STUDY: each cell's own first samples at its settings and refined, and the "
+    "samples each cell needs",
+    "[study][cli]") {
+  // A smooth cell and a class C one, 5 samples each (the smooth one runs 1), the paper's 25
+  // stated modes. converge's unrefined DAFs are the study's own samples: their mean and spread
+  // equal daf_stats' for the cell (the same values summed in the same order); the sample counts
+  // are the formulas of daf_statistics.hpp on that spread (SamplesForMeanInterval for the
+  // half-width asked; the p95's from the Gumbel fit, checked in test_statistics.cpp);
+  // the stated modes move the pier's reaction beyond the tolerance (exit 1), as for a case.
+  testutil::TempDir dir;
+  json j = studytest::Study(5, {"C"}, {100.0});
+  j["grid"]["A_r"] = {0.0};
+  testutil::WriteJson(dir.File("study.json"), j);
+  const std::string db = dir.File("study.db");
+  REQUIRE(Run(Exe() + " study run " + dir.File("study.json") + " --db " + db).exit_code == 0);
+  const auto r = Run(Exe() + " converge " + dir.File("study.json") +
+                     " --roads 5 --effects S2G3,R:P2 --ci95-half-width 0.01 --json");
+  CHECK(r.exit_code == 1);
+  const json out = json::parse(r.std_out);
+  CHECK(out["within_tolerance"] == false);
+  CHECK(out["targets"]["ci95_half_width"] == 0.01);  // given
+  CHECK(out["targets"]["p95_ci_width"] == 0.02);     // no stopping rule: the default
+  REQUIRE(out["cells"].size() == 2);
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  auto q = store->Query(
+      "SELECT mean, std FROM daf_stats WHERE cell_index = ? AND effect = ? AND traffic = ''");
+  bool reaction_moves = false;
+  for (const json& cell : out["cells"]) {
+    const int index = cell["cell"].get<int>();
+    const bool smooth = cell["road"] == "smooth";
+    INFO("cell " << index);
+    CHECK(cell["samples"] == (smooth ? 1 : 5));
+    REQUIRE(cell["effects"].size() == 2);
+    for (const json& e : cell["effects"]) {
+      q.Reset();
+      q.Bind(1, index);
+      q.Bind(2, e["effect"].get<std::string>());
+      REQUIRE(q.Step());
+      CHECK(e["mean_daf"].get<double>() == q.Double(0));
+      if (smooth) {
+        CHECK(cell["samples_for_mean"] == 1);
+        CHECK(cell["samples_for_p95"] == 1);
+        continue;
+      }
+      CHECK(e["std_daf"].get<double>() == q.Double(1));
+      CHECK(e["samples_for_mean"].get<long>() ==
+            static_cast<long>(std::ceil(std::pow(1.959964 * q.Double(1) / 0.01, 2))));
+      CHECK(e["samples_for_p95"].get<long>() >= 72);
+      CHECK(cell["samples_for_mean"].get<long>() >= e["samples_for_mean"].get<long>());
+      if (e["effect"] == "R:P2")
+        reaction_moves = std::abs(e["modes"]["mean_change"].get<double>()) > 0.01;
+    }
+  }
+  CHECK(reaction_moves);
+  // The text names the refinements; a case's override or a study's option in the wrong place is
+  // refused, naming it.
+  const auto text =
+      Run(Exe() + " converge " + dir.File("study.json") + " --roads 2 --effects S2G3");
+  CHECK_THAT(text.std_out, Catch::Contains("dt = 0.0005 s"));
+  CHECK_THAT(text.std_out, Catch::Contains("samples: mean / p95"));
+  const auto speed = Run(Exe() + " converge " + dir.File("study.json") + " --speed 80");
+  CHECK(speed.exit_code == 2);
+  CHECK_THAT(speed.out, Catch::Contains("--speed: a case's override"));
+  const auto option =
+      Run(Exe() + " converge " + testutil::Source("examples/paper.json") + " --p95-width 0.01");
+  CHECK(option.exit_code == 2);
+  CHECK_THAT(option.out, Catch::Contains("--p95-width: a study's option"));
+}

@@ -251,6 +251,57 @@ TEST_CASE("lanes with their own vehicles: each lane is that vehicle's run alone"
   CHECK(largest_sta_change > 0.2);
 }
 
+TEST_CASE("drawn vehicles made together: each the bits of its own, its reference pruned exactly",
+          "[unit][physics]") {
+  // Eleven drawn trucks in one MakeVariants (the table's chunks of eight, the last padded), one
+  // of them of another layout: each variant equals MakeVariant of its trucks alone, bit for
+  // bit (invariant 1 of static_table.hpp), the refused one has MakeVariant's message; and each
+  // reference equals the one position-by-position evaluation (StaticEffects through the modes)
+  // to 1e-13 of its scale: the pruned table misses no extreme (a block left out wrongly moves
+  // an extreme by far more).
+  const CaseConfig c = PaperFixedApproach();
+  CaseRunner runner(c);
+  const double y = c.load_paths[0].y;
+  const auto direct = runner.MakeCrossingFor(0, y);  // no table: the references by the modes
+  auto crossing = runner.MakeCrossingFor(0, y);
+  crossing->TabulateStatics();
+  std::vector<std::vector<VehicleModel>> sets;
+  for (int i = 0; i < 11; ++i)
+    sets.push_back(Scaled(c.vehicle, 0.6 + 0.08 * i, 1.4 - 0.07 * i, 0.8 + 0.04 * (i % 5)));
+  VehicleConfig other = c.vehicle;
+  other.axles[0].x += 0.5;
+  sets[4] = {BuildVehicle(other)};
+  std::vector<const std::vector<VehicleModel>*> pointers;
+  for (const auto& set : sets) pointers.push_back(&set);
+  std::vector<VehicleVariant> together(sets.size());
+  std::vector<std::string> errors(sets.size());
+  crossing->MakeVariants(pointers, together, errors);
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    INFO("set " << i);
+    if (i == 4) {
+      CHECK_THROWS_WITH(crossing->MakeVariant(sets[i]), errors[i]);
+      CHECK_THAT(errors[i], Catch::Contains("must keep the layout"));
+      continue;
+    }
+    REQUIRE(errors[i].empty());
+    const VehicleVariant alone = crossing->MakeVariant(sets[i]);
+    const VehicleVariant modal = direct->MakeVariant(sets[i]);
+    const StaticReference &a = together[i].statics, &b = alone.statics, &m = modal.statics;
+    CHECK(a.w_scale == b.w_scale);
+    CHECK(std::abs(a.w_scale - m.w_scale) <= 1e-13 * m.w_scale);
+    for (std::size_t e = 0; e < a.max.size(); ++e) {
+      CHECK(a.max[e] == b.max[e]);
+      CHECK(a.min[e] == b.min[e]);
+      CHECK(a.w_max_abs[e] == b.w_max_abs[e]);
+      CHECK(a.at_front_x[e] == b.at_front_x[e]);
+      const double scale = m.w_max_abs[e];
+      CHECK(std::abs(a.max[e] - m.max[e]) <= 1e-13 * scale);
+      CHECK(std::abs(a.min[e] - m.min[e]) <= 1e-13 * scale);
+    }
+    CHECK(together[i].step.Kinv == alone.step.Kinv);
+  }
+}
+
 TEST_CASE("a variant must keep its crossing's layout", "[unit]") {
   const CaseConfig c = PaperFixedApproach();
   CaseRunner runner(c);

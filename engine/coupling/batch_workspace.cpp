@@ -15,6 +15,7 @@ void BatchWorkspace::Prepare(const CrossingTables& c, int width, bool each_lane)
   Geometry& g = geometry;
   g.x.assign(nc, 0.0);
   g.on.assign(nc, 0);
+  g.cleared.assign(nc, 0);
   g.mesh.assign(nc, MeshPoint{});
   const std::size_t cw = static_cast<std::size_t>(c.contact_width);
   for (auto* v : {&g.phiT, &g.psiT, &g.phibarT}) v->assign(cw * nm, 0.0);
@@ -44,9 +45,13 @@ void BatchWorkspace::Prepare(const CrossingTables& c, int width, bool each_lane)
   for (auto* m : {&lv.Kinv, &lv.C, &lv.M, &lv.Minv}) m->Resize(nv * nv, width);
   lv.BT.Resize(ncl * nv, width);
   lv.mass.Resize(nv, width);
+  lv.Av.Resize(ncl * ncl, width);
   lv.A.assign(static_cast<std::size_t>(ncl) * ncl * width, 0.0);
   lv.LU = lv.A;
+  lv.lane_A.assign(static_cast<std::size_t>(ncl) * ncl, 0.0);
+  lv.lane_LU = lv.lane_A;
   lv.piv.assign(static_cast<std::size_t>(ncl) * width, 0);
+  lv.lane_piv.assign(ncl, 0);
   lv.regular.assign(each_lane ? width : 0, 1);
 
   lanes.assign(width, LaneStatus{});

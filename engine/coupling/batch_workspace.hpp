@@ -44,6 +44,7 @@ class BatchWorkspace {
   struct Geometry {
     std::vector<double> x;        // nc: where the wheel is (m along the deck)
     std::vector<int> on;          // nc: the wheel is on the deck
+    std::vector<char> cleared;    // nc: off the deck, its columns and rows already zero
     std::vector<MeshPoint> mesh;  // nc: where it stands on the element mesh
     // nm x cw (CrossingTables::contact_width), a column per wheel, zero for a wheel off the deck
     // and in the padding: mode values and x-slopes under each wheel, and phibar = phi / d, the
@@ -64,12 +65,14 @@ class BatchWorkspace {
     LaneMatrix k, c, kh, W, base, cv;
   };
   // Lanes with vehicles of their own (VehicleVariant): their step matrices entry by entry (one
-  // row of W lanes per entry: AddProductEachLane's layout) and masses, and every lane's contact
-  // matrix with its factors (lane l's at l nc^2); empty when the lanes share the crossing's.
+  // row of W lanes per entry: AddProductEachLane's layout) and masses, the vehicles' part Av of
+  // the contact matrix, and every lane's contact matrix with its factors and row exchanges, the
+  // lanes interleaved (FactorLULanes' layout: entry e of lane l at e W + l); one lane's matrix,
+  // factors and exchanges row-major for its active set; empty when the lanes share the crossing's.
   struct LaneVehicles {
-    LaneMatrix Kinv, C, M, Minv, BT, mass;
-    std::vector<double> A, LU;
-    std::vector<int> piv;
+    LaneMatrix Kinv, C, M, Minv, BT, mass, Av;
+    std::vector<double> A, LU, lane_A, lane_LU;
+    std::vector<int> piv, lane_piv;
     std::vector<char> regular;
   };
   // Per lane: the deck's modal state and predictors (nm x W).

@@ -12,6 +12,7 @@
 #include "bridgemc/validation.hpp"
 #include "coupling/crossing_tables.hpp"
 #include "coupling/small_solve.hpp"
+#include "coupling/static_table.hpp"
 
 namespace bridgemc {
 
@@ -51,9 +52,11 @@ Crossing::Crossing(std::shared_ptr<const Deck> deck, Traffic traffic,
   tables_ = std::make_shared<const internal::CrossingTables>(
       internal::BuildCrossingTables(*deck_, traffic_, vehicle_, vehicle_of, effects_, solver_));
   own_ = BuildVariant(vehicle_);
+  StaticReferenceDirect(&own_);
+  CheckStaticReference(own_.statics);
 }
 
-VehicleVariant Crossing::BuildVariant(const VehicleModel& vehicle, bool tabulated) const {
+VehicleVariant Crossing::BuildVariant(const VehicleModel& vehicle) const {
   const CrossingTables& tab = *tables_;
   VehicleVariant v;
   for (const VehicleContact& c : vehicle.contacts) {
@@ -104,11 +107,53 @@ VehicleVariant Crossing::BuildVariant(const VehicleModel& vehicle, bool tabulate
   v.step.Av_lu = v.step.Av;
   v.step.Av_piv.assign(tab.nc, 0);
   v.step.Av_regular = FactorLU(tab.nc, v.step.Av_lu.data(), v.step.Av_piv.data());
-  ComputeStaticReference(&v, tabulated);
   return v;
 }
 
 VehicleVariant Crossing::MakeVariant(const std::vector<VehicleModel>& vehicles) const {
+  VehicleVariant v;
+  std::string error;
+  const std::vector<VehicleModel>* set = &vehicles;
+  MakeVariants({&set, 1}, {&v, 1}, {&error, 1});
+  if (!error.empty()) throw ConfigError(error);
+  return v;
+}
+
+void Crossing::MakeVariants(std::span<const std::vector<VehicleModel>* const> sets,
+                            std::span<VehicleVariant> variants,
+                            std::span<std::string> errors) const {
+  // Stages: each set's step matrices (or why it cannot be a variant of this crossing), the
+  // static references of those made (together, over the table if there is one), each
+  // reference's check.
+  std::vector<VehicleVariant*> made;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    errors[i].clear();
+    try {
+      variants[i] = VariantSteps(*sets[i]);
+      made.push_back(&variants[i]);
+    } catch (const ConfigError& e) {
+      errors[i] = e.what();
+    }
+  }
+  if (static_table_) {
+    const internal::ReferencePositions at = StaticPositions();
+    if (at.count + 1 != static_table_->positions)
+      throw std::logic_error("the static table was made for other positions");
+    internal::ReferencesFromTable(*static_table_, *tables_, at, made);
+  } else {
+    for (VehicleVariant* v : made) StaticReferenceDirect(v);
+  }
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (!errors[i].empty()) continue;
+    try {
+      CheckStaticReference(variants[i].statics);
+    } catch (const ConfigError& e) {
+      errors[i] = e.what();
+    }
+  }
+}
+
+VehicleVariant Crossing::VariantSteps(const std::vector<VehicleModel>& vehicles) const {
   const CrossingTables& tab = *tables_;
   const auto& placed = traffic_.vehicles();
   if (vehicles.size() != placed.size())
@@ -130,7 +175,7 @@ VehicleVariant Crossing::MakeVariant(const std::vector<VehicleModel>& vehicles) 
   if (!same)
     throw ConfigError("vehicle", "a drawn vehicle must keep the layout of " + vehicle_.name +
                                      " (its DOFs, wheels, axle positions and track widths)");
-  VehicleVariant v = BuildVariant(combined, static_table_ != nullptr);
+  VehicleVariant v = BuildVariant(combined);
   if (v.step.M.empty() != own_.step.M.empty())
     throw ConfigError("vehicle", "a drawn vehicle must keep the pattern of " + vehicle_.name +
                                      "'s mass matrix (diagonal or coupled by a hitch)");
@@ -245,28 +290,30 @@ void Crossing::StaticEffects(const VehicleVariant& variant, double front_x, doub
   }
 }
 
-long Crossing::StaticPositions(double* begin, double* end) const {
+internal::ReferencePositions Crossing::StaticPositions() const {
   const CrossingTables& tab = *tables_;
   const double v = traffic_.design_speed();
-  traffic_.LeaderRange(v, Approach(v), tab.extent, begin, end);
-  return static_cast<long>(std::ceil((*end - *begin) / solver_.static_step));
+  internal::ReferencePositions at;
+  traffic_.LeaderRange(v, Approach(v), tab.extent, &at.begin, &at.end);
+  at.step = solver_.static_step;
+  at.count = static_cast<long>(std::ceil((at.end - at.begin) / at.step));
+  return at;
 }
 
 void Crossing::TabulateStatics() {
   const CrossingTables& tab = *tables_;
   auto table = std::make_shared<StaticTable>();
-  double begin = 0, end = 0;
-  const long count = StaticPositions(&begin, &end);
+  const internal::ReferencePositions at = StaticPositions();
   const std::size_t n2 = static_cast<std::size_t>(tab.nc) * tab.nc,
                     ne = static_cast<std::size_t>(tab.no) * tab.nc;
-  table->positions = count + 1;
+  table->positions = at.count + 1;
   table->flex.assign(table->positions * n2, 0.0);
   table->influence.assign(table->positions * ne, 0.0);
   table->on.assign(table->positions * tab.nc, 0);
   StaticGeometry geo;
   std::vector<double> unit(tab.nc, 0.0), w(tab.no);
-  for (long i = 0; i <= count; ++i) {
-    StaticGeometryAt(std::min(end, begin + i * solver_.static_step), &geo);
+  for (long i = 0; i <= at.count; ++i) {
+    StaticGeometryAt(at.At(i), &geo);
     double* flex = &table->flex[i * n2];
     double* infl = &table->influence[i * ne];
     for (int j : geo.on) {
@@ -278,75 +325,25 @@ void Crossing::TabulateStatics() {
       for (int p = 0; p < tab.no; ++p) infl[p * tab.nc + j] = w[p];
     }
   }
+  internal::BoundInfluences(tab.no, tab.nc, table.get());
   static_table_ = std::move(table);
 }
 
-void Crossing::StaticFromTable(const VehicleVariant& variant, long i, double* w_points,
-                               double* w_contacts, std::vector<double>* scratch) const {
+void Crossing::StaticReferenceDirect(VehicleVariant* variant) const {
   const CrossingTables& tab = *tables_;
-  const StaticTable& t = *static_table_;
-  const std::size_t n2 = static_cast<std::size_t>(tab.nc) * tab.nc;
-  const double* flex = &t.flex[i * n2];
-  const double* infl = &t.influence[i * static_cast<std::size_t>(tab.no) * tab.nc];
-  const char* on = &t.on[i * tab.nc];
-  // The system and the forces as StaticEffects makes them (the same flexibilities, in the same
-  // order); the effects as the tabulated linear map of the forces.
-  scratch->assign(n2 + tab.nc, 0.0);
-  double* A = scratch->data();
-  double* P = A + n2;
-  std::copy(variant.W.begin(), variant.W.end(), P);
-  for (int j = 0; j < tab.nc; ++j) A[j * tab.nc + j] = 1.0;
-  for (int j = 0; j < tab.nc; ++j) {
-    if (!on[j]) continue;
-    for (int k = 0; k < tab.nc; ++k) {
-      if (!on[k]) continue;
-      const double g = flex[j * tab.nc + k];
-      for (int r = 0; r < tab.nc; ++r) A[r * tab.nc + k] += variant.S(r, j) * g;
-    }
-  }
-  SolveSmall(tab.nc, A, P);
-  for (int p = 0; p < tab.no; ++p) {
-    double w = 0;
-    for (int k = 0; k < tab.nc; ++k) w += infl[p * tab.nc + k] * P[k];
-    w_points[p] = w;
-  }
-  for (int j = 0; j < tab.nc; ++j) {
-    double w = 0;
-    for (int k = 0; k < tab.nc; ++k) w -= flex[j * tab.nc + k] * P[k];
-    w_contacts[j] = on[j] ? w : 0.0;
+  StaticReference& ref = variant->statics;
+  const internal::ReferencePositions at = StaticPositions();
+  ref = internal::EmptyReference(tab.no, at.step);
+  std::vector<double> w(tab.no), wc(tab.nc);
+  for (long i = 0; i <= at.count; ++i) {
+    const double x = at.At(i);
+    StaticEffects(*variant, x, w.data(), wc.data());
+    internal::AddToReference(tab, x, w.data(), wc.data(), &ref);
   }
 }
 
-void Crossing::ComputeStaticReference(VehicleVariant* variant, bool tabulated) const {
+void Crossing::CheckStaticReference(const StaticReference& ref) const {
   const CrossingTables& tab = *tables_;
-  StaticReference& ref = variant->statics;
-  ref.step = solver_.static_step;
-  ref.max.assign(tab.no, -std::numeric_limits<double>::infinity());
-  ref.min.assign(tab.no, std::numeric_limits<double>::infinity());
-  ref.w_max_abs.assign(tab.no, 0.0);
-  ref.at_front_x.assign(tab.no, 0.0);
-  double begin = 0, end = 0;
-  const long count = StaticPositions(&begin, &end);
-  if (tabulated && count + 1 != static_table_->positions)
-    throw std::logic_error("the static table was made for other positions");
-  std::vector<double> w(tab.no), wc(tab.nc), scratch;
-  for (long i = 0; i <= count; ++i) {
-    const double x = std::min(end, begin + i * ref.step);
-    if (tabulated)
-      StaticFromTable(*variant, i, w.data(), wc.data(), &scratch);
-    else
-      StaticEffects(*variant, x, w.data(), wc.data());
-    for (int p = 0; p < tab.no; ++p) {
-      ref.max[p] = std::max(ref.max[p], w[p]);
-      ref.min[p] = std::min(ref.min[p], w[p]);
-      if (std::abs(w[p]) > ref.w_max_abs[p]) {
-        ref.w_max_abs[p] = std::abs(w[p]);
-        ref.at_front_x[p] = x;
-      }
-      if (tab.is_deflection[p]) ref.w_scale = std::max(ref.w_scale, std::abs(w[p]));
-    }
-    for (int j = 0; j < tab.nc; ++j) ref.w_scale = std::max(ref.w_scale, std::abs(wc[j]));
-  }
   // Post-condition: a DAF divides by these, so each must be a positive, finite number.
   for (int p = 0; p < tab.no; ++p) {
     if (!(ref.w_max_abs[p] > 0) || !std::isfinite(ref.w_max_abs[p]))

@@ -106,6 +106,7 @@ class BatchRun {
       entries(v.step.Minv, &lv_.Minv);
       entries(v.step.BT, &lv_.BT);
       entries(v.step.mass, &lv_.mass);
+      entries(v.step.Av, &lv_.Av);
     }
   }
 
@@ -202,6 +203,7 @@ class BatchRun {
     con_.measured_steps = 0;
     for (int l = 0; l < W; ++l) status_[l] = BatchWorkspace::LaneStatus{};
     for (int l = lanes_; l < W; ++l) status_[l].ok = false;  // padding: never reported
+    std::fill(g_.cleared.begin(), g_.cleared.end(), 0);      // a workspace's last batch left them
     Kinematics();
     Road();
     for (int j = 0; j < nc_; ++j) {
@@ -271,7 +273,10 @@ class BatchRun {
       double* negpb = &g_.negpb[j * static_cast<std::size_t>(nm_)];
       double* negres = &g_.negres[j * static_cast<std::size_t>(no_)];
       if (!on) {
-        // A wheel off the deck: zero columns and rows, so that the products below skip it.
+        // A wheel off the deck: zero columns and rows, so that the products below skip it
+        // (once: they stay zero until it is on the deck).
+        if (g_.cleared[j]) continue;
+        g_.cleared[j] = 1;
         for (int n = 0; n < nm_; ++n) {
           g_.phiT[n * nc + j] = g_.psiT[n * nc + j] = g_.phibarT[n * nc + j] = 0.0;
           negpb[n] = 0.0;
@@ -279,6 +284,7 @@ class BatchRun {
         for (int o = 0; o < no_; ++o) negres[o] = 0.0;
         continue;
       }
+      g_.cleared[j] = 0;
       g_.mesh[j] = t_.mesh->At(x);
       t_.tracks[t_.track_of[j]].EvaluateStrided(g_.mesh[j], &g_.phiT[j], &g_.psiT[j],
                                                 t_.contact_width);
@@ -321,26 +327,43 @@ class BatchRun {
     // static correction diag(k) R, and its factors: once for every lane, or (lanes with vehicles
     // of their own) once per lane.
     if constexpr (!kEach) {
-      ContactMatrix(0, g_.A.data());
+      SharedContactMatrix(g_.A.data());
       g_.LU = g_.A;
       g_.regular = FactorLU(nc_, g_.LU.data(), g_.piv.data());
       return;
     }
-    const std::size_t n2 = static_cast<std::size_t>(nc_) * nc_;
-    for (int l = 0; l < lanes_; ++l) {
-      double* A = &lv_.A[l * n2];
-      double* LU = &lv_.LU[l * n2];
-      ContactMatrix(l, A);
-      std::copy(A, A + n2, LU);
-      lv_.regular[l] = FactorLU(nc_, LU, &lv_.piv[static_cast<std::size_t>(l) * nc_]);
+    // Every lane's own: the matrices with the lanes interleaved, factored at once
+    // (FactorLULanes: lane by lane FactorLU's bits).
+    for (int j = 0; j < nc_; ++j) {
+      const double* __restrict kh = tyre_.kh.row(j);
+      const double* __restrict cv = tyre_.cv.row(j);
+      const double* __restrict kj = tyre_.k.row(j);
+      for (int k = 0; k < nc_; ++k) {
+        const int e = j * nc_ + k;
+        const double* __restrict av = lv_.Av.row(e);
+        double* __restrict A = &lv_.A[static_cast<std::size_t>(e) * W];
+        if (!(g_.on[j] && g_.on[k])) {
+          for (int l = 0; l < W; ++l) A[l] = av[l];
+          continue;
+        }
+        const double Gjk = G(j, k), Hjk = H(j, k), Rjk = g_.R[e];
+        for (int l = 0; l < W; ++l) {
+          double a = std::fma(kh[l], Gjk, av[l]);
+          a = std::fma(cv[l], Hjk, a);
+          A[l] = std::fma(kj[l], Rjk, a);
+        }
+      }
     }
+    lv_.LU = lv_.A;
+    FactorLULanes<W>(nc_, lv_.LU.data(), lv_.piv.data(), lv_.regular.data());
   }
 
-  // Lane l's contact matrix into A (nc x nc).
-  void ContactMatrix(int l, double* A) const {
-    const std::vector<double>& Av = variant_[l]->step.Av;
+  // The lanes' shared contact matrix into A (nc x nc; the lanes' own are made above with the
+  // same multiply-adds).
+  void SharedContactMatrix(double* A) const {
+    const std::vector<double>& Av = c_.own_variant().step.Av;
     for (int j = 0; j < nc_; ++j) {
-      const double kh = tyre_.kh(j, l), cv = tyre_.cv(j, l), kj = tyre_.k(j, l);
+      const double kh = tyre_.kh(j, 0), cv = tyre_.cv(j, 0), kj = tyre_.k(j, 0);
       for (int k = 0; k < nc_; ++k) {
         double a = Av[j * nc_ + k];
         if (g_.on[j] && g_.on[k]) {
@@ -496,19 +519,24 @@ class BatchRun {
         }
       }
     } else {
-      // Every lane on its own factors (the same arithmetic as the shared ones, lane by lane).
-      const std::size_t n2 = static_cast<std::size_t>(nc_) * nc_;
+      // Every lane on its own factors, all at once (the same arithmetic as the shared ones, lane
+      // by lane); a lane whose matrix is singular fails, whatever its solve gave.
+      SolveLULanes<W>(nc_, lv_.LU.data(), lv_.piv.data(), con_.P.row(0));
       for (int l = 0; l < lanes_; ++l) {
         if (!status_[l].ok) continue;
         if (!lv_.regular[l]) {
           Fail(l, "the contact-force system is singular at " + At(t));
           continue;
         }
-        const double* A = &lv_.A[l * n2];
-        const double* LU = &lv_.LU[l * n2];
-        const int* piv = &lv_.piv[static_cast<std::size_t>(l) * nc_];
-        SolveLU<1>(nc_, LU, piv, con_.P.row(0) + l, W);
-        if (unilateral_ && !ActiveSet(l, A, LU, piv))
+        if (!unilateral_) continue;
+        // The active set works on one lane's system, row-major: gathered from the lanes'.
+        const std::size_t n2 = static_cast<std::size_t>(nc_) * nc_;
+        for (std::size_t e = 0; e < n2; ++e) {
+          lv_.lane_A[e] = lv_.A[e * W + l];
+          lv_.lane_LU[e] = lv_.LU[e * W + l];
+        }
+        for (int i = 0; i < nc_; ++i) lv_.lane_piv[i] = lv_.piv[i * W + l];
+        if (!ActiveSet(l, lv_.lane_A.data(), lv_.lane_LU.data(), lv_.lane_piv.data()))
           Fail(l, "unilateral contact: the set of wheels on the road did not settle at " + At(t));
       }
     }

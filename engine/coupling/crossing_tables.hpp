@@ -97,14 +97,6 @@ struct StaticGeometry {
   std::vector<MeshPoint> mesh;
 };
 
-// Per position of the static reference (Crossing::TabulateStatics): which wheels are on the deck,
-// the flexibility between them (nc x nc), and every effect per unit force of each (no x nc).
-struct StaticTable {
-  long positions = 0;
-  std::vector<double> flex, influence;
-  std::vector<char> on;
-};
-
 // The tables of `vehicle` (the traffic's vehicles combined, vehicle_of: each contact's vehicle)
 // on `deck` for `effects`; throws ConfigError for a wheel off the deck.
 CrossingTables BuildCrossingTables(const Deck& deck, const Traffic& traffic,

@@ -17,6 +17,35 @@
 
 namespace bridgemc::internal {
 
+// y[l] = y[l] + x[l] a for l < W, multiplied and added apart (two roundings: the static
+// reference's sums, as their scalar code rounds them).
+template <int W>
+inline void MulAddRow(double a, const double* __restrict x, double* __restrict y) {
+#ifdef BRIDGEMC_AVX2
+  if constexpr (W % 4 == 0) {
+    const __m256d av = _mm256_set1_pd(a);
+    for (int v = 0; v < W; v += 4)
+      _mm256_storeu_pd(
+          y + v, _mm256_add_pd(_mm256_loadu_pd(y + v), _mm256_mul_pd(_mm256_loadu_pd(x + v), av)));
+    return;
+  }
+#endif
+  for (int l = 0; l < W; ++l) y[l] += x[l] * a;
+}
+
+// y[l] /= d[l] for l < W.
+template <int W>
+inline void DivideRowLanes(const double* __restrict d, double* __restrict y) {
+#ifdef BRIDGEMC_AVX2
+  if constexpr (W % 4 == 0) {
+    for (int v = 0; v < W; v += 4)
+      _mm256_storeu_pd(y + v, _mm256_div_pd(_mm256_loadu_pd(y + v), _mm256_loadu_pd(d + v)));
+    return;
+  }
+#endif
+  for (int l = 0; l < W; ++l) y[l] = y[l] / d[l];
+}
+
 // y[l] += a x[l] for l < W.
 template <int W>
 inline void FmaRow(double a, const double* __restrict x, double* __restrict y) {
@@ -35,22 +64,26 @@ inline void FmaRow(double a, const double* __restrict x, double* __restrict y) {
   for (int l = 0; l < W; ++l) y[l] = std::fma(a, x[l], y[l]);
 }
 
-// y[l] += a[l] x[l] for l < W: every lane its own coefficient.
-template <int W>
+// y[l] += a[l] x[l] for l < W (kMinus: y[l] -= a[l] x[l]), rounded once: every lane its own
+// coefficient.
+template <int W, bool kMinus = false>
 inline void FmaLanes(const double* __restrict a, const double* __restrict x, double* __restrict y) {
 #ifdef BRIDGEMC_AVX2
   if constexpr (W % 4 == 0) {
-    for (int v = 0; v < W; v += 4)
-      _mm256_storeu_pd(y + v, _mm256_fmadd_pd(_mm256_loadu_pd(a + v), _mm256_loadu_pd(x + v),
-                                              _mm256_loadu_pd(y + v)));
+    for (int v = 0; v < W; v += 4) {
+      const __m256d av = _mm256_loadu_pd(a + v), xv = _mm256_loadu_pd(x + v);
+      const __m256d yv = _mm256_loadu_pd(y + v);
+      _mm256_storeu_pd(y + v, kMinus ? _mm256_fnmadd_pd(av, xv, yv) : _mm256_fmadd_pd(av, xv, yv));
+    }
     return;
   }
   if constexpr (W == 2) {
-    _mm_storeu_pd(y, _mm_fmadd_pd(_mm_loadu_pd(a), _mm_loadu_pd(x), _mm_loadu_pd(y)));
+    const __m128d av = _mm_loadu_pd(a), xv = _mm_loadu_pd(x), yv = _mm_loadu_pd(y);
+    _mm_storeu_pd(y, kMinus ? _mm_fnmadd_pd(av, xv, yv) : _mm_fmadd_pd(av, xv, yv));
     return;
   }
 #endif
-  for (int l = 0; l < W; ++l) y[l] = std::fma(a[l], x[l], y[l]);
+  for (int l = 0; l < W; ++l) y[l] = std::fma(kMinus ? -a[l] : a[l], x[l], y[l]);
 }
 
 // hi[l] = max(hi[l], v[l]), lo[l] = min(lo[l], v[l]): an effect's extremes over time.

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <utility>
 
 #include "coupling/lane_ops.hpp"
@@ -59,11 +60,112 @@ inline void SolveLU(int n, const double* LU, const int* piv, double* b, int stri
   }
 }
 
+// W systems at once, one per lane, each lane with its own pivots: lane l's n x n matrix is
+// row-major with the lanes interleaved, A[(r * n + k) * W + l], its row exchanges piv[col * W + l]
+// and regular[l] (0: singular to working precision; its factors are then not to be used).
+// Lane by lane the arithmetic of FactorLU (the same pivot choice, products and multiply-adds in
+// the same order): each lane's factors are the bits FactorLU gives its matrix alone.
+template <int W>
+inline void FactorLULanes(int n, double* __restrict A, int* __restrict piv,
+                          char* __restrict regular) {
+  const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(n) * W;  // one row of every lane
+  for (int l = 0; l < W; ++l) regular[l] = 1;
+  for (int col = 0; col < n; ++col) {
+    double* d = A + col * row + col * W;
+    double best[W], p[W];  // the pivot's row as a double: a blend the vectors make
+#ifdef BRIDGEMC_AVX2
+    if constexpr (W % 4 == 0) {
+      const __m256d sign = _mm256_set1_pd(-0.0);
+      for (int v = 0; v < W; v += 4) {
+        __m256d b = _mm256_andnot_pd(sign, _mm256_loadu_pd(d + v)), q = _mm256_set1_pd(col);
+        for (int r = col + 1; r < n; ++r) {
+          const __m256d a = _mm256_andnot_pd(sign, _mm256_loadu_pd(A + r * row + col * W + v));
+          const __m256d larger = _mm256_cmp_pd(a, b, _CMP_GT_OQ);
+          b = _mm256_blendv_pd(b, a, larger);
+          q = _mm256_blendv_pd(q, _mm256_set1_pd(r), larger);
+        }
+        _mm256_storeu_pd(best + v, b);
+        _mm256_storeu_pd(p + v, q);
+      }
+    } else
+#endif
+    {
+      for (int l = 0; l < W; ++l) best[l] = std::abs(d[l]), p[l] = col;
+      for (int r = col + 1; r < n; ++r) {
+        const double* a = A + r * row + col * W;
+        for (int l = 0; l < W; ++l) {
+          const double v = std::abs(a[l]);
+          if (v > best[l]) best[l] = v, p[l] = r;
+        }
+      }
+    }
+    for (int l = 0; l < W; ++l) {
+      const int pl = static_cast<int>(p[l]);
+      piv[col * W + l] = pl;
+      if (!(best[l] > 0)) regular[l] = 0;
+      if (pl == col) continue;
+      for (int k = 0; k < n; ++k) std::swap(A[col * row + k * W + l], A[pl * row + k * W + l]);
+    }
+    const double* c = A + col * row;
+    double inv[W];
+    for (int l = 0; l < W; ++l) inv[l] = 1.0;
+    DivideRowLanes<W>(d, inv);
+    for (int r = col + 1; r < n; ++r) {
+      double* a = A + r * row;
+#ifdef BRIDGEMC_AVX2
+      if constexpr (W % 4 == 0) {
+        for (int v = 0; v < W; v += 4) {
+          const __m256d f =
+              _mm256_mul_pd(_mm256_loadu_pd(a + col * W + v), _mm256_loadu_pd(inv + v));
+          _mm256_storeu_pd(a + col * W + v, f);
+          for (int k = col + 1; k < n; ++k)
+            _mm256_storeu_pd(a + k * W + v, _mm256_fnmadd_pd(f, _mm256_loadu_pd(c + k * W + v),
+                                                             _mm256_loadu_pd(a + k * W + v)));
+        }
+        continue;
+      }
+#endif
+      for (int l = 0; l < W; ++l) {
+        const double f = a[col * W + l] * inv[l];
+        a[col * W + l] = f;
+        for (int k = col + 1; k < n; ++k) a[k * W + l] = std::fma(-f, c[k * W + l], a[k * W + l]);
+      }
+    }
+  }
+}
+
+// Solves with FactorLULanes' factors, lane l's right-hand side in b[i * W + l]: lane by lane
+// the arithmetic of SolveLU<1> on that lane's factors.
+template <int W>
+inline void SolveLULanes(int n, const double* __restrict LU, const int* __restrict piv,
+                         double* __restrict b) {
+  const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(n) * W;
+  for (int l = 0; l < W; ++l) {
+    for (int i = 0; i < n; ++i) {
+      const int p = piv[i * W + l];
+      if (p != i) std::swap(b[i * W + l], b[p * W + l]);
+    }
+  }
+  for (int i = 1; i < n; ++i) {
+    const double* a = LU + i * row;
+    for (int k = 0; k < i; ++k) FmaLanes<W, true>(a + k * W, b + k * W, b + i * W);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const double* a = LU + i * row;
+    for (int k = i + 1; k < n; ++k) FmaLanes<W, true>(a + k * W, b + k * W, b + i * W);
+    DivideRowLanes<W>(a + i * W, b + i * W);
+  }
+}
+
+// The largest system SolveSmall solves.
+inline constexpr int kMaxSmallSystem = 64;
+
 // Solves A x = b for n x n row-major A (FactorLU, then SolveLU); b is overwritten with x, A with
-// its factors. Returns false if A is singular to working precision. n <= 64.
+// its factors. Returns false if A is singular to working precision or n > kMaxSmallSystem (b
+// is then left as it was).
 inline bool SolveSmall(int n, double* A, double* b) {
-  int piv[64];
-  if (n > 64 || !FactorLU(n, A, piv)) return false;
+  int piv[kMaxSmallSystem];
+  if (n > kMaxSmallSystem || !FactorLU(n, A, piv)) return false;
   SolveLU<1>(n, A, piv, b, 1);
   return true;
 }

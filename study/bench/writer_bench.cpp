@@ -117,7 +117,7 @@ WriterBenchResult MeasureWriter(const WriterBenchOptions& options) {
     std::vector<CellStopper> stoppers;
     for (int c = 0; c < cells; ++c)
       stoppers.emplace_back(StoppingRule{}, static_cast<int>(per_cell), effects);
-    ResultWriter writer(*store, config, std::move(stoppers), [](long) {});
+    ResultWriter writer(*store, config, std::move(stoppers), [](long, long) {});
     writer.Start();
     const auto t0 = std::chrono::steady_clock::now();
     const long total = per_cell * cells;

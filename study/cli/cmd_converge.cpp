@@ -1,4 +1,5 @@
 // bridgemc converge CONFIG [overrides] [--roads N] [--effects L,...] [--json]
+// bridgemc converge STUDY.json [--roads N] [--effects L,...] [--ci95-half-width H] [--p95-width W]
 //
 // The convergence check of a case's settings, as a command: the case at its settings (chosen
 // from its DAF tolerance, or stated) and three times refined, one setting at a time (modes to
@@ -7,7 +8,9 @@
 // 1 / sqrt(2) the size), each on the same N random roads
 // (paired: the road's draw is common, so the change is the settings' alone). Per effect and
 // refinement: the mean change of the DAF with its 95 % interval over the roads and the largest
-// change, and whether the settings are within the case's tolerance (accuracy.hpp).
+// change, and whether the settings are within the case's tolerance (accuracy.hpp). On a study:
+// every cell on its own first samples (ReplaySample: the study's bits), the same refinements of
+// the study's settings, and the samples each cell needs for its intervals (daf_statistics.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,11 +19,15 @@
 #include <stdexcept>
 
 #include "bridgemc/case_runner.hpp"
+#include "bridgemc/json_reader.hpp"
 #include "bridgemc/limits.hpp"
 #include "bridgemc/validation.hpp"
 #include "cli_common.hpp"
 #include "daf_statistics.hpp"
 #include "run_overrides.hpp"
+#include "sample_worker.hpp"
+#include "study_config.hpp"
+#include "study_plan.hpp"
 
 namespace bridgemc::cli {
 
@@ -44,36 +51,53 @@ std::vector<double> Dafs(const CaseRunner& runner, const Crossing& crossing, dou
   return dafs;
 }
 
-}  // namespace
+// The effects' labels, and which of them --effects shows (all without it).
+std::vector<std::string> Labels(const CaseConfig& config) {
+  std::vector<std::string> labels;
+  for (const EffectConfig& e : config.effects) labels.push_back(e.label);
+  return labels;
+}
 
-int RunConverge(const std::vector<std::string>& args) {
-  po::options_description o("converge options");
-  o.add_options()("config", po::value<std::string>()->required(), "case configuration (JSON)")(
-      "roads", po::value<int>()->default_value(8),
-      "random roads, common to every setting (2..200)")(
-      "effects", po::value<std::string>(), "effect labels to show, comma-separated (default: all)")(
-      "json", "print one JSON object instead of a table");
-  AddModeOptions(&o);
-  AddRunOptions(&o);
-  po::positional_options_description pos;
-  pos.add("config", 1);
-  po::variables_map vm;
-  const char* usage =
-      "bridgemc converge CONFIG [--roads N] [--effects L,...] [--json]\n"
-      "  [the overrides of simulate: --speed, --road-class, --modes, --dt, ...]";
-  if (!Parse(args, o, pos, usage, &vm)) return kOk;
+std::vector<char> Shown(const po::variables_map& vm, const std::vector<std::string>& labels) {
+  std::vector<char> shown(labels.size(), 1);
+  if (!vm.count("effects")) return shown;
+  std::fill(shown.begin(), shown.end(), 0);
+  const std::string given = vm["effects"].as<std::string>();
+  std::stringstream list(given);
+  if (given.empty() || given.back() == ',')
+    throw UsageError("--effects: give effect labels separated by commas, got \"" + given + "\"");
+  for (std::string label; std::getline(list, label, ',');) {
+    if (label.empty()) throw UsageError("--effects: an empty label in \"" + given + "\"");
+    const auto it = std::find(labels.begin(), labels.end(), label);
+    if (it == labels.end()) throw UsageError("--effects: the case has no effect \"" + label + "\"");
+    shown[static_cast<std::size_t>(it - labels.begin())] = 1;
+  }
+  return shown;
+}
 
-  RunChoice choice;
-  const CaseConfig config = LoadRunCase(vm, &choice);
-  const int roads = vm["roads"].as<int>();
-  if (roads < 2 || roads > 200)
-    throw UsageError("--roads: must be 2 .. 200, got " + std::to_string(roads));
-  const double A_r = config.road.EffectiveAr();
-  if (!(A_r > 0) && !config.road.measured())
-    std::cerr << "bridgemc converge: note: a smooth road is one road: the roads are all alike\n";
+// One effect's DAF changes over the roads: their mean with its 95 % interval (Student's t; 0 for
+// one road, which is then all there is) and the largest |change|.
+Json ChangeJson(const std::vector<double>& d) {
+  const long n = static_cast<long>(d.size());
+  double mean = 0, worst = 0;
+  for (double x : d) mean += x, worst = std::max(worst, std::abs(x));
+  mean /= static_cast<double>(n);
+  double var = 0;
+  for (double x : d) var += (x - mean) * (x - mean);
+  const double half =
+      n > 1 ? study::StudentT975(n - 1) * std::sqrt(var / static_cast<double>((n - 1) * n)) : 0.0;
+  return {{"mean_change", mean}, {"ci95_half_width", half}, {"max_abs_change", worst}};
+}
+// How far the refinement may move the DAF: |mean| + its half-width.
+double Reach(const Json& change) {
+  return std::abs(change["mean_change"].get<double>()) + change["ci95_half_width"].get<double>();
+}
 
-  const CaseRunner base(config);
-  PrintWarnings("converge", base.warnings());
+// The three refinements of a runner's settings, one setting at a time: modes to 1.5 times as
+// high, half the step, and the static resolution (twice the static basis's elements across,
+// ten more Legendre terms where they are stated, or finite elements 1 / sqrt(2) the size).
+std::vector<Refinement> Refine(const CaseRunner& base) {
+  const CaseConfig& config = base.config();
   const int kept = base.modes()->count();
   const double kept_hz = base.modes()->frequencies_hz()(kept - 1);
   std::vector<Refinement> refined(3);
@@ -107,6 +131,210 @@ int RunConverge(const std::vector<std::string>& args) {
     refined[2].what = std::to_string(elements) + " static elements";
   }
 
+  return refined;
+}
+
+// A study file (its JSON has a grid or a sample budget), not a case.
+bool IsStudyFile(const std::string& file) {
+  const Json j = ReadJsonFile(file);
+  return j.is_object() && (j.contains("grid") || j.contains("samples_per_cell"));
+}
+
+// A target given on the command line, or the study's stopping rule's, or a default.
+double Target(const po::variables_map& vm, const char* option, double stopping, double fallback) {
+  const double t = vm.count(option) ? vm[option].as<double>() : stopping > 0 ? stopping : fallback;
+  if (!std::isfinite(t) || !(t > 0))
+    throw UsageError(std::string("--") + option + ": must be > 0, got " + Num(t));
+  return t;
+}
+
+// converge STUDY: each cell's first samples (the study's own roads, vehicles and speeds: what
+// `study run` stores for them, bit for bit) at the study's settings and refined, and the samples
+// each cell needs for its intervals, estimated from those first samples.
+int ConvergeStudy(const po::variables_map& vm) {
+  const std::string file = vm["config"].as<std::string>();
+  for (const auto& [name, value] : vm) {
+    if (value.defaulted() || name == "config" || name == "roads" || name == "effects" ||
+        name == "json" || name == "ci95-half-width" || name == "p95-width")
+      continue;
+    throw UsageError("--" + name + ": a case's override; " + file +
+                     " is a study, whose cells set their own (edit the study file)");
+  }
+  const int roads = vm["roads"].as<int>();
+  if (roads < 2 || roads > 200)
+    throw UsageError("--roads: must be 2 .. 200, got " + std::to_string(roads));
+  Json resolved;
+  const study::StudyConfig config = study::LoadStudyConfig(file, &resolved);
+  const double half_target = Target(vm, "ci95-half-width", config.stopping.ci95_half_width, 0.005);
+  const double width_target = Target(vm, "p95-width", config.stopping.p95_ci_width, 0.02);
+  const study::StudyPlan plan(config);
+  PrintWarnings("converge", plan.warnings());
+  const CaseRunner& base = plan.runner();
+  const int kept = base.modes()->count();
+  const double kept_hz = base.modes()->frequencies_hz()(kept - 1);
+  const std::vector<Refinement> refined = Refine(base);
+  std::vector<study::StudyConfig> configs;
+  std::vector<std::unique_ptr<study::StudyPlan>> plans;
+  for (const Refinement& r : refined) {
+    configs.push_back(config);
+    configs.back().base = r.config;
+    plans.push_back(std::make_unique<study::StudyPlan>(configs.back()));
+  }
+  const std::vector<std::string> labels = Labels(base.config());
+  const std::vector<char> shown = Shown(vm, labels);
+  const std::size_t ne = labels.size();
+  auto dafs_of = [&](const study::StudyConfig& c, const study::StudyPlan& p, int cell, int k) {
+    const study::ReplayedSample r = study::ReplaySample(c, p, p.cells()[cell], k);
+    if (!r.run.ok)
+      throw std::runtime_error("cell " + std::to_string(cell) + ", sample " + std::to_string(k) +
+                               ": the run failed: " + r.run.error);
+    std::vector<double> d;
+    for (const EffectResult& e : r.run.effects) d.push_back(e.daf);
+    return d;
+  };
+
+  Json out;
+  out["settings"] = SettingsJson(base.accuracy(), kept, kept_hz, base.config().solver.dt);
+  out["refinements"] = Json::array();
+  for (const Refinement& r : refined)
+    out["refinements"].push_back({{"name", r.name}, {"what", r.what}});
+  out["targets"] = {{"ci95_half_width", half_target}, {"p95_ci_width", width_target}};
+  out["cells"] = Json::array();
+  const double tolerance = config.accuracy.daf_tolerance;
+  bool within = true;
+  for (const study::Cell& cell : plan.cells()) {
+    // A smooth road's cell is one deterministic run (CellBudget): one sample is all of it.
+    const int n = std::min(roads, study::CellBudget(config, cell));
+    std::vector<std::vector<double>> daf(ne);
+    std::vector<std::vector<std::vector<double>>> change(refined.size(),
+                                                         std::vector<std::vector<double>>(ne));
+    for (int k = 0; k < n; ++k) {
+      const std::vector<double> at = dafs_of(config, plan, cell.index, k);
+      for (std::size_t e = 0; e < ne; ++e) daf[e].push_back(at[e]);
+      for (std::size_t r = 0; r < refined.size(); ++r) {
+        const std::vector<double> fine = dafs_of(configs[r], *plans[r], cell.index, k);
+        for (std::size_t e = 0; e < ne; ++e) change[r][e].push_back(fine[e] / at[e] - 1);
+      }
+    }
+    Json c = {{"cell", cell.index},
+              {"road", cell.road_label},
+              {"speed_kmh", cell.speed_kmh},
+              {"load_path", cell.load_path},
+              {"vehicle_mass_kg", cell.vehicle_mass_kg},
+              {"traffic", cell.traffic_label},
+              {"samples", n}};
+    c["effects"] = Json::array();
+    long need_mean = n < 2 ? 1 : 0, need_p95 = n < 2 ? 1 : 0;
+    for (std::size_t e = 0; e < ne; ++e) {
+      if (!shown[e]) continue;
+      const study::DafSummary s = study::Summarise(daf[e]);
+      Json row = {{"effect", labels[e]}, {"mean_daf", s.mean}};
+      for (std::size_t r = 0; r < refined.size(); ++r) {
+        row[refined[r].name] = ChangeJson(change[r][e]);
+        within = within && Reach(row[refined[r].name]) <= tolerance;
+      }
+      if (n >= 2) {
+        // The Gumbel's scale by maximum likelihood where the pilot allows a fit, else by its
+        // moments (scale = std sqrt(6) / pi).
+        const study::GumbelFit g = study::FitGumbel(daf[e]);
+        const double scale = std::isfinite(g.scale) ? g.scale : s.std * std::sqrt(6.0) / M_PI;
+        row["std_daf"] = s.std;
+        row["gumbel_scale"] = scale;
+        row["samples_for_mean"] = study::SamplesForMeanInterval(s.std, half_target);
+        row["samples_for_p95"] =
+            study::SamplesForP95Interval(scale, width_target, study::MinSamplesForP95Interval());
+        need_mean = std::max(need_mean, row["samples_for_mean"].get<long>());
+        need_p95 = std::max(need_p95, row["samples_for_p95"].get<long>());
+      }
+      c["effects"].push_back(row);
+    }
+    c["samples_for_mean"] = need_mean;
+    c["samples_for_p95"] = need_p95;
+    out["cells"].push_back(c);
+  }
+  out["within_tolerance"] = within;
+  if (vm.count("json")) {
+    PrintJson(out);
+    return within ? kOk : kFailed;
+  }
+  std::printf("%s\n",
+              DescribeSettings(base.accuracy(), kept, kept_hz, base.config().solver.dt).c_str());
+  std::printf(
+      "DAF change of each cell's first samples when refined (the effect that moves most: mean "
+      "+- 95 %% interval), and the samples a cell needs (from those samples' spread, a Gumbel "
+      "law's at the p95) for its mean's +- %s and its p95 interval %s wide:\n",
+      Num(half_target).c_str(), Num(width_target).c_str());
+  std::printf("  %-4s %-12s %-9s %-14s", "cell", "road", "km/h", "path");
+  for (const Refinement& r : refined) std::printf("  %-32s", r.what.c_str());
+  std::printf("  %s\n", "samples: mean / p95");
+  for (const Json& c : out["cells"]) {
+    std::printf("  %-4d %-12s %-9s %-14s", c["cell"].get<int>(),
+                c["road"].get<std::string>().c_str(), Num(c["speed_kmh"].get<double>()).c_str(),
+                c["load_path"].get<std::string>().c_str());
+    for (const Refinement& r : refined) {
+      const Json* worst = nullptr;
+      for (const Json& row : c["effects"])
+        if (!worst || Reach(row[r.name]) > Reach((*worst)[r.name])) worst = &row;
+      char text[96] = "";
+      if (worst) {
+        const Json& w = (*worst)[r.name];
+        std::snprintf(text, sizeof text, "%+.3f %% +- %.3f (%s)",
+                      100 * w["mean_change"].get<double>(),
+                      100 * w["ci95_half_width"].get<double>(),
+                      (*worst)["effect"].get<std::string>().c_str());
+      }
+      std::printf("  %-32s", text);
+    }
+    std::printf("  %ld / %ld (%d run)\n", c["samples_for_mean"].get<long>(),
+                c["samples_for_p95"].get<long>(), c["samples"].get<int>());
+  }
+  std::printf("%s the %s DAF tolerance\n", within ? "within" : "NOT within",
+              (Num(100 * tolerance) + " %").c_str());
+  return within ? kOk : kFailed;
+}
+
+}  // namespace
+
+int RunConverge(const std::vector<std::string>& args) {
+  po::options_description o("converge options");
+  o.add_options()("config", po::value<std::string>()->required(),
+                  "case or study configuration (JSON)")(
+      "roads", po::value<int>()->default_value(8),
+      "random roads, common to every setting (2..200); a study: its cells' first samples")(
+      "effects", po::value<std::string>(), "effect labels to show, comma-separated (default: all)")(
+      "ci95-half-width", po::value<double>(),
+      "a study: the mean's 95 % half-width the samples are counted for (default: the study's "
+      "stopping rule, else 0.005)")(
+      "p95-width", po::value<double>(),
+      "a study: the p95 interval's width the samples are counted for (default: the study's "
+      "stopping rule, else 0.02)")("json", "print one JSON object instead of a table");
+  po::variables_map vm;
+  const char* usage =
+      "bridgemc converge CONFIG|STUDY [--roads N] [--effects L,...] [--json]\n"
+      "  [a case: the overrides of simulate: --speed, --road-class, --modes, --dt, ...]\n"
+      "  [a study: --ci95-half-width H, --p95-width W]";
+  if (!ParseRunCommand(args, &o, usage, &vm)) return kOk;
+  if (IsStudyFile(vm["config"].as<std::string>())) return ConvergeStudy(vm);
+  for (const char* study_only : {"ci95-half-width", "p95-width"})
+    if (vm.count(study_only))
+      throw UsageError(std::string("--") + study_only + ": a study's option; " +
+                       vm["config"].as<std::string>() + " is a case");
+
+  RunChoice choice;
+  const CaseConfig config = LoadRunCase(vm, &choice);
+  const int roads = vm["roads"].as<int>();
+  if (roads < 2 || roads > 200)
+    throw UsageError("--roads: must be 2 .. 200, got " + std::to_string(roads));
+  const double A_r = config.road.EffectiveAr();
+  if (!(A_r > 0) && !config.road.measured())
+    std::cerr << "bridgemc converge: note: a smooth road is one road: the roads are all alike\n";
+
+  const CaseRunner base(config);
+  PrintWarnings("converge", base.warnings());
+  const int kept = base.modes()->count();
+  const double kept_hz = base.modes()->frequencies_hz()(kept - 1);
+  const std::vector<Refinement> refined = Refine(base);
+
   const auto crossing = base.MakeCrossingFor(choice.mass, choice.path_y, config.run.speed_kmh);
   std::vector<std::unique_ptr<CaseRunner>> runners;
   std::vector<std::shared_ptr<Crossing>> crossings;
@@ -117,23 +345,8 @@ int RunConverge(const std::vector<std::string>& args) {
     crossings.push_back(
         runners.back()->MakeCrossingFor(choice.mass, choice.path_y, config.run.speed_kmh));
   }
-  std::vector<std::string> labels;
-  for (const EffectConfig& e : base.config().effects) labels.push_back(e.label);
-  std::vector<char> shown(labels.size(), 1);
-  if (vm.count("effects")) {
-    std::fill(shown.begin(), shown.end(), 0);
-    std::stringstream list(vm["effects"].as<std::string>());
-    const std::string given = vm["effects"].as<std::string>();
-    if (given.empty() || given.back() == ',')
-      throw UsageError("--effects: give effect labels separated by commas, got \"" + given + "\"");
-    for (std::string label; std::getline(list, label, ',');) {
-      if (label.empty()) throw UsageError("--effects: an empty label in \"" + given + "\"");
-      const auto it = std::find(labels.begin(), labels.end(), label);
-      if (it == labels.end())
-        throw UsageError("--effects: the case has no effect \"" + label + "\"");
-      shown[static_cast<std::size_t>(it - labels.begin())] = 1;
-    }
-  }
+  const std::vector<std::string> labels = Labels(base.config());
+  const std::vector<char> shown = Shown(vm, labels);
   // change[r][e][road] = DAF refined / DAF - 1.
   const std::size_t ne = labels.size();
   std::vector<std::vector<std::vector<double>>> change(refined.size(),
@@ -162,16 +375,8 @@ int RunConverge(const std::vector<std::string>& args) {
     if (!shown[e]) continue;
     Json row = {{"effect", labels[e]}};
     for (std::size_t r = 0; r < refined.size(); ++r) {
-      const std::vector<double>& d = change[r][e];
-      double mean = 0, worst = 0;
-      for (double x : d) mean += x, worst = std::max(worst, std::abs(x));
-      mean /= roads;
-      double var = 0;
-      for (double x : d) var += (x - mean) * (x - mean);
-      const double half = study::StudentT975(roads - 1) * std::sqrt(var / (roads - 1) / roads);
-      row[refined[r].name] = {
-          {"mean_change", mean}, {"ci95_half_width", half}, {"max_abs_change", worst}};
-      within = within && std::abs(mean) + half <= tolerance;
+      row[refined[r].name] = ChangeJson(change[r][e]);
+      within = within && Reach(row[refined[r].name]) <= tolerance;
     }
     out["effects"].push_back(row);
   }

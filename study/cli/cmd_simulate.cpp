@@ -15,10 +15,6 @@ int RunSimulate(const std::vector<std::string>& args) {
   o.add_options()("config", po::value<std::string>()->required(), "case configuration (JSON)")(
       "json", "print one JSON object instead of tables")("history", po::value<std::string>(),
                                                          "write the time history to FILE.csv");
-  AddModeOptions(&o);
-  AddRunOptions(&o);
-  po::positional_options_description pos;
-  pos.add("config", 1);
   po::variables_map vm;
   const char* usage =
       "bridgemc simulate CONFIG [--speed KMH] [--path Y_M | --load-case K] [--modes N | --fmax "
@@ -27,7 +23,7 @@ int RunSimulate(const std::vector<std::string>& args) {
       "FILE]\n"
       "  [--terms N] [--coupling iterative|direct] [--contact linear|unilateral] [--patch M]\n"
       "  [--json] [--history FILE.csv]";
-  if (!Parse(args, o, pos, usage, &vm)) return kOk;
+  if (!ParseRunCommand(args, &o, usage, &vm)) return kOk;
 
   RunChoice choice;
   const CaseConfig config = LoadRunCase(vm, &choice);

@@ -7,6 +7,15 @@
 
 namespace bridgemc::cli {
 
+bool ParseRunCommand(const std::vector<std::string>& args, po::options_description* o,
+                     const std::string& usage, po::variables_map* vm) {
+  AddModeOptions(o);
+  AddRunOptions(o);
+  po::positional_options_description pos;
+  pos.add("config", 1);
+  return Parse(args, *o, pos, usage, vm);
+}
+
 void AddRunOptions(po::options_description* o) {
   o->add_options()("speed", po::value<double>(), "vehicle speed (km/h)")(
       "path", po::value<double>(), "load path: the vehicle centreline at y (m)")(

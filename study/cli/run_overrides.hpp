@@ -12,6 +12,10 @@ struct RunChoice {
 };
 
 void AddRunOptions(po::options_description* o);
+// Parses a command that runs a case (simulate, converge): its own options `o`, the mode and run
+// options added to them, CONFIG the positional argument. False when help was printed.
+bool ParseRunCommand(const std::vector<std::string>& args, po::options_description* o,
+                     const std::string& usage, po::variables_map* vm);
 // A seed given on the command line: digits only, 0 .. 2^64 - 1; anything else is a UsageError.
 std::uint64_t ParseSeed(const std::string& text, const std::string& option);
 // Applies the overrides to `config` (validating each, naming the option) and resolves the path.

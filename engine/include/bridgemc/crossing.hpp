@@ -63,9 +63,10 @@ namespace bridgemc {
 namespace internal {
 struct CrossingTables;  // coupling/crossing_tables.hpp
 struct StaticGeometry;
-struct StaticTable;
-class BatchWorkspace;  // coupling/batch_workspace.hpp
-class RoadBatch;       // road/road_batch.hpp
+struct StaticTable;         // coupling/static_table.hpp
+struct ReferencePositions;  // coupling/static_table.hpp
+class BatchWorkspace;       // coupling/batch_workspace.hpp
+class RoadBatch;            // road/road_batch.hpp
 }  // namespace internal
 
 // The quasi-static reference: the vehicle at rest on the flexible deck at each position, on a
@@ -162,6 +163,12 @@ class Crossing {
   // layout of the traffic's (the same DOFs, wheels, axle positions and track widths: ConfigError
   // otherwise). Its static reference is computed as the crossing's is.
   VehicleVariant MakeVariant(const std::vector<VehicleModel>& vehicles) const;
+  // The same for several sets at once (a batch's drawn vehicles): variants[i] of *sets[i], the
+  // bits MakeVariant gives it alone, their static references computed together (with
+  // TabulateStatics' table: one pass over it, eight variants to a SIMD batch); errors[i] the
+  // ConfigError's message where set i makes no variant, "" where it does.
+  void MakeVariants(std::span<const std::vector<VehicleModel>* const> sets,
+                    std::span<VehicleVariant> variants, std::span<std::string> errors) const;
   // Tabulates what the static reference of every variant shares (per position: the wheels'
   // flexibilities and the effects per unit wheel force), so that MakeVariant solves one small
   // system per position instead of evaluating the deck there: 25x faster for the paper's truck.
@@ -208,23 +215,24 @@ class Crossing {
   void CollectResults(const internal::BatchWorkspace& ws, long steps, int width, double wall_s,
                       std::span<const VehicleVariant* const> variants,
                       std::span<RunSummary> out) const;
-  // The vehicle side of `vehicle` (the traffic's vehicles combined), static reference included
-  // (`tabulated`: from TabulateStatics' table).
-  VehicleVariant BuildVariant(const VehicleModel& vehicle, bool tabulated = false) const;
-  void ComputeStaticReference(VehicleVariant* variant, bool tabulated) const;
-  // The leader positions of the static reference: from *begin to *end in solver.static_step,
-  // the last clamped to *end; returns their count less one (the reference and its table share
-  // them).
-  long StaticPositions(double* begin, double* end) const;
+  // The vehicle side of `vehicle` (the traffic's vehicles combined) but its static reference;
+  // the same for the traffic's vehicles replaced by `vehicles`, checked to keep the layout.
+  VehicleVariant BuildVariant(const VehicleModel& vehicle) const;
+  VehicleVariant VariantSteps(const std::vector<VehicleModel>& vehicles) const;
+  // A variant's static reference position by position (StaticEffects; from TabulateStatics'
+  // table: static_table.hpp); ConfigError unless every effect's reference (and the deck's
+  // scale) is positive and finite.
+  void StaticReferenceDirect(VehicleVariant* variant) const;
+  void CheckStaticReference(const StaticReference& ref) const;
+  // The leader positions of the static reference (the reference and its table share them):
+  // begin + i solver.static_step, the last clamped to the end.
+  internal::ReferencePositions StaticPositions() const;
   // The quasi-static problem at one leader position, in three parts: where the wheels stand and
   // their mode values; the full static flexibility between wheels j and k there; every effect
   // for wheel forces P (linear in P).
   void StaticGeometryAt(double front_x, internal::StaticGeometry* geo) const;
   double StaticFlexibility(const internal::StaticGeometry& geo, int j, int k) const;
   void StaticValues(const internal::StaticGeometry& geo, const double* P, double* w_points) const;
-  // Position i of the reference from the table.
-  void StaticFromTable(const VehicleVariant& variant, long i, double* w_points, double* w_contacts,
-                       std::vector<double>* scratch) const;
   // Per position of the static reference: which wheels are on the deck, the flexibility between
   // them and every effect per unit force of each (TabulateStatics).
   std::shared_ptr<const internal::StaticTable> static_table_;
