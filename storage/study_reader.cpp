@@ -169,7 +169,8 @@ std::optional<SampleRecord> StudyReader::LoadSample(int cell_index, int sample_i
 }
 
 void StudyReader::ForEachCellSamples(
-    const std::function<void(int, const std::vector<StoredSample>&)>& visit) {
+    const std::function<void(int, const std::vector<StoredSample>&)>& visit,
+    std::optional<int> only) {
   // One ordered pass, a row per sample and part of its results: a failed sample has none and
   // comes back as a single row. Every row is checked: an edited file must be refused here, not
   // crash the runner later. One cell's samples are held at a time, handed over when the next
@@ -179,8 +180,10 @@ void StudyReader::ForEachCellSamples(
       "SELECT c.cell_index, s.sample_index, s.status, r.part" +
       ResultColumnList(c_.effect_count(), "r.", /*daf_only=*/true) +
       " FROM samples s JOIN cells c ON c.id = s.cell_id LEFT JOIN sample_results r ON "
-      "r.sample_id = s.id WHERE c.study_id = ? ORDER BY c.cell_index, s.sample_index, r.part");
+      "r.sample_id = s.id WHERE c.study_id = ?" +
+      (only ? " AND c.cell_index = ?" : "") + " ORDER BY c.cell_index, s.sample_index, r.part");
   s.Bind(1, c_.study_id);
+  if (only) s.Bind(2, *only);
   std::vector<StoredSample> cell;  // the current cell's samples
   const std::size_t np = c_.effect_id.size();
   const PackedLayout layout(c_.effect_count());

@@ -33,7 +33,9 @@ class StudyReader {
   // Every stored sample, cell by cell in cell_index order (cells without samples skipped), each
   // cell's in sample_index order: one cell is in memory at a time (a study of 10^6 samples holds
   // one cell's, not the study's). Throws SqliteError (SQLITE_CORRUPT) on a damaged row.
-  void ForEachCellSamples(const std::function<void(int, const std::vector<StoredSample>&)>& visit);
+  // With `only`, that cell's alone (through the samples' index on their cell).
+  void ForEachCellSamples(const std::function<void(int, const std::vector<StoredSample>&)>& visit,
+                          std::optional<int> only = std::nullopt);
   // One stored sample as its record (effects in effect order, drawn parameters in parameter
   // order; wall_s as stored), or nothing if the file does not hold it.
   std::optional<SampleRecord> LoadSample(int cell_index, int sample_index);

@@ -158,14 +158,20 @@ void StudyWriter::CommitBatch(const std::vector<SampleRecord>& samples,
   c_.samples_done = done;
 }
 
-void StudyWriter::ReplaceStatistics(const std::vector<StatsRow>& rows) {
+void StudyWriter::ReplaceStatistics(const std::vector<StatsRow>& rows,
+                                    const std::vector<int>* cells) {
   Transaction tx(c_.db);
-  c_.db
-      .Prepare(
-          "DELETE FROM cell_effect_stats WHERE cell_id IN (SELECT id FROM cells WHERE study_id = "
-          "?)")
-      .Bind(1, c_.study_id)
-      .Run();
+  if (cells) {
+    Statement del = c_.db.Prepare("DELETE FROM cell_effect_stats WHERE cell_id = ?");
+    for (int cell : *cells) del.Bind(1, c_.cell_id.at(cell)).Run();
+  } else {
+    c_.db
+        .Prepare(
+            "DELETE FROM cell_effect_stats WHERE cell_id IN (SELECT id FROM cells WHERE study_id "
+            "= ?)")
+        .Bind(1, c_.study_id)
+        .Run();
+  }
   std::string columns = "cell_id, effect_id, n", values = "?, ?, ?";
   for (const DafStatisticField& f : kDafStatisticFields) {
     columns += ", ";

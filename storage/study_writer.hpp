@@ -33,8 +33,9 @@ class StudyWriter {
   };
   void CommitBatch(const std::vector<SampleRecord>& samples, const std::vector<StopDecision>& stops,
                    const StateChange* change = nullptr);
-  // Replaces cell_effect_stats in one transaction.
-  void ReplaceStatistics(const std::vector<StatsRow>& rows);
+  // Replaces cell_effect_stats in one transaction: all of it, or (`cells`) those cells' rows.
+  void ReplaceStatistics(const std::vector<StatsRow>& rows,
+                         const std::vector<int>* cells = nullptr);
 
  private:
   // The statements of CommitBatch, prepared once (the results' insert has 2 + 5 K parameters).

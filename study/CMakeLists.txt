@@ -18,6 +18,7 @@ add_library(bridgemc_study STATIC
   wire_format.cpp
   study_plan.cpp
   study_runner.cpp
+  cell_statistics.cpp
   study_service.cpp
   study_verify.cpp
 )

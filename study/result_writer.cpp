@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "cell_statistics.hpp"
+
 namespace bridgemc::study {
 
 ResultWriter::ResultWriter(storage::StudyStore& store, const WriterConfig& config,
@@ -16,6 +18,10 @@ ResultWriter::ResultWriter(storage::StudyStore& store, const WriterConfig& confi
       capacity_(std::max<std::size_t>(
           kQueueCapacity, 2 * static_cast<std::size_t>(std::max(1, config.batch_samples)))) {
   for (std::size_t c = 0; c < stoppers_.size(); ++c) n_used_[c].store(stoppers_[c].n_used());
+  closed_.assign(stoppers_.size(), 0);
+  written_.assign(stoppers_.size(), 0);
+  for (std::size_t c = 0; c < stoppers_.size(); ++c)
+    closed_[c] = stoppers_[c].stopped() || stoppers_[c].prefix() >= stoppers_[c].budget();
 }
 
 ResultWriter::~ResultWriter() {
@@ -116,7 +122,9 @@ void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch,
   }
   std::vector<storage::SampleRecord> kept;
   kept.reserve(batch->size());
+  std::vector<int> touched;
   for (auto& r : *batch) {
+    if (touched.empty() || touched.back() != r.cell_index) touched.push_back(r.cell_index);
     if (stoppers_[r.cell_index].Needs(r.sample_index)) kept.push_back(std::move(r));
   }
   try {
@@ -134,6 +142,35 @@ void ResultWriter::CommitPending(std::vector<storage::SampleRecord>* batch,
     return;
   }
   for (const auto& s : stops) n_used_[s.cell_index].store(s.n_used);
+  WriteClosedCells(touched);
+}
+
+void ResultWriter::WriteClosedCells(const std::vector<int>& touched) {
+  std::vector<int> closing;
+  for (int c : touched) {
+    const CellStopper& s = stoppers_[c];
+    if (closed_[c] || !(s.stopped() || s.prefix() >= s.budget())) continue;
+    closed_[c] = 1;
+    if (std::find(closing.begin(), closing.end(), c) == closing.end()) closing.push_back(c);
+  }
+  if (closing.empty()) return;
+  std::sort(closing.begin(), closing.end());
+  try {
+    store_.writer().ReplaceStatistics(ComputeStatistics(store_, &closing), &closing);
+  } catch (const storage::SqliteError& e) {
+    storage_condition_ = e.disk_full() || e.read_only() || e.io_error();
+    error_ = e.what();
+    failed_ = true;
+    return;
+  }
+  for (int c : closing) written_[c] = 1;
+}
+
+std::vector<int> ResultWriter::cells_with_statistics() const {
+  std::vector<int> cells;
+  for (std::size_t c = 0; c < written_.size(); ++c)
+    if (written_[c]) cells.push_back(static_cast<int>(c));
+  return cells;
 }
 
 }  // namespace bridgemc::study

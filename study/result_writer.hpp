@@ -57,15 +57,23 @@ class ResultWriter {
   const std::string& error() const { return error_; }  // valid once failed() and Finish()
   bool disk_full_or_read_only() const { return storage_condition_; }
   long submitted() const { return submitted_.load(); }
+  // The cells whose statistics this writer wrote as they closed (valid once Finish()): the end
+  // of the run computes the others' (cell_statistics.hpp).
+  std::vector<int> cells_with_statistics() const;
 
  private:
   void Loop();
   void CommitPending(std::vector<storage::SampleRecord>* batch,
                      const storage::StudyWriter::StateChange* change = nullptr);
+  // The statistics of the cells the last commit closed, so that daf_stats shows a cell while
+  // the study runs (a failure here is the file's, like a commit's).
+  void WriteClosedCells(const std::vector<int>& touched);
 
   storage::StudyStore& store_;
   WriterConfig config_;
   std::vector<CellStopper> stoppers_;           // writer thread only
+  std::vector<char> closed_;                    // per cell: closed (stopped or budget full)
+  std::vector<char> written_;                   // per cell: its statistics written by this run
   std::unique_ptr<std::atomic<int>[]> n_used_;  // per cell: -1 open, else n_used
   std::function<void(long, long)> on_tick_;
 

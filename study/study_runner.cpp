@@ -8,6 +8,7 @@
 
 #include "bridgemc/case_runner.hpp"
 #include "bridgemc/config_error.hpp"
+#include "cell_statistics.hpp"
 #include "daf_statistics.hpp"
 #include "interrupt.hpp"
 #include "lifecycle.hpp"
@@ -63,44 +64,6 @@ storage::NewStudy DescribeNewStudy(const StudyConfig& config,
   for (std::size_t i = 0; i < names.size(); ++i)
     s.parameters.push_back({0, static_cast<int>(i), names[i].name, names[i].unit});
   return s;
-}
-
-std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store) {
-  const std::size_t np = store.reader().Effects().size();
-  const auto cells = store.reader().Cells();
-  auto row = [&](int cell_index, std::size_t p, const std::vector<double>& values) {
-    storage::StatsRow r;
-    static_cast<storage::DafStatistics&>(r) = Summarise(values);
-    r.cell_index = cell_index;
-    r.effect_index = static_cast<int>(p);
-    return r;
-  };
-  // Every cell's rows, in cell order, those of a cell without samples n = 0; then each cell's
-  // from its samples, one cell's samples in memory at a time.
-  std::vector<storage::StatsRow> rows;
-  std::map<int, std::size_t> position;  // cell_index -> its place in `cells`
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    position[cells[c].cell_index] = c;
-    for (std::size_t p = 0; p < np; ++p) rows.push_back(row(cells[c].cell_index, p, {}));
-  }
-  store.reader().ForEachCellSamples(
-      [&](int cell_index, const std::vector<storage::StudyReader::StoredSample>& samples) {
-        const auto it = position.find(cell_index);
-        if (it == position.end()) return;
-        const storage::CellRow& cell = cells[it->second];
-        std::vector<std::vector<double>> values(np);
-        for (const auto& s : samples) {
-          if (!s.ok || (cell.n_used >= 0 && s.index >= cell.n_used)) continue;
-          for (std::size_t p = 0; p < np; ++p) values[p].push_back(s.daf[p]);
-        }
-        for (std::size_t p = 0; p < np; ++p)
-          rows[it->second * np + p] = row(cell_index, p, values[p]);
-      });
-  return rows;
-}
-
-void UpdateStatistics(storage::StudyStore& store) {
-  store.writer().ReplaceStatistics(ComputeStatistics(store));
 }
 
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
@@ -159,17 +122,17 @@ RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, lo
     if (!fault.empty()) {
       report.outcome = Outcome::kWorkerFault;
       store.writer().MarkState(StudyState::kInterrupted, fault);
-      UpdateStatistics(store);
+      UpdateStatistics(store, writer.cells_with_statistics());
       msg << "the run failed: " << fault << "\nno committed sample is lost; " << resume;
     } else if (const int sig = PendingSignal(); sig != 0) {
       report.outcome = Outcome::kInterrupted;
       store.writer().MarkState(StudyState::kInterrupted, SignalReason(sig));
-      UpdateStatistics(store);
+      UpdateStatistics(store, writer.cells_with_statistics());
       msg << "interrupted: " << store.reader().SamplesDone() << " samples are in the file; "
           << resume;
     } else {
       report.outcome = Outcome::kComplete;
-      UpdateStatistics(store);
+      UpdateStatistics(store, writer.cells_with_statistics());
       store.writer().MarkState(StudyState::kComplete);
       msg << "study complete: " << report.samples_run << " samples stored in " << wall << " s ("
           << report.sims_per_s << " sims/s " << where << ")";

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bridgemc/case_runner.hpp"
+#include "cell_statistics.hpp"
 #include "run_options.hpp"
 #include "sample_worker.hpp"
 #include "study_config.hpp"
@@ -30,11 +31,7 @@ RunReport ConcludeRun(storage::StudyStore& store, const ResultWriter& writer, lo
 RunReport RunStudy(storage::StudyStore& store, const StudyConfig& config,
                    const RunOptions& options);
 
-// The statistics of every cell and effect, computed from the samples in the file (in sample order,
-// so bit-identical however they were produced).
-std::vector<storage::StatsRow> ComputeStatistics(storage::StudyStore& store);
-// Recomputes cell_effect_stats from the samples in the file.
-void UpdateStatistics(storage::StudyStore& store);
+// The statistics: cell_statistics.hpp.
 
 // Cells and effects of a new study file. `effects` as the plan's runner resolved them (a section
 // shear's "auto" side decided, CaseRunner::config()); the short form builds a runner for that.

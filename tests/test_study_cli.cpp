@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "allowances.hpp"
+#include "cell_statistics.hpp"
 #include "sample_checksum.hpp"
 #include "study_helpers.hpp"
 
@@ -1018,4 +1019,49 @@ TEST_CASE(
       Run(Exe() + " converge " + testutil::Source("examples/paper.json") + " --p95-width 0.01");
   CHECK(option.exit_code == 2);
   CHECK_THAT(option.out, Catch::Contains("--p95-width: a study's option"));
+}
+
+TEST_CASE("daf_stats shows a cell as soon as it closes, while the study runs", "[study]") {
+  // A smooth cell (one run: closed by its first commit) and a class C cell of 48 samples. While
+  // the C cell's sample 40 runs, another connection finds the smooth cell's statistics in
+  // daf_stats (waiting for the writer's commit, up to 20 s) and none of the C cell's (not all of
+  // its samples exist yet); at the end every cell's statistics equal a recomputation from the
+  // samples, the live rows included (study verify, and ComputeStatistics to the bit).
+  testutil::TempDir dir;
+  json j = studytest::Study(48, {"C"}, {100.0});
+  j["grid"]["A_r"] = {0.0};
+  const std::string db = dir.File("live.db");
+  bool seen_smooth = false;
+  long c_rows_while_open = -1;
+  auto inject = [&](const bridgemc::study::Cell& cell, int sample, bridgemc::RunSummary*) {
+    if (cell.road_label == "smooth" || sample != 40) return;
+    auto store = bridgemc::storage::StudyStore::Open(db, true);
+    for (int wait = 0; wait < 400 && !seen_smooth; ++wait) {
+      seen_smooth = store
+                        ->QueryInt(
+                            "SELECT COUNT(*) FROM daf_stats WHERE road_class = 'smooth' "
+                            "AND n = 1")
+                        .value_or(0) > 0;
+      if (!seen_smooth) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    c_rows_while_open =
+        store->QueryInt("SELECT COUNT(*) FROM daf_stats WHERE road_class = 'C'").value_or(0);
+  };
+  REQUIRE(studytest::RunInProcess(db, j, 2, nullptr, true, {}, inject).outcome ==
+          bridgemc::study::Outcome::kComplete);
+  CHECK(seen_smooth);
+  CHECK(c_rows_while_open == 0);
+  CHECK(Run(Exe() + " study verify --db " + db).exit_code == 0);
+  auto store = bridgemc::storage::StudyStore::Open(db, true);
+  const auto stored = store->queries().LoadStatistics();
+  const auto computed = bridgemc::study::ComputeStatistics(*store);
+  REQUIRE(stored.size() == computed.size());
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    CHECK(stored[i].cell_index == computed[i].cell_index);
+    CHECK(stored[i].n == computed[i].n);
+    CHECK((stored[i].mean == computed[i].mean ||
+           (std::isnan(stored[i].mean) && std::isnan(computed[i].mean))));
+    CHECK((stored[i].p95 == computed[i].p95 ||
+           (std::isnan(stored[i].p95) && std::isnan(computed[i].p95))));
+  }
 }
