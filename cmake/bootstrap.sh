@@ -5,10 +5,11 @@ set -eu
 
 # libfftw3-dev: the road grid's FFT (road_batch.hpp). libxxhash-dev: the study file's digest and
 # checksums (storage/sample_checksum.hpp).
+# help2man: the man page from the program's help (study/CMakeLists.txt).
 # clang, libclang-rt-14-dev (libFuzzer and the sanitizers' runtimes) and libomp-dev (Clang's
 # OpenMP) serve the fuzz build that cmake/test.sh runs after the suite.
 PACKAGES="cmake g++ make pkg-config libeigen3-dev libspectra-dev calculix-ccx libboost-program-options-dev libboost-math-dev \
-nlohmann-json3-dev libsqlite3-dev sqlite3 catch2 librandom123-dev python3 python3-matplotlib \
+nlohmann-json3-dev libsqlite3-dev sqlite3 catch2 librandom123-dev python3 python3-matplotlib help2man \
 clang libclang-rt-14-dev libomp-dev libfftw3-dev libopenmpi-dev openmpi-bin libxxhash-dev"
 
 missing=""

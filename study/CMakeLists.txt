@@ -64,3 +64,23 @@ target_compile_definitions(bridgemc PRIVATE BRIDGEMC_VERSION="${PROJECT_VERSION}
 # The program lands at build/bridgemc, where the README and the tests look for it.
 set_target_properties(bridgemc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS bridgemc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The shell's completion (cli/bridgemc.bash: it reads the commands and options from the
+# program's own help) and the man page, made by help2man (Debian's) from this build's help
+# (cmake/ManPage.cmake) at build/bridgemc.1: `man -l build/bridgemc.1`.
+install(FILES cli/bridgemc.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME bridgemc)
+find_program(HELP2MAN help2man)
+if(HELP2MAN)
+  set(man_page ${CMAKE_BINARY_DIR}/bridgemc.1)
+  add_custom_command(OUTPUT ${man_page}
+    COMMAND ${CMAKE_COMMAND} -D BRIDGEMC=$<TARGET_FILE:bridgemc> -D HELP2MAN=${HELP2MAN}
+            -D MAN=${man_page} -P ${PROJECT_SOURCE_DIR}/cmake/ManPage.cmake
+    DEPENDS bridgemc ${PROJECT_SOURCE_DIR}/cmake/ManPage.cmake
+    COMMENT "the man page from bridgemc's help (help2man)"
+    VERBATIM)
+  add_custom_target(bridgemc_man ALL DEPENDS ${man_page})
+  install(FILES ${man_page} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "help2man not found: no man page (cmake/bootstrap.sh installs it)")
+endif()

@@ -94,3 +94,10 @@ add_test(NAME "engine package: a program outside the tree builds against the ins
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/engine_package/check.cmake)
 set_tests_properties("engine package: a program outside the tree builds against the installed engine"
                      PROPERTIES LABELS "cli" TIMEOUT 180)
+
+# The shell's completion and the man page as a user meets them (completion_check.sh).
+add_test(NAME "completion and man page: every command and option completes, and the man page has them"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/completion_check.sh ${test_program}
+                 ${PROJECT_SOURCE_DIR}/study/cli/bridgemc.bash ${CMAKE_BINARY_DIR}/bridgemc.1)
+set_tests_properties("completion and man page: every command and option completes, and the man page has them"
+                     PROPERTIES LABELS "cli" TIMEOUT 180)

@@ -26,13 +26,16 @@ const char* kUsage =
     "  modes CONFIG      natural frequencies and mode shapes of the deck\n"
     "  vehicles [NAME]   the vehicle library; one vehicle's modes and axle loads\n"
     "  simulate CONFIG   one coupled crossing: DAF at every point, wheel forces\n"
-    "  converge CONFIG   its settings against finer ones, on common random roads\n"
+    "  converge CONFIG|STUDY\n"
+    "                    its settings against finer ones, on common random roads; a study's\n"
+    "                    cells on their own samples, and the samples each cell needs\n"
     "  bench [CONFIG]    speed of the engine: sims/s and ns per time step\n"
     "  study run|resume|status|report|verify|replay\n"
     "                    Monte Carlo studies over random roads, stored in SQLite: run, resume,\n"
     "                    watch, report, check every stored number, replay one sample\n"
     "\n"
-    "bridgemc <command> --help shows a command's options; bridgemc --version its version.";
+    "bridgemc <command> --help shows a command's options; bridgemc --version its version;\n"
+    "man -l build/bridgemc.1 all of them (installed: man bridgemc, with the shell's completion).";
 
 }  // namespace
 
