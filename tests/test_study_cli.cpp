@@ -1012,6 +1012,15 @@ TEST_CASE(
       Run(Exe() + " converge " + dir.File("study.json") + " --roads 2 --effects S2G3");
   CHECK_THAT(text.std_out, Catch::Contains("dt = 0.0005 s"));
   CHECK_THAT(text.std_out, Catch::Contains("samples: mean / p95"));
+  // --cells: the cells named alone; a cell the study does not have is refused.
+  const json one = json::parse(Run(Exe() + " converge " + dir.File("study.json") +
+                                   " --roads 2 --effects S2G3 --cells 1 --json")
+                                   .std_out);
+  REQUIRE(one["cells"].size() == 1);
+  CHECK(one["cells"][0]["cell"] == 1);
+  const auto no_cell = Run(Exe() + " converge " + dir.File("study.json") + " --cells 0,7");
+  CHECK(no_cell.exit_code == 2);
+  CHECK_THAT(no_cell.out, Catch::Contains("--cells: \"7\" is not a cell of the study (0..1)"));
   const auto speed = Run(Exe() + " converge " + dir.File("study.json") + " --speed 80");
   CHECK(speed.exit_code == 2);
   CHECK_THAT(speed.out, Catch::Contains("--speed: a case's override"));

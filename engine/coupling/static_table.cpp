@@ -63,8 +63,9 @@ void ReferencesFromTable(const StaticTable& t, const CrossingTables& tab,
                          bool prune) {
   // kL variants at a time, one per lane (the last chunk padded with its first). Stages per
   // chunk: every position's wheel forces (each lane's system as StaticEffects makes it: the same
-  // flexibilities, products and order, solved as SolveSmall solves it; a singular system keeps
-  // the static loads, as SolveSmall leaves them) with the deflections under the wheels and each
+  // flexibilities, products and order, solved as SolveSmall solves it, lane by lane: invariant
+  // 1; a singular system keeps the static loads, as SolveSmall leaves them) with the deflections
+  // under the wheels and each
   // block's range of forces; then effect by effect, the blocks whose bounds can reach its
   // extremes (invariant 2), their positions evaluated in order as the tabulated linear map of
   // the forces; last the deflection scale.

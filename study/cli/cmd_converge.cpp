@@ -140,6 +140,27 @@ bool IsStudyFile(const std::string& file) {
   return j.is_object() && (j.contains("grid") || j.contains("samples_per_cell"));
 }
 
+// The cells --cells names (indexes, comma-separated), or all of them.
+std::vector<char> CheckedCells(const po::variables_map& vm, int count) {
+  std::vector<char> checked(count, vm.count("cells") ? 0 : 1);
+  if (!vm.count("cells")) return checked;
+  const std::string given = vm["cells"].as<std::string>();
+  std::stringstream list(given);
+  if (given.empty() || given.back() == ',')
+    throw UsageError("--cells: give cell indexes separated by commas, got \"" + given + "\"");
+  for (std::string item; std::getline(list, item, ',');) {
+    const bool digits =
+        !item.empty() && item.size() <= 9 &&
+        std::all_of(item.begin(), item.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+    const int index = digits ? std::stoi(item) : -1;
+    if (index < 0 || index >= count)
+      throw UsageError("--cells: \"" + item + "\" is not a cell of the study (0.." +
+                       std::to_string(count - 1) + ")");
+    checked[index] = 1;
+  }
+  return checked;
+}
+
 // A target given on the command line, or the study's stopping rule's, or a default.
 double Target(const po::variables_map& vm, const char* option, double stopping, double fallback) {
   const double t = vm.count(option) ? vm[option].as<double>() : stopping > 0 ? stopping : fallback;
@@ -155,7 +176,7 @@ int ConvergeStudy(const po::variables_map& vm) {
   const std::string file = vm["config"].as<std::string>();
   for (const auto& [name, value] : vm) {
     if (value.defaulted() || name == "config" || name == "roads" || name == "effects" ||
-        name == "json" || name == "ci95-half-width" || name == "p95-width")
+        name == "json" || name == "ci95-half-width" || name == "p95-width" || name == "cells")
       continue;
     throw UsageError("--" + name + ": a case's override; " + file +
                      " is a study, whose cells set their own (edit the study file)");
@@ -183,6 +204,7 @@ int ConvergeStudy(const po::variables_map& vm) {
   const std::vector<std::string> labels = Labels(base.config());
   const std::vector<char> shown = Shown(vm, labels);
   const std::size_t ne = labels.size();
+  const std::vector<char> checked = CheckedCells(vm, static_cast<int>(plan.cells().size()));
   auto dafs_of = [&](const study::StudyConfig& c, const study::StudyPlan& p, int cell, int k) {
     const study::ReplayedSample r = study::ReplaySample(c, p, p.cells()[cell], k);
     if (!r.run.ok)
@@ -203,6 +225,7 @@ int ConvergeStudy(const po::variables_map& vm) {
   const double tolerance = config.accuracy.daf_tolerance;
   bool within = true;
   for (const study::Cell& cell : plan.cells()) {
+    if (!checked[cell.index]) continue;
     // A smooth road's cell is one deterministic run (CellBudget): one sample is all of it.
     const int n = std::min(roads, study::CellBudget(config, cell));
     std::vector<std::vector<double>> daf(ne);
@@ -305,6 +328,8 @@ int RunConverge(const std::vector<std::string>& args) {
       "ci95-half-width", po::value<double>(),
       "a study: the mean's 95 % half-width the samples are counted for (default: the study's "
       "stopping rule, else 0.005)")(
+      "cells", po::value<std::string>(),
+      "a study: the cells to check, by index, comma-separated (default: every cell)")(
       "p95-width", po::value<double>(),
       "a study: the p95 interval's width the samples are counted for (default: the study's "
       "stopping rule, else 0.02)")("json", "print one JSON object instead of a table");
@@ -312,10 +337,10 @@ int RunConverge(const std::vector<std::string>& args) {
   const char* usage =
       "bridgemc converge CONFIG|STUDY [--roads N] [--effects L,...] [--json]\n"
       "  [a case: the overrides of simulate: --speed, --road-class, --modes, --dt, ...]\n"
-      "  [a study: --ci95-half-width H, --p95-width W]";
+      "  [a study: --cells I,J,..., --ci95-half-width H, --p95-width W]";
   if (!ParseRunCommand(args, &o, usage, &vm)) return kOk;
   if (IsStudyFile(vm["config"].as<std::string>())) return ConvergeStudy(vm);
-  for (const char* study_only : {"ci95-half-width", "p95-width"})
+  for (const char* study_only : {"ci95-half-width", "p95-width", "cells"})
     if (vm.count(study_only))
       throw UsageError(std::string("--") + study_only + ": a study's option; " +
                        vm["config"].as<std::string>() + " is a case");

@@ -170,11 +170,13 @@ class Crossing {
   void MakeVariants(std::span<const std::vector<VehicleModel>* const> sets,
                     std::span<VehicleVariant> variants, std::span<std::string> errors) const;
   // Tabulates what the static reference of every variant shares (per position: the wheels'
-  // flexibilities and the effects per unit wheel force), so that MakeVariant solves one small
-  // system per position instead of evaluating the deck there: 25x faster for the paper's truck.
+  // flexibilities and the effects per unit wheel force; per block of positions their bounds),
+  // so that MakeVariant(s) solves one small system per position instead of evaluating the deck
+  // there, and each effect only where it can reach its extremes (coupling/static_table.hpp).
   // Its effects then sum the tabulated map instead of going through the modes: the same values
   // to rounding (a variant of the configured vehicles differs from static_reference() by ~1e-15
-  // relative). Call before the crossing is shared; memory positions x nc x (nc + effects) doubles.
+  // relative). Call before the crossing is shared; memory about positions x nc x (nc + effects)
+  // doubles.
   void TabulateStatics();
   // The traffic's vehicles as one (CombineVehicles).
   const VehicleModel& vehicle() const { return vehicle_; }
