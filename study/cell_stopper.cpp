@@ -39,10 +39,9 @@ bool CellStopper::Add(int index, bool ok, const std::vector<double>& daf) {
 long CellStopper::Expected() const {
   if (stopped()) return n_used_;
   if (!rule_.enabled() || prefix_ < rule_.min_samples || ok_ < 2) return budget_;
-  const double n = static_cast<double>(ok_);
   long need = 0;
   for (std::size_t p = 0; p < sum_.size(); ++p) {
-    const double sd = std::sqrt(std::max(0.0, (sum2_[p] - sum_[p] * sum_[p] / n) / (n - 1)));
+    const double sd = std::sqrt(Variance(p));
     if (rule_.ci95_half_width > 0)
       need = std::max(need, SamplesForMeanInterval(sd, rule_.ci95_half_width));
     if (rule_.p95_ci_width > 0)
@@ -56,6 +55,11 @@ long CellStopper::Expected() const {
   return std::clamp<long>(rule_.min_samples + k * rule_.check_every, prefix_, budget_);
 }
 
+double CellStopper::Variance(std::size_t p) const {
+  const double n = static_cast<double>(ok_);
+  return std::max(0.0, (sum2_[p] - sum_[p] * sum_[p] / n) / (n - 1));
+}
+
 bool CellStopper::CheckpointMet() const {
   if (!rule_.enabled() || prefix_ < rule_.min_samples) return false;
   if ((prefix_ - rule_.min_samples) % rule_.check_every != 0) return false;
@@ -64,8 +68,7 @@ bool CellStopper::CheckpointMet() const {
   if (rule_.ci95_half_width > 0) {
     const double t = StudentT975(ok_ - 1);
     for (std::size_t p = 0; p < sum_.size(); ++p) {
-      const double var = std::max(0.0, (sum2_[p] - sum_[p] * sum_[p] / n) / (n - 1));
-      if (t * std::sqrt(var / n) > rule_.ci95_half_width) return false;
+      if (t * std::sqrt(Variance(p) / n) > rule_.ci95_half_width) return false;
     }
   }
   if (rule_.p95_ci_width > 0) {

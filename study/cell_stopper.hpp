@@ -43,6 +43,8 @@ class CellStopper {
     std::vector<double> daf;
   };
   bool CheckpointMet() const;
+  // The sample variance (divisor n - 1) of effect p over the prefix's ok_ successful samples.
+  double Variance(std::size_t p) const;
 
   StoppingRule rule_;
   int budget_;

@@ -347,31 +347,29 @@ class BatchRun {
           continue;
         }
         const double Gjk = G(j, k), Hjk = H(j, k), Rjk = g_.R[e];
-        for (int l = 0; l < W; ++l) {
-          double a = std::fma(kh[l], Gjk, av[l]);
-          a = std::fma(cv[l], Hjk, a);
-          A[l] = std::fma(kj[l], Rjk, a);
-        }
+        for (int l = 0; l < W; ++l) A[l] = ContactEntry(av[l], kh[l], Gjk, cv[l], Hjk, kj[l], Rjk);
       }
     }
     lv_.LU = lv_.A;
     FactorLULanes<W>(nc_, lv_.LU.data(), lv_.piv.data(), lv_.regular.data());
   }
 
-  // The lanes' shared contact matrix into A (nc x nc; the lanes' own are made above with the
-  // same multiply-adds).
+  // One entry of a contact matrix between two wheels on the deck: the vehicle's part av plus the
+  // tyre (kh, cv, k) times the step flexibilities G, H and the residual R, in that order.
+  static double ContactEntry(double av, double kh, double G, double cv, double H, double k,
+                             double R) {
+    return std::fma(k, R, std::fma(cv, H, std::fma(kh, G, av)));
+  }
+
+  // The lanes' shared contact matrix into A (nc x nc; the lanes' own are made above).
   void SharedContactMatrix(double* A) const {
     const std::vector<double>& Av = c_.own_variant().step.Av;
     for (int j = 0; j < nc_; ++j) {
       const double kh = tyre_.kh(j, 0), cv = tyre_.cv(j, 0), kj = tyre_.k(j, 0);
       for (int k = 0; k < nc_; ++k) {
-        double a = Av[j * nc_ + k];
-        if (g_.on[j] && g_.on[k]) {
-          a = std::fma(kh, G(j, k), a);
-          a = std::fma(cv, H(j, k), a);
-          a = std::fma(kj, g_.R[j * nc_ + k], a);
-        }
-        A[j * nc_ + k] = a;
+        const int e = j * nc_ + k;
+        A[e] = g_.on[j] && g_.on[k] ? ContactEntry(Av[e], kh, G(j, k), cv, H(j, k), kj, g_.R[e])
+                                    : Av[e];
       }
     }
   }

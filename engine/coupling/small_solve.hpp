@@ -111,25 +111,11 @@ inline void FactorLULanes(int n, double* __restrict A, int* __restrict piv,
     for (int l = 0; l < W; ++l) inv[l] = 1.0;
     DivideRowLanes<W>(d, inv);
     for (int r = col + 1; r < n; ++r) {
+      // L's entry f = a_r,col / pivot, then row r -= f row col (FactorLU's fma(-f, ., .)).
       double* a = A + r * row;
-#ifdef BRIDGEMC_AVX2
-      if constexpr (W % 4 == 0) {
-        for (int v = 0; v < W; v += 4) {
-          const __m256d f =
-              _mm256_mul_pd(_mm256_loadu_pd(a + col * W + v), _mm256_loadu_pd(inv + v));
-          _mm256_storeu_pd(a + col * W + v, f);
-          for (int k = col + 1; k < n; ++k)
-            _mm256_storeu_pd(a + k * W + v, _mm256_fnmadd_pd(f, _mm256_loadu_pd(c + k * W + v),
-                                                             _mm256_loadu_pd(a + k * W + v)));
-        }
-        continue;
-      }
-#endif
-      for (int l = 0; l < W; ++l) {
-        const double f = a[col * W + l] * inv[l];
-        a[col * W + l] = f;
-        for (int k = col + 1; k < n; ++k) a[k * W + l] = std::fma(-f, c[k * W + l], a[k * W + l]);
-      }
+      double* f = a + col * W;
+      for (int l = 0; l < W; ++l) f[l] *= inv[l];
+      for (int k = col + 1; k < n; ++k) FmaLanes<W, true>(f, c + k * W, a + k * W);
     }
   }
 }

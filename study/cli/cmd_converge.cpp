@@ -58,16 +58,29 @@ std::vector<std::string> Labels(const CaseConfig& config) {
   return labels;
 }
 
+// The items of a comma-separated option (--effects, --cells), each non-empty: `items` names them
+// in the errors ("effect labels"), `item` one of them ("label").
+std::vector<std::string> ListOption(const po::variables_map& vm, const std::string& option,
+                                    const std::string& items, const std::string& item) {
+  const std::string given = vm[option].as<std::string>();
+  if (given.empty() || given.back() == ',')
+    throw UsageError("--" + option + ": give " + items + " separated by commas, got \"" + given +
+                     "\"");
+  std::vector<std::string> list;
+  std::stringstream in(given);
+  for (std::string one; std::getline(in, one, ',');) {
+    if (one.empty())
+      throw UsageError("--" + option + ": an empty " + item + " in \"" + given + "\"");
+    list.push_back(one);
+  }
+  return list;
+}
+
 std::vector<char> Shown(const po::variables_map& vm, const std::vector<std::string>& labels) {
   std::vector<char> shown(labels.size(), 1);
   if (!vm.count("effects")) return shown;
   std::fill(shown.begin(), shown.end(), 0);
-  const std::string given = vm["effects"].as<std::string>();
-  std::stringstream list(given);
-  if (given.empty() || given.back() == ',')
-    throw UsageError("--effects: give effect labels separated by commas, got \"" + given + "\"");
-  for (std::string label; std::getline(list, label, ',');) {
-    if (label.empty()) throw UsageError("--effects: an empty label in \"" + given + "\"");
+  for (const std::string& label : ListOption(vm, "effects", "effect labels", "label")) {
     const auto it = std::find(labels.begin(), labels.end(), label);
     if (it == labels.end()) throw UsageError("--effects: the case has no effect \"" + label + "\"");
     shown[static_cast<std::size_t>(it - labels.begin())] = 1;
@@ -134,6 +147,18 @@ std::vector<Refinement> Refine(const CaseRunner& base) {
   return refined;
 }
 
+// What both forms print first: the settings checked and the refinements.
+Json Header(const CaseRunner& base, const std::vector<Refinement>& refined) {
+  const int kept = base.modes()->count();
+  Json out;
+  out["settings"] = SettingsJson(base.accuracy(), kept, base.modes()->frequencies_hz()(kept - 1),
+                                 base.config().solver.dt);
+  out["refinements"] = Json::array();
+  for (const Refinement& r : refined)
+    out["refinements"].push_back({{"name", r.name}, {"what", r.what}});
+  return out;
+}
+
 // A study file (its JSON has a grid or a sample budget), not a case.
 bool IsStudyFile(const std::string& file) {
   const Json j = ReadJsonFile(file);
@@ -144,14 +169,10 @@ bool IsStudyFile(const std::string& file) {
 std::vector<char> CheckedCells(const po::variables_map& vm, int count) {
   std::vector<char> checked(count, vm.count("cells") ? 0 : 1);
   if (!vm.count("cells")) return checked;
-  const std::string given = vm["cells"].as<std::string>();
-  std::stringstream list(given);
-  if (given.empty() || given.back() == ',')
-    throw UsageError("--cells: give cell indexes separated by commas, got \"" + given + "\"");
-  for (std::string item; std::getline(list, item, ',');) {
-    const bool digits =
-        !item.empty() && item.size() <= 9 &&
-        std::all_of(item.begin(), item.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  for (const std::string& item : ListOption(vm, "cells", "cell indexes", "cell index")) {
+    const bool digits = item.size() <= 9 && std::all_of(item.begin(), item.end(), [](char ch) {
+                          return ch >= '0' && ch <= '9';
+                        });
     const int index = digits ? std::stoi(item) : -1;
     if (index < 0 || index >= count)
       throw UsageError("--cells: \"" + item + "\" is not a cell of the study (0.." +
@@ -172,7 +193,7 @@ double Target(const po::variables_map& vm, const char* option, double stopping, 
 // converge STUDY: each cell's first samples (the study's own roads, vehicles and speeds: what
 // `study run` stores for them, bit for bit) at the study's settings and refined, and the samples
 // each cell needs for its intervals, estimated from those first samples.
-int ConvergeStudy(const po::variables_map& vm) {
+int ConvergeStudy(const po::variables_map& vm, int roads) {
   const std::string file = vm["config"].as<std::string>();
   for (const auto& [name, value] : vm) {
     if (value.defaulted() || name == "config" || name == "roads" || name == "effects" ||
@@ -181,9 +202,6 @@ int ConvergeStudy(const po::variables_map& vm) {
     throw UsageError("--" + name + ": a case's override; " + file +
                      " is a study, whose cells set their own (edit the study file)");
   }
-  const int roads = vm["roads"].as<int>();
-  if (roads < 2 || roads > 200)
-    throw UsageError("--roads: must be 2 .. 200, got " + std::to_string(roads));
   Json resolved;
   const study::StudyConfig config = study::LoadStudyConfig(file, &resolved);
   const double half_target = Target(vm, "ci95-half-width", config.stopping.ci95_half_width, 0.005);
@@ -215,11 +233,7 @@ int ConvergeStudy(const po::variables_map& vm) {
     return d;
   };
 
-  Json out;
-  out["settings"] = SettingsJson(base.accuracy(), kept, kept_hz, base.config().solver.dt);
-  out["refinements"] = Json::array();
-  for (const Refinement& r : refined)
-    out["refinements"].push_back({{"name", r.name}, {"what", r.what}});
+  Json out = Header(base, refined);
   out["targets"] = {{"ci95_half_width", half_target}, {"p95_ci_width", width_target}};
   out["cells"] = Json::array();
   const double tolerance = config.accuracy.daf_tolerance;
@@ -339,7 +353,10 @@ int RunConverge(const std::vector<std::string>& args) {
       "  [a case: the overrides of simulate: --speed, --road-class, --modes, --dt, ...]\n"
       "  [a study: --cells I,J,..., --ci95-half-width H, --p95-width W]";
   if (!ParseRunCommand(args, &o, usage, &vm)) return kOk;
-  if (IsStudyFile(vm["config"].as<std::string>())) return ConvergeStudy(vm);
+  const int roads = vm["roads"].as<int>();
+  if (roads < 2 || roads > 200)
+    throw UsageError("--roads: must be 2 .. 200, got " + std::to_string(roads));
+  if (IsStudyFile(vm["config"].as<std::string>())) return ConvergeStudy(vm, roads);
   for (const char* study_only : {"ci95-half-width", "p95-width", "cells"})
     if (vm.count(study_only))
       throw UsageError(std::string("--") + study_only + ": a study's option; " +
@@ -347,9 +364,6 @@ int RunConverge(const std::vector<std::string>& args) {
 
   RunChoice choice;
   const CaseConfig config = LoadRunCase(vm, &choice);
-  const int roads = vm["roads"].as<int>();
-  if (roads < 2 || roads > 200)
-    throw UsageError("--roads: must be 2 .. 200, got " + std::to_string(roads));
   const double A_r = config.road.EffectiveAr();
   if (!(A_r > 0) && !config.road.measured())
     std::cerr << "bridgemc converge: note: a smooth road is one road: the roads are all alike\n";
@@ -388,12 +402,8 @@ int RunConverge(const std::vector<std::string>& args) {
     }
   }
   const double tolerance = config.accuracy.daf_tolerance;
-  Json out;
-  out["settings"] = SettingsJson(base.accuracy(), kept, kept_hz, base.config().solver.dt);
+  Json out = Header(base, refined);
   out["roads"] = roads;
-  out["refinements"] = Json::array();
-  for (const Refinement& r : refined)
-    out["refinements"].push_back({{"name", r.name}, {"what", r.what}});
   out["effects"] = Json::array();
   bool within = true;
   for (std::size_t e = 0; e < ne; ++e) {
