@@ -26,6 +26,8 @@ add_library(bridgemc_engine STATIC
   deck/fe/fe_deck.cpp
   deck/fe/fe_effects.cpp
   deck/fe/fe_tracks.cpp
+  deck/fe/girder_beam.cpp
+  deck/fe/membrane_q4.cpp
   deck/fe/mitc4.cpp
   deck/fe/plate_mesh.cpp
   deck/fixed_blocking.cpp

@@ -1,5 +1,6 @@
 #include "schema.hpp"
 
+#include "bridgemc/effect_kind.hpp"
 #include "daf_statistics_fields.hpp"
 
 #include <algorithm>
@@ -104,8 +105,18 @@ std::string LaterStatisticsOfView(int version) {
 
 // The tables and indexes of version 5 but the results' table, which ResultsTableSql() makes for
 // the study's number of effects.
+// effects.kind's CHECK list: every kind of effect_kind.hpp, the one owner of their names (the
+// kinds a later version adds are allowed in its new files; an older file never holds them).
+std::string EffectKindList() {
+  std::string list;
+  for (const EffectKindInfo& k : kEffectKinds)
+    list += (list.empty() ? "'" : ", '") + std::string(k.name) + "'";
+  return list;
+}
+
 const std::string& TablesSql() {
-  static const std::string sql = R"sql(
+  static const std::string tables = [] {
+    std::string sql = R"sql(
 CREATE TABLE studies (
   id              INTEGER PRIMARY KEY,
   name            TEXT NOT NULL,
@@ -145,9 +156,8 @@ CREATE TABLE effects (
   study_id     INTEGER NOT NULL REFERENCES studies(id) ON DELETE CASCADE,
   effect_index INTEGER NOT NULL,
   label        TEXT NOT NULL,
-  kind         TEXT NOT NULL CHECK (kind IN ('deflection', 'moment_x', 'moment_y', 'strip_moment',
-                                             'section_moment', 'reaction', 'strip_reaction',
-                                             'section_shear')),
+  kind         TEXT NOT NULL CHECK (kind IN ()sql" +
+                      EffectKindList() + R"sql()),
   unit         TEXT NOT NULL,               -- SI: m, N m/m, N m, N
   x            REAL,                        -- m; NULL where the kind has no x
   y            REAL,                        -- m; deflections and moments per unit width
@@ -179,7 +189,7 @@ CREATE TABLE cell_effect_stats (
   cell_id   INTEGER NOT NULL REFERENCES cells(id) ON DELETE CASCADE,
   effect_id INTEGER NOT NULL REFERENCES effects(id) ON DELETE CASCADE,
   n         INTEGER NOT NULL,               -- successful samples summarised)sql" +
-                                 StatisticsColumnsDdl() + R"sql(
+                      StatisticsColumnsDdl() + R"sql(
   PRIMARY KEY (cell_id, effect_id)
 ) WITHOUT ROWID;
 
@@ -194,7 +204,9 @@ CREATE INDEX commits_by_study ON commits (study_id, at_unix);
 
 
 )sql" + ParametersTablesSql();
-  return sql;
+    return sql;
+  }();
+  return tables;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@ add_executable(bridgemc_tests
   test_deck_paper.cpp
   test_fe_crossing.cpp
   test_fe_deck.cpp
+  test_fe_girders.cpp
   test_rayleigh_damping.cpp
   test_accuracy_defaults.cpp
   test_config.cpp

@@ -89,12 +89,16 @@ inline int NodeId(const Slab& s, int i, int j) {
 
 // The slab's lowest `count` modes (vertical and in-plane alike), solved in `dir` (a folder of
 // its own); empty if CalculiX failed.
-inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string& dir) {
+// The lowest `count` modes of a model in CalculiX's input format whose node set ALL the modes
+// are printed at (a mode is vertical if its largest |w| there exceeds its largest in-plane
+// displacement), solved in `dir`; empty if CalculiX failed.
+inline std::vector<Mode> ModelFrequencies(const std::string& model, int count,
+                                          const std::string& dir) {
   std::ostringstream in;
-  in << SlabInput(s) << "*STEP\n*FREQUENCY\n" << count << "\n*NODE PRINT, NSET=ALL\nU\n*END STEP\n";
-  std::ofstream(dir + "/slab.inp") << in.str();
-  if (std::system(("cd '" + dir + "' && ccx slab >ccx.log 2>&1").c_str()) != 0) return {};
-  std::ifstream dat(dir + "/slab.dat");
+  in << model << "*STEP\n*FREQUENCY\n" << count << "\n*NODE PRINT, NSET=ALL\nU\n*END STEP\n";
+  std::ofstream(dir + "/modes.inp") << in.str();
+  if (std::system(("cd '" + dir + "' && ccx modes >ccx.log 2>&1").c_str()) != 0) return {};
+  std::ifstream dat(dir + "/modes.dat");
   std::vector<Mode> modes;
   std::string line;
   bool table = false;
@@ -128,6 +132,10 @@ inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string
   }
   close_block();
   return modes;
+}
+
+inline std::vector<Mode> Frequencies(const Slab& s, int count, const std::string& dir) {
+  return ModelFrequencies(SlabInput(s), count, dir);
 }
 
 // The static deflections w (m, up) at grid nodes `at` (i, j) under a downward force P (N) at grid

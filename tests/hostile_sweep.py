@@ -187,11 +187,11 @@ def case_cases(work):
 
 
 def fe_deck_cases(work):
-    """Every number of the finite-element slab examples, hostile: `modes` (which builds the
-    deck) and `simulate` (a crossing on it) refuse it, run, or report a failed run, and never
-    crash."""
+    """Every number of the finite-element examples (the slabs and the girder deck on elastic
+    bearings), hostile: `modes` (which builds the deck) and `simulate` (a crossing on it) refuse
+    it, run, or report a failed run, and never crash."""
     cases = []
-    for example in ("rect_slab", "skew_slab"):
+    for example in ("rect_slab", "skew_slab", "girder_deck_bearings"):
         with open(os.path.join(ROOT, "examples", "decks", example + ".json")) as f:
             base = json.load(f)
         base["deck"]["mesh"] = {"element_size": 1.0}  # the field too; coarse keeps it quick

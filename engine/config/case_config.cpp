@@ -88,6 +88,10 @@ RunConfig ReadRun(ObjectReader r) {
 
 std::vector<EvalPoint> GirderPoints(const DeckConfig& deck, int girders) {
   std::vector<EvalPoint> points;
+  // A deck with girders has its own: one point over each girder's axis.
+  const std::vector<Girder>& own = deck.fe.girders;
+  if (deck.model == DeckModel::kFiniteElement && !own.empty())
+    girders = static_cast<int>(own.size());
   double x0 = 0;
   for (std::size_t s = 0; s < deck.spans.size(); ++s) {
     for (int g = 1; g <= girders; ++g) {
@@ -97,7 +101,9 @@ std::vector<EvalPoint> GirderPoints(const DeckConfig& deck, int girders) {
       p.label += std::to_string(s + 1);
       p.label += 'G';
       p.label += std::to_string(g);
-      p.y = (g - 0.5) * deck.width / girders;
+      p.y = own.empty() || deck.model != DeckModel::kFiniteElement
+                ? (g - 0.5) * deck.width / girders
+                : own[static_cast<std::size_t>(g - 1)].y;
       p.x = deck.LineStart(p.y) + x0 + 0.5 * deck.spans[s];
       points.push_back(p);
     }

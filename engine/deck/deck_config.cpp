@@ -76,7 +76,116 @@ bool SlabSection::IsValid(const std::string& f, std::string* error) const {
   return true;
 }
 
-bool FiniteElementSlab::IsValid(std::size_t spans, std::string* error) const {
+double RectangleTorsionConstant(double a, double b) {
+  // The exact series for a solid rectangle, a >= b (Timoshenko and Goodier, section 109):
+  // J = a b^3 / 3 (1 - 192 b / (pi^5 a) sum over odd n of tanh(n pi a / 2b) / n^5); its terms
+  // fall as n^-5, so 50 of them are exact to rounding.
+  if (a < b) std::swap(a, b);
+  double sum = 0;
+  for (int n = 1; n < 100; n += 2)
+    sum += std::tanh(n * std::numbers::pi * a / (2 * b)) / std::pow(n, 5);
+  return a * b * b * b / 3 * (1 - 192 * b / (std::pow(std::numbers::pi, 5) * a) * sum);
+}
+
+GirderSection SectionOf(const Girder& g, const SlabSection& slab) {
+  GirderSection s;
+  s.E = g.E > 0 ? g.E : slab.E;
+  const double nu = g.nu >= 0 ? g.nu : slab.nu;
+  s.G = s.E / (2 * (1 + nu));
+  s.density = g.density > 0 ? g.density : slab.density;
+  if (g.by_dimensions) {
+    s.area = g.web_width * g.web_depth;
+    s.inertia = g.web_width * g.web_depth * g.web_depth * g.web_depth / 12;
+    // St Venant torsion is not additive: the web twists as one rectangle with the slab over it
+    // (web_width x (web_depth + thickness)); the slab's own share of that, a strip's b t^3 / 3,
+    // its plate elements carry.
+    s.torsion = RectangleTorsionConstant(g.web_width, g.web_depth + slab.thickness) -
+                g.web_width * slab.thickness * slab.thickness * slab.thickness / 3;
+    s.offset = slab.thickness / 2 + g.web_depth / 2;
+    s.shear_area = 5.0 / 6.0 * s.area;
+  } else {
+    s.area = g.area, s.inertia = g.inertia, s.torsion = g.torsion, s.offset = g.offset;
+    s.shear_area = g.shear_area > 0 ? g.shear_area : 5.0 / 6.0 * g.area;
+  }
+  return s;
+}
+
+bool Girder::IsValid(const std::string& f, double width, std::string* error) const {
+  if (!std::isfinite(y) || y < 0 || y > width)
+    return Fail(error, f + ".y: must be on the deck, 0 <= y <= " + Num(width) + ", got " + Num(y));
+  if (by_dimensions) {
+    if (!Positive(web_width)) return Fail(error, f + ".web_width: must be > 0");
+    if (!Positive(web_depth)) return Fail(error, f + ".web_depth: must be > 0");
+    if (!AtMost(error, f + ".web_width", web_width, lim::kMaxGirderDimension, "m") ||
+        !AtMost(error, f + ".web_depth", web_depth, lim::kMaxGirderDimension, "m") ||
+        !AtLeast(error, f + ".web_width", web_width, lim::kMinGirderDimension, "m") ||
+        !AtLeast(error, f + ".web_depth", web_depth, lim::kMinGirderDimension, "m"))
+      return false;
+  } else {
+    const struct {
+      const char* name;
+      double value, max;
+    } props[] = {{".area", area, lim::kMaxGirderArea},
+                 {".inertia", inertia, lim::kMaxGirderInertia},
+                 {".torsion", torsion, lim::kMaxGirderInertia}};
+    for (const auto& p : props) {
+      if (!Positive(p.value)) return Fail(error, f + p.name + ": must be > 0");
+      if (!AtMost(error, f + p.name, p.value, p.max)) return false;
+    }
+    if (!std::isfinite(offset) || std::abs(offset) > lim::kMaxGirderDimension)
+      return Fail(error, f + ".offset: must be within +-" + Num(lim::kMaxGirderDimension) +
+                             " m of the slab's mid-plane, got " + Num(offset));
+    if (!std::isfinite(shear_area) || shear_area < 0 || shear_area > area)
+      return Fail(error, f + ".shear_area: must be in (0, area] (or absent: 5/6 of the area)");
+  }
+  if (E != 0) {
+    if (!Positive(E)) return Fail(error, f + ".E: must be > 0 (or absent: the slab's)");
+    if (!AtLeast(error, f + ".E", E, lim::kMinModulus, "Pa") ||
+        !AtMost(error, f + ".E", E, lim::kMaxModulus, "Pa"))
+      return false;
+  }
+  if (nu != -1.0 && (!std::isfinite(nu) || nu < 0 || nu >= 0.5))
+    return Fail(error, f + ".nu: must be in [0, 0.5)");
+  if (density != 0) {
+    if (!Positive(density)) return Fail(error, f + ".density: must be > 0 (or absent: the slab's)");
+    if (!AtLeast(error, f + ".density", density, lim::kMinDensity, "kg/m^3") ||
+        !AtMost(error, f + ".density", density, lim::kMaxDensity, "kg/m^3"))
+      return false;
+  }
+  return true;
+}
+
+std::vector<Bearing> FiniteElementSlab::BearingsOf(int support) const {
+  std::vector<Bearing> out;
+  for (const Bearing& b : bearings)
+    if (b.support == support) out.push_back(b);
+  std::sort(out.begin(), out.end(), [](const Bearing& a, const Bearing& b) { return a.y < b.y; });
+  return out;
+}
+
+std::vector<double> FiniteElementSlab::RequiredRows(double width) const {
+  if (girders.empty() && bearings.empty()) return {};
+  std::vector<double> rows = {0.0, width / 2, width};
+  for (std::size_t k = 0; k < girders.size(); ++k) {
+    rows.push_back(girders[k].y);
+    if (girders[k].by_dimensions) {
+      // The web's faces: the slab over the web is the joint (fe_deck.cpp's JointSection).
+      rows.push_back(std::max(0.0, girders[k].y - girders[k].web_width / 2));
+      rows.push_back(std::min(width, girders[k].y + girders[k].web_width / 2));
+    }
+    if (k + 1 < girders.size()) rows.push_back(0.5 * (girders[k].y + girders[k + 1].y));
+  }
+  for (const Bearing& b : bearings) rows.push_back(b.y);
+  std::sort(rows.begin(), rows.end());
+  // Rows closer than 1e-9 of the width are one (the first of them).
+  std::vector<double> out;
+  for (double y : rows)
+    if (out.empty() || y - out.back() > 1e-9 * width) out.push_back(y);
+  out.back() = width;
+  return out;
+}
+
+bool FiniteElementSlab::IsValid(std::size_t spans, double width, std::string* error) const {
   if (!std::isfinite(skew_deg) || std::abs(skew_deg) >= lim::kMaxSkewDeg)
     return Fail(error, "deck.skew_deg: must be in (-" + Num(lim::kMaxSkewDeg) + ", " +
                            Num(lim::kMaxSkewDeg) + ") degrees, got " + Num(skew_deg));
@@ -87,7 +196,12 @@ bool FiniteElementSlab::IsValid(std::size_t spans, std::string* error) const {
       return Fail(error, "deck.shear_rigidity: must be > 0 (or absent: no shear deformation)");
     if (!AtMost(error, "deck.shear_rigidity", shear_rigidity, lim::kMaxShearRigidity, "N/m"))
       return false;
-    return true;
+    // A girder acts with the slab's membrane, which the plate's rigidities do not give.
+    if (!girders.empty())
+      return Fail(error,
+                  "deck.girders: a girder deck's slab is given by its material (deck.slab: "
+                  "thickness, E, nu, density), not by the plate's rigidities");
+    return MembersValid(spans, width, error);
   }
   if (per_span && slabs.size() != spans)
     return Fail(error, "deck.slab: an array of " + std::to_string(slabs.size()) +
@@ -97,6 +211,77 @@ bool FiniteElementSlab::IsValid(std::size_t spans, std::string* error) const {
   for (std::size_t k = 0; k < slabs.size(); ++k)
     if (!slabs[k].IsValid(per_span ? "deck.slab[" + std::to_string(k) + "]" : "deck.slab", error))
       return false;
+  return MembersValid(spans, width, error);
+}
+
+// Girders and bearings (FiniteElementSlab::IsValid's part for them).
+bool FiniteElementSlab::MembersValid(std::size_t spans, double width, std::string* error) const {
+  if (girders.size() > static_cast<std::size_t>(lim::kMaxGirders))
+    return Fail(error, "deck.girders: " + std::to_string(girders.size()) + " girders, at most " +
+                           std::to_string(lim::kMaxGirders));
+  for (std::size_t k = 0; k < girders.size(); ++k) {
+    const std::string f = "deck.girders[" + std::to_string(k) + "]";
+    if (!girders[k].IsValid(f, width, error)) return false;
+    if (k > 0 && !(girders[k].y > girders[k - 1].y + 1e-6 * width))
+      return Fail(error, f +
+                             ".y: girders must be given in ascending y, each apart from the "
+                             "last, got " +
+                             Num(girders[k].y) + " after " + Num(girders[k - 1].y));
+  }
+  if (diaphragms.given()) {
+    if (girders.empty())
+      return Fail(error,
+                  "deck.diaphragms: a deck without girders (deck.girders) has no "
+                  "diaphragms (they act with the girders and the slab's membrane)");
+    if (!diaphragms.section.IsValid("deck.diaphragms", width, error)) return false;
+  }
+  const int supports = static_cast<int>(spans) + 1;
+  if (bearings.size() > static_cast<std::size_t>(lim::kMaxBearings))
+    return Fail(error, "deck.bearings: " + std::to_string(bearings.size()) + " bearings, at most " +
+                           std::to_string(lim::kMaxBearings));
+  for (std::size_t k = 0; k < bearings.size(); ++k) {
+    const Bearing& b = bearings[k];
+    const std::string f = "deck.bearings[" + std::to_string(k) + "]";
+    if (b.support < 1 || b.support > supports)
+      return Fail(error, f + ".support: must be a support line, 1.." + std::to_string(supports) +
+                             " from x = 0, got " + std::to_string(b.support));
+    if (!std::isfinite(b.y) || b.y < 0 || b.y > width)
+      return Fail(error,
+                  f + ".y: must be on the deck, 0 <= y <= " + Num(width) + ", got " + Num(b.y));
+    if (!std::isfinite(b.stiffness) || b.stiffness < 0)
+      return Fail(error, f + ".stiffness: must be > 0 (N/m; or absent: a rigid bearing), got " +
+                             Num(b.stiffness));
+    if (!AtMost(error, f + ".stiffness", b.stiffness, lim::kMaxBearingStiffness, "N/m"))
+      return false;
+    if (b.stiffness > 0 && b.stiffness < lim::kMinBearingStiffness)
+      return Fail(error, f + ".stiffness: must be >= " + Num(lim::kMinBearingStiffness) +
+                             " N/m (a softer bearing does not carry a deck), got " +
+                             Num(b.stiffness));
+    if (!std::isfinite(b.rotational_stiffness) || b.rotational_stiffness < 0)
+      return Fail(error, f + ".rotational_stiffness: must be >= 0 (N m/rad), got " +
+                             Num(b.rotational_stiffness));
+    if (!AtMost(error, f + ".rotational_stiffness", b.rotational_stiffness,
+                lim::kMaxBearingStiffness, "N m/rad"))
+      return false;
+    if (!std::isfinite(b.depth) || b.depth > lim::kMaxGirderDimension + lim::kMaxThickness)
+      return Fail(error, f + ".depth: must be >= 0 and <= " +
+                             Num(lim::kMaxGirderDimension + lim::kMaxThickness) +
+                             " m below the slab's mid-plane (or absent: 0), got " + Num(b.depth));
+    if (b.depth > 0) {
+      bool on_axis = false;
+      for (const Girder& g : girders) on_axis = on_axis || std::abs(g.y - b.y) <= 1e-9 * width;
+      if (!on_axis)
+        return Fail(error, f +
+                               ".depth: a bearing holds the deck below the slab only under a "
+                               "girder (its section the arm), and y = " +
+                               Num(b.y) + " is no girder's axis: leave depth out");
+    }
+    for (std::size_t q = 0; q < k; ++q)
+      if (bearings[q].support == b.support && std::abs(bearings[q].y - b.y) <= 1e-6 * width)
+        return Fail(error, f + ": a second bearing at support " + std::to_string(b.support) +
+                               ", y = " + Num(b.y) + " (deck.bearings[" + std::to_string(q) +
+                               "] is there)");
+  }
   return true;
 }
 
@@ -190,7 +375,7 @@ bool DeckConfig::IsValid(std::string* error) const {
   if (!modes.IsValid(&sub)) return Fail(error, "deck." + sub);
   // A finite-element slab given by its material: the plate's rigidities are not used.
   if (model == DeckModel::kFiniteElement) {
-    if (!fe.IsValid(spans.size(), error)) return false;
+    if (!fe.IsValid(spans.size(), width, error)) return false;
     if (fe.from_material) return true;
   }
   if (!Positive(thickness)) return Fail(error, "deck.thickness: must be > 0");
@@ -275,6 +460,135 @@ void ReadBasis(ObjectReader r, RitzBasis* b) {
 
 namespace {
 
+// One girder's section and material from `g` (its y read by the caller).
+void ReadGirderSection(ObjectReader& g, Girder* girder) {
+  const bool dims = g.Has("web_width") || g.Has("web_depth");
+  const bool props = g.Has("area") || g.Has("inertia") || g.Has("torsion") || g.Has("offset") ||
+                     g.Has("shear_area");
+  if (dims && props)
+    throw ConfigError(g.path(),
+                      "give the web's dimensions (web_width, web_depth) or the section's "
+                      "properties (area, inertia, torsion, offset), not both");
+  girder->by_dimensions = !props;
+  if (girder->by_dimensions) {
+    girder->web_width = g.Number("web_width");
+    girder->web_depth = g.Number("web_depth");
+  } else {
+    girder->area = g.Number("area");
+    girder->inertia = g.Number("inertia");
+    girder->torsion = g.Number("torsion");
+    girder->offset = g.Number("offset");
+    g.Optional("shear_area", &girder->shear_area);
+    if (g.Has("shear_area") && !(girder->shear_area > 0))
+      throw ConfigError(g.Path("shear_area"), "must be > 0 (or absent: 5/6 of the area)");
+  }
+  for (const auto& [key, value] :
+       {std::pair{"E", &girder->E}, std::pair{"density", &girder->density}}) {
+    g.Optional(key, value);
+    if (g.Has(key) && !(*value > 0))
+      throw ConfigError(g.Path(key), "must be > 0 (or absent: the slab's)");
+  }
+  g.Optional("nu", &girder->nu);
+  if (g.Has("nu") && !(girder->nu >= 0)) throw ConfigError(g.Path("nu"), "must be in [0, 0.5)");
+}
+
+// deck.girders: an array of girders, or one object whose y is an array (one girder per y, each
+// with the object's section).
+void ReadGirders(ObjectReader& r, DeckConfig* d) {
+  const Json& given = r.Raw("girders");
+  if (given.is_array()) {
+    if (given.empty())
+      throw ConfigError(r.Path("girders"), "an empty array: leave it out for a slab");
+    for (std::size_t k = 0; k < given.size(); ++k) {
+      ObjectReader g(given[k], IndexPath(r.Path("girders"), k));
+      Girder girder;
+      girder.y = g.Number("y");
+      ReadGirderSection(g, &girder);
+      g.Finish();
+      d->fe.girders.push_back(girder);
+    }
+    return;
+  }
+  ObjectReader g = r.Object("girders");
+  const std::vector<double> ys = g.Numbers("y");
+  if (ys.empty()) throw ConfigError(g.Path("y"), "an empty array: give every girder's axis");
+  Girder girder;
+  ReadGirderSection(g, &girder);
+  g.Finish();
+  for (double y : ys) {
+    girder.y = y;
+    d->fe.girders.push_back(girder);
+  }
+}
+
+// deck.diaphragms: {"at": ["supports", "midspans"], and a girder's section}.
+void ReadDiaphragms(ObjectReader& r, DeckConfig* d) {
+  ObjectReader g = r.Object("diaphragms");
+  const Json& at = g.Raw("at");
+  if (!at.is_array() || at.empty())
+    throw ConfigError(g.Path("at"), "must be an array of \"supports\" and (or) \"midspans\"");
+  Diaphragms& dia = d->fe.diaphragms;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const std::string where = at[k].is_string() ? at[k].get<std::string>() : "";
+    if (where == "supports")
+      dia.at_supports = true;
+    else if (where == "midspans")
+      dia.at_midspans = true;
+    else
+      throw ConfigError(IndexPath(g.Path("at"), k), "must be \"supports\" or \"midspans\"");
+  }
+  ReadGirderSection(g, &dia.section);
+  g.Finish();
+}
+
+// deck.bearings: an array of bearings ({support, y, stiffness, rotational_stiffness}), or one
+// object {"under_girders": true, stiffness, rotational_stiffness} that puts a bearing on every
+// girder's axis at every support line.
+void ReadBearings(ObjectReader& r, DeckConfig* d) {
+  auto spring = [](ObjectReader& b, Bearing* bearing) {
+    b.Optional("stiffness", &bearing->stiffness);
+    if (b.Has("stiffness") && !(bearing->stiffness > 0))
+      throw ConfigError(b.Path("stiffness"), "must be > 0 (N/m; or absent: a rigid bearing)");
+    b.Optional("rotational_stiffness", &bearing->rotational_stiffness);
+    b.Optional("depth", &bearing->depth);
+    if (b.Has("depth") && !(bearing->depth >= 0))
+      throw ConfigError(b.Path("depth"),
+                        "must be >= 0 (m below the slab's mid-plane; or absent: 0)");
+  };
+  const Json& given = r.Raw("bearings");
+  if (given.is_array()) {
+    if (given.empty())
+      throw ConfigError(r.Path("bearings"), "an empty array: leave it out for line supports");
+    for (std::size_t k = 0; k < given.size(); ++k) {
+      ObjectReader b(given[k], IndexPath(r.Path("bearings"), k));
+      Bearing bearing;
+      bearing.support = b.Integer("support");
+      bearing.y = b.Number("y");
+      spring(b, &bearing);
+      b.Finish();
+      d->fe.bearings.push_back(bearing);
+    }
+    return;
+  }
+  ObjectReader b = r.Object("bearings");
+  bool under = false;
+  b.Optional("under_girders", &under);
+  if (!under)
+    throw ConfigError(b.Path("under_girders"),
+                      "must be true (a bearing under every girder at every support line), or give "
+                      "deck.bearings as an array of bearings");
+  if (d->fe.girders.empty())
+    throw ConfigError(b.Path("under_girders"), "the deck has no girders (deck.girders)");
+  Bearing bearing;
+  spring(b, &bearing);
+  b.Finish();
+  for (int s = 1; s <= static_cast<int>(d->spans.size()) + 1; ++s)
+    for (const Girder& g : d->fe.girders) {
+      bearing.support = s, bearing.y = g.y;
+      d->fe.bearings.push_back(bearing);
+    }
+}
+
 // A finite-element deck: spans, width, skew, the slab (its material, per span or for all) or the
 // plate's rigidities, damping, modes and mesh.
 void ReadFiniteElementDeck(ObjectReader& r, DeckConfig* d) {
@@ -333,6 +647,9 @@ void ReadFiniteElementDeck(ObjectReader& r, DeckConfig* d) {
       throw ConfigError(m.Path("element_size"), "must be > 0");
     m.Finish();
   }
+  if (r.Has("girders")) ReadGirders(r, d);
+  if (r.Has("bearings")) ReadBearings(r, d);
+  if (r.Has("diaphragms")) ReadDiaphragms(r, d);
   r.Finish();
 }
 

@@ -74,6 +74,11 @@ EffectFunctionals CompileEffects(const StaticBasis& st, const DeckConfig& deck,
         }
         break;
       }
+      case EffectKind::kGirderMoment:
+      case EffectKind::kBearingReaction:
+        // EffectConfig::IsValid refuses them on the plate; a caller that skipped it is told.
+        throw ConfigError("effects", c.label + ": a " + Info(c.kind).name +
+                                         " needs a finite-element deck with girders or bearings");
     }
   }
   return f;

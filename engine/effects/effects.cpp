@@ -60,8 +60,45 @@ bool EffectConfig::IsValid(const DeckConfig& deck, const std::string& field,
       return inside("x", x, mid, mid + L, true);
     case EffectKind::kReaction:
       return support_ok();
+    case EffectKind::kGirderMoment: {
+      const std::vector<Girder>& girders = deck.fe.girders;
+      if (deck.model != DeckModel::kFiniteElement || girders.empty())
+        return Fail(error, field +
+                               ".kind: a girder_moment needs a finite-element deck with "
+                               "girders (deck.girders)");
+      bool on = false;
+      std::string axes;
+      for (const Girder& g : girders) {
+        on = on || std::abs(g.y - y) <= 1e-9 * b;
+        axes += (axes.empty() ? "" : ", ") + Num(g.y);
+      }
+      if (!std::isfinite(y) || !on)
+        return Fail(error, field + ".y: must be a girder's axis (" + axes + "), got " + Num(y));
+      return inside("x", x, at_y, at_y + L, false);
+    }
+    case EffectKind::kBearingReaction: {
+      if (!support_ok()) return false;
+      const std::vector<Bearing> bearings = deck.model == DeckModel::kFiniteElement
+                                                ? deck.fe.BearingsOf(support)
+                                                : std::vector<Bearing>{};
+      if (bearings.empty())
+        return Fail(error, field + ".support: support " + std::to_string(support) +
+                               " has no bearings (deck.bearings; a line support's is a "
+                               "reaction)");
+      std::string at;
+      for (const Bearing& g : bearings) {
+        if (std::abs(g.y - y) <= 1e-9 * b) return true;
+        at += (at.empty() ? "" : ", ") + Num(g.y);
+      }
+      return Fail(error, field + ".y: must be a bearing's y on support " + std::to_string(support) +
+                             " (" + at + "), got " + Num(y));
+    }
     case EffectKind::kStripReaction:
-      return support_ok() && strip();
+      if (!support_ok() || !strip()) return false;
+      if (deck.model == DeckModel::kFiniteElement && !deck.fe.BearingsOf(support).empty())
+        return Fail(error, field + ".support: support " + std::to_string(support) +
+                               " rests on bearings: take their bearing_reaction");
+      return true;
     case EffectKind::kSectionShear:
       if (!support_ok()) return false;
       if (side == ShearSide::kLeft && support == 1)
@@ -97,7 +134,31 @@ std::vector<EffectConfig> DefaultEffects(const DeckConfig& deck, const std::vect
   }
   const int spans = static_cast<int>(deck.spans.size());
   const double b = deck.width;
-  for (int s = 1; s <= spans; ++s) {
+  const bool own_girders = deck.model == DeckModel::kFiniteElement && !deck.fe.girders.empty();
+  auto label_of = [](const char* head, int a, char sep, int c) {
+    std::string label = head;
+    label += std::to_string(a);
+    label += sep;
+    label += std::to_string(c);
+    return label;
+  };
+  // A deck with girders: each girder's moment at every mid-span ("M:S1G1") and over every inner
+  // support ("M:P2G1") instead of the plate's strips.
+  for (int s = 1; own_girders && s <= spans; ++s)
+    for (std::size_t g = 0; g < deck.fe.girders.size(); ++g) {
+      const double y = deck.fe.girders[g].y;
+      EffectConfig* c =
+          add(EffectKind::kGirderMoment, label_of("M:S", s, 'G', static_cast<int>(g) + 1));
+      c->x = deck.LineStart(y) + SupportX(deck, s) + 0.5 * deck.spans[s - 1], c->y = y;
+    }
+  for (int j = 2; own_girders && j <= spans; ++j)
+    for (std::size_t g = 0; g < deck.fe.girders.size(); ++g) {
+      const double y = deck.fe.girders[g].y;
+      EffectConfig* c =
+          add(EffectKind::kGirderMoment, label_of("M:P", j, 'G', static_cast<int>(g) + 1));
+      c->x = deck.LineStart(y) + SupportX(deck, j), c->y = y;
+    }
+  for (int s = 1; !own_girders && s <= spans; ++s) {
     const double mid = deck.LineStart(b / 2) + SupportX(deck, s) + 0.5 * deck.spans[s - 1];
     for (int g = 1; g <= girders; ++g) {
       std::string label = "M:S";
@@ -123,6 +184,14 @@ std::vector<EffectConfig> DefaultEffects(const DeckConfig& deck, const std::vect
     std::string label = "R:P";
     label += std::to_string(j);
     add(EffectKind::kReaction, label)->support = j;
+    // A support line on bearings: each bearing's too ("R:P1B1", from y = 0).
+    const std::vector<Bearing> bearings =
+        deck.model == DeckModel::kFiniteElement ? deck.fe.BearingsOf(j) : std::vector<Bearing>{};
+    for (std::size_t k = 0; k < bearings.size(); ++k) {
+      EffectConfig* r =
+          add(EffectKind::kBearingReaction, label_of("R:P", j, 'B', static_cast<int>(k) + 1));
+      r->support = j, r->y = bearings[k].y;
+    }
   }
   for (int j = 1; j <= spans + 1; ++j) {
     std::string label = "V:P";

@@ -53,8 +53,24 @@ int RunModes(const std::vector<std::string>& args) {
                    {"elements_across", across},
                    {"element_size", modes.config().fe.element_size},
                    {"skew_deg", config.deck.fe.skew_deg},
-                   {"stiffness_condition_bound", modes.stiffness_condition()}};
-    else
+                   {"stiffness_condition_bound", modes.stiffness_condition()},
+                   {"girders", config.deck.fe.girders.size()},
+                   {"bearings", config.deck.fe.bearings.size()}};
+    if (fe && !config.deck.fe.girders.empty()) {
+      // Each girder's section as the elements take it (over the first span's slab).
+      Json sections = Json::array();
+      for (const Girder& g : config.deck.fe.girders) {
+        const GirderSection s = SectionOf(g, config.deck.fe.slabs.front());
+        sections.push_back({{"y", g.y},
+                            {"area_m2", s.area},
+                            {"inertia_m4", s.inertia},
+                            {"torsion_m4", s.torsion},
+                            {"offset_m", s.offset},
+                            {"shear_area_m2", s.shear_area},
+                            {"E_pa", s.E}});
+      }
+      j["girders"] = sections;
+    } else
       j["basis"] = {{"beam_modes", config.deck.basis.beam_modes},
                     {"transverse_terms", config.deck.basis.transverse_terms},
                     {"elements_per_span", config.deck.basis.elements_per_span},
@@ -70,6 +86,10 @@ int RunModes(const std::vector<std::string>& args) {
         "Reissner-Mindlin plates\n",
         config.deck.spans.size(), config.deck.length(), config.deck.width, config.deck.fe.skew_deg,
         along, across);
+    if (!config.deck.fe.girders.empty() || !config.deck.fe.bearings.empty())
+      std::printf(
+          "%zu girders (eccentric Timoshenko beams, composite with the slab), %zu bearings\n",
+          config.deck.fe.girders.size(), config.deck.fe.bearings.size());
   } else {
     std::printf(
         "deck: %zu spans, L = %.3f m, b = %.3f m; Ritz basis %d beam modes x %d transverse "

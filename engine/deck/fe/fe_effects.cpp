@@ -9,6 +9,10 @@
 //    the share of a wheel's load on those elements that goes to the column's nodes (the load
 //    terms): the element's virtual work, so that the reactions of a static position sum to the
 //    load exactly;
+//  - a girder's moment (GirderMoment, below): the forces on the column's nodes of its share of the
+//    width, about its composite centroid;
+//  - a bearing's reaction: a rigid bearing's node as a reaction's column (the forces of the
+//    elements beside it, plates and girders, and the load terms), an elastic one's -k w;
 //  - section and strip moments at a node column: the mean of the moment the elements on either
 //    side put on the column's rotations about the section's own line (along the supports on a
 //    skewed deck), with their rotary inertia; between node columns, the moment per width normal
@@ -18,6 +22,7 @@
 #include <cmath>
 
 #include "bridgemc/config_error.hpp"
+#include "bridgemc/validation.hpp"
 #include "deck/fe/fe_deck.hpp"
 
 namespace bridgemc::internal {
@@ -44,33 +49,101 @@ std::vector<double> FeDeck::StripRowWeights(double y0, double y1) const {
   return w;
 }
 
-void FeDeck::ColumnForces(int c, bool left, const std::vector<double>& weights,
-                          const double comp[3], double sign, Eigen::Ref<Eigen::VectorXd> G,
-                          Eigen::Ref<Eigen::VectorXd> mass) const {
-  const int ic = left ? c - 1 : c, per_row = mesh_.columns() - 1;
+Eigen::MatrixXd FeDeck::Coefficients(const std::vector<double>& weights, const double* comp,
+                                     double sign) const {
+  Eigen::MatrixXd coef(mesh_.rows(), per_node_);
+  for (int j = 0; j < mesh_.rows(); ++j)
+    for (int d = 0; d < per_node_; ++d)
+      coef(j, d) = sign * weights[static_cast<std::size_t>(j)] * comp[d];
+  return coef;
+}
+
+void FeDeck::ColumnForces(int c, bool left, const Eigen::MatrixXd& coef,
+                          Eigen::Ref<Eigen::VectorXd> G, Eigen::Ref<Eigen::VectorXd> mass) const {
+  const int ic = left ? c - 1 : c, per_row = mesh_.columns() - 1, pn = per_node_;
   if (ic < 0 || ic >= per_row) return;
-  const std::size_t k = static_cast<std::size_t>(span_of_column_[static_cast<std::size_t>(ic)]);
-  const Eigen::Matrix<double, 12, 12>& Ke = span_K_[k];
-  const Eigen::Matrix<double, 12, 12>& Me = span_M_[k];
-  // The element's corners on the column (plate_mesh.hpp, invariant 3) and their node rows.
-  const int on[2] = {left ? 1 : 0, left ? 2 : 3};
-  for (int j = 0; j + 1 < mesh_.rows(); ++j) {
-    int nodes[4];
-    mesh_.ElementNodes(j * per_row + ic, nodes);
-    for (int side = 0; side < 2; ++side) {
-      const int a = on[side];
-      const double wr = weights[static_cast<std::size_t>(j + side)];
-      for (int d = 0; d < kPerNode; ++d) {
-        const double coef = sign * wr * comp[d];
-        if (coef == 0) continue;
-        for (int b = 0; b < 12; ++b) {
-          const int dof = kPerNode * nodes[b / 3] + b % 3;
-          G(dof) += coef * Ke(3 * a + d, b);
-          mass(dof) += coef * Me(3 * a + d, b);
-        }
+  // One element's rows of the nodes on the column (`on`: local node, its node row) into G and
+  // mass, over its `count` nodes.
+  auto add = [&](const Eigen::MatrixXd& Ke, const Eigen::MatrixXd& Me, const int* nodes, int count,
+                 int local, int row) {
+    for (int d = 0; d < pn; ++d) {
+      const double cf = coef(row, d);
+      if (cf == 0) continue;
+      for (int b = 0; b < count * pn; ++b) {
+        const int dof = pn * nodes[b / pn] + b % pn;
+        G(dof) += cf * Ke(pn * local + d, b);
+        mass(dof) += cf * Me(pn * local + d, b);
       }
     }
+  };
+  // The plates' corners on the column (plate_mesh.hpp, invariant 3) and their node rows.
+  const int on[2] = {left ? 1 : 0, left ? 2 : 3};
+  for (int j = 0; j + 1 < mesh_.rows(); ++j) {
+    const int e = j * per_row + ic;
+    int nodes[4];
+    mesh_.ElementNodes(e, nodes);
+    const std::size_t type = static_cast<std::size_t>(PlateType(e));
+    for (int side = 0; side < 2; ++side)
+      add(plate_K_[type], plate_M_[type], nodes, 4, on[side], j + side);
   }
+  const std::size_t span = static_cast<std::size_t>(span_of_column_[static_cast<std::size_t>(ic)]);
+  for (std::size_t g = 0; g < girder_row_.size(); ++g) {
+    const int j = girder_row_[g];
+    const int nodes[2] = {mesh_.Node(ic, j), mesh_.Node(ic + 1, j)};
+    const std::size_t type = g * config_.spans.size() + span;
+    add(beam_K_[type], beam_M_[type], nodes, 2, left ? 1 : 0, j);
+  }
+}
+
+std::pair<double, double> FeDeck::GirderShare(int g) const {
+  const std::vector<Girder>& gs = config_.fe.girders;
+  const std::size_t k = static_cast<std::size_t>(g);
+  const double y0 = k == 0 ? 0.0 : 0.5 * (gs[k - 1].y + gs[k].y);
+  const double y1 = k + 1 == gs.size() ? config_.width : 0.5 * (gs[k].y + gs[k + 1].y);
+  return {y0, y1};
+}
+
+double FeDeck::CompositeCentroid(int g, int span) const {
+  const Girder& girder = config_.fe.girders[static_cast<std::size_t>(g)];
+  const SlabSection& slab = config_.fe.slabs[static_cast<std::size_t>(span)];
+  const GirderSection sec = SectionOf(girder, slab);
+  const auto [y0, y1] = GirderShare(g);
+  // The axial rigidities' centroid: the slab's share at the mid-plane, the girder at -offset.
+  const double girder_ea = sec.E * sec.area, slab_ea = slab.E * slab.thickness * (y1 - y0);
+  return sec.offset * girder_ea / (girder_ea + slab_ea);
+}
+
+// A girder's moment at node column c: the moment, about the horizontal axis across the deck
+// through the composite centroid (CompositeCentroid: z0 below the mid-plane) on the girder's axis
+// at the section, of every force the elements left of the column (plates, membranes and
+// girders) put on the column's nodes within the girder's share of the width (GirderShare; a
+// node row's weight its hat's share in it, StripRowWeights), less the wheels' loads on those
+// elements at those nodes (the load terms): by virtual work the generalised force of a rigid
+// rotation theta of the cut about that axis, w = theta (x - x_g), bx = theta, u = -z0 theta at
+// the mid-plane nodes. Sagging positive. The shares tile the width, so that the girders'
+// moments of a deck whose girders share one centroid sum to the section's moment (and on a
+// simply supported span, statically, to the beam's moment).
+void FeDeck::GirderMoment(int g, int c, double share, int effect, EffectFunctionals* f) const {
+  const int j_g = girder_row_[static_cast<std::size_t>(g)];
+  const bool left = c > 0;
+  const int ic = left ? c - 1 : c;
+  const int span = span_of_column_[static_cast<std::size_t>(ic)];
+  const double z0 = CompositeCentroid(g, span), xg = mesh_.X(c, j_g);
+  const auto [y0, y1] = GirderShare(g);
+  const std::vector<double> w = StripRowWeights(y0, y1);
+  const double sign = left ? share : -share;
+  Eigen::MatrixXd coef = Eigen::MatrixXd::Zero(mesh_.rows(), per_node_);
+  Eigen::VectorXd psi = Eigen::VectorXd::Zero(mesh_.rows());
+  for (int j = 0; j < mesh_.rows(); ++j) {
+    const double wj = w[static_cast<std::size_t>(j)], lever = mesh_.X(c, j) - xg;
+    coef(j, kW) = sign * wj * lever;
+    coef(j, kBx) = sign * wj;
+    coef(j, kU) = -sign * wj * z0;
+    psi(j) = wj * lever;
+  }
+  ColumnForces(c, left, coef, f->G.col(effect), f->Mass.col(effect));
+  if (psi.cwiseAbs().maxCoeff() > 0)
+    f->loads.push_back({effect, left ? c - 1 : c, left ? 2 : 0, sign, psi});
 }
 
 void FeDeck::MomentFunctionals(double x, double y, Eigen::Ref<Eigen::MatrixXd> m) const {
@@ -107,8 +180,8 @@ void FeDeck::MomentFunctionals(double x, double y, Eigen::Ref<Eigen::MatrixXd> m
       // Curvatures k = (bx,x, by,y, bx,y + by,x) (mitc4.hpp) per unit bx (nx, 0, ny) and by
       // (0, ny, nx) of node a, times Db.
       for (int row = 0; row < 3; ++row) {
-        m(row, kPerNode * nodes[a] + 1) += share * (Db(row, 0) * nx + Db(row, 2) * ny);
-        m(row, kPerNode * nodes[a] + 2) += share * (Db(row, 1) * ny + Db(row, 2) * nx);
+        m(row, per_node_ * nodes[a] + kBx) += share * (Db(row, 0) * nx + Db(row, 2) * ny);
+        m(row, per_node_ * nodes[a] + kBy) += share * (Db(row, 1) * ny + Db(row, 2) * nx);
       }
     }
   }
@@ -121,8 +194,8 @@ EffectFunctionals FeDeck::CompileEffects(const std::vector<EffectConfig>& effect
   f.Mass = Eigen::MatrixXd::Zero(dofs(), ne);
   const double b = config_.width;
   const double cs = 1 / std::sqrt(1 + mesh_.tan_skew * mesh_.tan_skew), sn = mesh_.tan_skew * cs;
-  const double w_dof[3] = {1, 0, 0};
-  const double normal[3] = {0, cs, -sn};  // the unit slope normal to a (skewed) section
+  const double w_dof[5] = {1, 0, 0, 0, 0};
+  const double normal[5] = {0, cs, -sn, 0, 0};  // the unit slope normal to a (skewed) section
   const std::vector<double> whole(static_cast<std::size_t>(mesh_.rows()), 1.0);
   auto weights_of = [&](double y0, double y1) {
     return y0 <= 0 && y1 >= b ? whole : StripRowWeights(y0, y1);
@@ -155,8 +228,10 @@ EffectFunctionals FeDeck::CompileEffects(const std::vector<EffectConfig>& effect
         if (column >= 0) {
           const std::vector<double> w = weights_of(y0, y1);
           const bool both = column > 0 && column + 1 < mesh_.columns();
-          ColumnForces(column, true, w, normal, both ? 0.5 : 1.0, f.G.col(i), f.Mass.col(i));
-          ColumnForces(column, false, w, normal, both ? -0.5 : -1.0, f.G.col(i), f.Mass.col(i));
+          ColumnForces(column, true, Coefficients(w, normal, both ? 0.5 : 1.0), f.G.col(i),
+                       f.Mass.col(i));
+          ColumnForces(column, false, Coefficients(w, normal, both ? -0.5 : -1.0), f.G.col(i),
+                       f.Mass.col(i));
           break;
         }
         // Between columns: M_nn = n^T M n integrated along the section, ds = dy / cos(skew).
@@ -175,15 +250,71 @@ EffectFunctionals FeDeck::CompileEffects(const std::vector<EffectConfig>& effect
         }
         break;
       }
+      case EffectKind::kGirderMoment: {
+        const int g = GirderAt(c.y);
+        if (g < 0)
+          throw ConfigError("effects", "girder moment " + c.label +
+                                           ": no girder at y = " + Num(c.y) + " (deck.girders)");
+        // At a node column of the girder's line its moment there; between two, the columns'
+        // moments interpolated linearly (the elements' own end forces, which a load between the
+        // columns makes piecewise linear).
+        const double u = c.x - LineStart(c.y);
+        const int column = line_.NodeAt(u);
+        if (column >= 0) {
+          GirderMoment(g, column, 1.0, i, &f);
+          break;
+        }
+        const std::vector<double>& nx = line_.node_x();
+        const int left =
+            std::clamp(static_cast<int>(std::upper_bound(nx.begin(), nx.end(), u) - nx.begin()) - 1,
+                       0, static_cast<int>(nx.size()) - 2);
+        const double t = (u - nx[left]) / (nx[left + 1] - nx[left]);
+        GirderMoment(g, left, 1 - t, i, &f);
+        GirderMoment(g, left + 1, t, i, &f);
+        break;
+      }
+      case EffectKind::kBearingReaction:
       case EffectKind::kReaction:
       case EffectKind::kStripReaction: {
         const int column = mesh_.support_column[static_cast<std::size_t>(c.support - 1)];
-        const std::vector<double> w =
-            c.kind == EffectKind::kReaction ? whole : weights_of(c.y0, c.y1);
+        std::vector<double> w = c.kind == EffectKind::kReaction ? whole : weights_of(c.y0, c.y1);
+        const std::vector<Bearing> bearings = config_.fe.BearingsOf(c.support);
+        if (!bearings.empty()) {
+          // On bearings: the rigid ones' held nodes (the elements' forces and the loads, as a
+          // line's), the elastic ones' -k w; one of them, or all (a reaction).
+          if (c.kind == EffectKind::kStripReaction)
+            throw ConfigError("effects", "strip reaction " + c.label + ": support " +
+                                             std::to_string(c.support) +
+                                             " rests on bearings: take their bearing_reaction");
+          std::fill(w.begin(), w.end(), 0.0);
+          bool any = false;
+          for (const Bearing& b : bearings) {
+            if (c.kind == EffectKind::kBearingReaction &&
+                std::abs(b.y - c.y) > 1e-9 * config_.width)
+              continue;
+            any = true;
+            const int row = RowAt(b.y);
+            if (b.rigid())
+              w[static_cast<std::size_t>(row)] = 1.0;
+            else
+              f.G(WDof(mesh_.Node(column, row)), i) -= b.stiffness;
+          }
+          if (!any)
+            throw ConfigError("effects", "bearing reaction " + c.label + ": support " +
+                                             std::to_string(c.support) +
+                                             " has no bearing at y = " + Num(c.y));
+          if (std::all_of(w.begin(), w.end(), [](double v) { return v == 0; })) break;
+        } else if (c.kind == EffectKind::kBearingReaction) {
+          throw ConfigError("effects", "bearing reaction " + c.label + ": support " +
+                                           std::to_string(c.support) +
+                                           " is a line support (deck.bearings names none on it)");
+        }
         // R = the elements' forces on the column's w DOFs on both sides, plus the wheel's load
         // on those elements' column nodes (effects.hpp).
-        ColumnForces(column, true, w, w_dof, 1.0, f.G.col(i), f.Mass.col(i));
-        ColumnForces(column, false, w, w_dof, 1.0, f.G.col(i), f.Mass.col(i));
+        ColumnForces(column, true, Coefficients(w, w_dof, 1.0), f.G.col(i), f.Mass.col(i));
+        ColumnForces(column, false, Coefficients(w, w_dof, 1.0), f.G.col(i), f.Mass.col(i));
+        // A diaphragm on the support line rests on it too.
+        ColumnMembers(column, Coefficients(w, w_dof, 1.0), f.G.col(i), f.Mass.col(i));
         if (column > 0) f.loads.push_back({i, column - 1, 2, 1.0, psi_of(w)});
         if (column + 1 < mesh_.columns()) f.loads.push_back({i, column, 0, 1.0, psi_of(w)});
         break;
@@ -192,10 +323,10 @@ EffectFunctionals FeDeck::CompileEffects(const std::vector<EffectConfig>& effect
         const int column = mesh_.support_column[static_cast<std::size_t>(c.support - 1)];
         RequireResolvedSide(c);
         if (c.side == ShearSide::kRight) {
-          ColumnForces(column, false, whole, w_dof, 1.0, f.G.col(i), f.Mass.col(i));
+          ColumnForces(column, false, Coefficients(whole, w_dof, 1.0), f.G.col(i), f.Mass.col(i));
           if (column + 1 < mesh_.columns()) f.loads.push_back({i, column, 0, 1.0, psi_of(whole)});
         } else {
-          ColumnForces(column, true, whole, w_dof, -1.0, f.G.col(i), f.Mass.col(i));
+          ColumnForces(column, true, Coefficients(whole, w_dof, -1.0), f.G.col(i), f.Mass.col(i));
           if (column > 0) f.loads.push_back({i, column - 1, 2, -1.0, psi_of(whole)});
         }
         break;

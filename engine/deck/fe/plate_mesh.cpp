@@ -7,7 +7,7 @@
 namespace bridgemc::internal {
 
 PlateMesh MakePlateMesh(const std::vector<double>& spans, double width, double skew_deg,
-                        const std::vector<int>& per_span, int across) {
+                        const std::vector<int>& per_span, const std::vector<double>& rows) {
   PlateMesh m;
   m.width = width;
   m.tan_skew = std::tan(skew_deg * std::numbers::pi / 180.0);
@@ -21,7 +21,7 @@ PlateMesh MakePlateMesh(const std::vector<double>& spans, double width, double s
     m.u.push_back(start);  // the support line itself, exactly (invariant 2)
     m.support_column.push_back(static_cast<int>(m.u.size()) - 1);
   }
-  for (int j = 0; j <= across; ++j) m.y.push_back(j == across ? width : width * j / across);
+  m.y = rows;
   return m;
 }
 

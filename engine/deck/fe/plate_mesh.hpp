@@ -7,8 +7,10 @@
 // span is measured along x, between its support lines at the same y).
 //
 // Invariants:
-//  1. node (i, j) is at (u_i + y_j tan theta, y_j), u_i ascending along the deck and
-//     y_j = width j / ny; its index is j (columns) + i;
+//  1. node (i, j) is at (u_i + y_j tan theta, y_j), u_i ascending along the deck and y_j
+//     ascending across it, y_0 = 0 and the last = width (uniform, width j / ny, on a slab; on a
+//     girder deck every row the deck requires is a node row, exactly: DeckConfig's
+//     FiniteElementSlab::RequiredRows); its index is j (columns) + i;
 //  2. every support line k is the node column i = support_column[k], exactly (no rounding of a
 //     support's position to the mesh);
 //  3. elements are counter-clockwise: (i, j), (i+1, j), (i+1, j+1), (i, j+1).
@@ -39,8 +41,8 @@ struct PlateMesh {
   void Local(int e, double x, double yy, double* r, double* s) const;
 };
 
-// `per_span[k]` elements along span k (of length spans[k]) and `across` elements over the width.
+// `per_span[k]` elements along span k (of length spans[k]) and the node rows `rows` across.
 PlateMesh MakePlateMesh(const std::vector<double>& spans, double width, double skew_deg,
-                        const std::vector<int>& per_span, int across);
+                        const std::vector<int>& per_span, const std::vector<double>& rows);
 
 }  // namespace bridgemc::internal

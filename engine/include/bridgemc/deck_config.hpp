@@ -61,6 +61,62 @@ struct SlabSection {
   bool IsValid(const std::string& field, std::string* error) const;
 };
 
+// A girder of a finite-element deck: a beam along x on the axis y, below the slab and acting
+// compositely with it (its centroid `offset` below the slab's mid-plane, rigidly tied to the
+// slab's nodes on that axis: deck/fe/girder_beam.hpp). Given by the dimensions of a rectangular
+// web right below the slab (web_width x web_depth), or by its section's properties; its material
+// the slab's unless given.
+struct Girder {
+  double y = 0.0;
+  bool by_dimensions = true;
+  double web_width = 0.0, web_depth = 0.0;  // m (by_dimensions)
+  // By properties: area (m^2), second moment about its own horizontal centroidal axis (m^4),
+  // St Venant torsion constant (m^4), centroid below the slab's mid-plane (m), shear area (m^2;
+  // 0: 5/6 of the area).
+  double area = 0.0, inertia = 0.0, torsion = 0.0, offset = 0.0, shear_area = 0.0;
+  double E = 0.0, nu = -1.0, density = 0.0;  // 0 (nu -1): the slab's
+  // `field`: "deck.girders[k]", for the messages.
+  bool IsValid(const std::string& field, double width, std::string* error) const;
+};
+
+// A girder's section as the element takes it (by dimensions: A = b d, I = b d^3 / 12, the
+// rectangle's St Venant constant, offset = slab thickness / 2 + d / 2, shear area 5/6 A), over
+// the slab `slab` of its span (whose material it takes unless it has its own).
+struct GirderSection {
+  double E = 0, G = 0, area = 0, inertia = 0, torsion = 0, offset = 0, shear_area = 0;
+  double density = 0;
+};
+GirderSection SectionOf(const Girder& girder, const SlabSection& slab);
+// The St Venant torsion constant of a solid rectangle a x b (m^4; Roark's series form, within
+// 0.1 % of the exact series for every aspect ratio).
+double RectangleTorsionConstant(double a, double b);
+
+// A girder deck's diaphragms: beams across the deck along its support lines and (or) the node
+// columns at its mid-spans (parallel to the supports on a skewed deck), below the slab at their
+// offset as a girder is, with a girder's section (its y unused).
+struct Diaphragms {
+  bool at_supports = false, at_midspans = false;
+  Girder section;
+  bool given() const { return at_supports || at_midspans; }
+};
+
+// A bearing of a finite-element deck: a point support of the slab at (support line, y), rigid
+// (stiffness 0) or a vertical spring (N/m), and a rotational spring about the support line
+// (N m/rad; 0: free to turn). A support line with bearings rests on them alone; one without rests
+// along its whole length (a line support).
+struct Bearing {
+  int support = 0;  // 1..spans + 1 from x = 0
+  double y = 0.0;
+  double stiffness = 0.0;
+  double rotational_stiffness = 0.0;
+  // How far below the slab's mid-plane it holds the deck in plan (m; 0: at the mid-plane): what
+  // matters for the bearing that holds the deck in plan (a support line's first on a girder's
+  // axis: fe_deck.hpp, invariant 1), whose girder's section is the arm to its level; only 0 off
+  // every girder's axis.
+  double depth = 0.0;
+  bool rigid() const { return stiffness == 0.0; }
+};
+
 // A finite-element deck's slab and mesh (deck.model "finite_element"): an isotropic solid slab
 // ("slab": its material, the same for every span or one per span) or an orthotropic plate by its
 // rigidities (DeckConfig's thickness, density, D_x, D_y, D_xy, nu_xy, as the Ritz plate takes
@@ -81,9 +137,20 @@ struct FiniteElementSlab {
   bool per_span = false;
   // Target element edge (m); 0: the default (fe_deck.hpp: min(span / 60, width / 30)).
   double element_size = 0.0;
+  // Girders (ascending y) and bearings (by support, then y); none: a slab on line supports.
+  std::vector<Girder> girders;
+  std::vector<Bearing> bearings;
+  Diaphragms diaphragms;
+  // The bearings of support line `support` (1-based), ascending in y.
+  std::vector<Bearing> BearingsOf(int support) const;
+  // The node rows the mesh must have (deck/fe/plate_mesh.hpp): every girder's axis, the middle
+  // between neighbouring girders (the edges of their shares, fe_effects.cpp), every bearing's y
+  // and the centreline; empty for a slab on line supports (its rows are uniform).
+  std::vector<double> RequiredRows(double width) const;
 
-  // `spans`: the deck's span count (an array of slabs holds one per span).
-  bool IsValid(std::size_t spans, std::string* error) const;
+  // `spans`: the deck's span count (an array of slabs holds one per span); `width` the deck's.
+  bool IsValid(std::size_t spans, double width, std::string* error) const;
+  bool MembersValid(std::size_t spans, double width, std::string* error) const;
 };
 
 // Rayleigh damping, C = alpha M + beta K, given by two frequencies and the damping ratios there:
@@ -152,6 +219,11 @@ struct DeckConfig {
 void FeMeshDivisions(const DeckConfig& config, std::vector<int>* per_span, int* across);
 // That mesh's node columns (along the deck) and rows (across it).
 void FeMeshSize(const DeckConfig& config, long* columns, long* rows);
+// That mesh's node rows' y, ascending from 0 to the width: uniform on a slab (width j / across);
+// on a girder deck every required row (FiniteElementSlab::RequiredRows) and between each two
+// the fewest equal rows of at most the element size (the elements across at least
+// kMinFeElementsAcross).
+std::vector<double> FeMeshRows(const DeckConfig& config);
 
 // Reads a deck; every error is a ConfigError naming the field (from `path`).
 DeckConfig ReadDeckConfig(const Json& json, const std::string& path = "deck");

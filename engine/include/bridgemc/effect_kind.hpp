@@ -18,6 +18,8 @@ enum class EffectKind {
   kReaction,
   kStripReaction,
   kSectionShear,
+  kGirderMoment,
+  kBearingReaction,
 };
 
 struct EffectKindInfo {
@@ -38,6 +40,9 @@ inline constexpr EffectKindInfo kEffectKinds[] = {
     {EffectKind::kStripReaction, "strip_reaction", "N", "support, y0, y1", false, false, true,
      true},
     {EffectKind::kSectionShear, "section_shear", "N", "support, side", false, false, false, true},
+    // A finite-element deck's girder on the axis y, and bearing at (support, y).
+    {EffectKind::kGirderMoment, "girder_moment", "N m", "x, y", true, true, false, false},
+    {EffectKind::kBearingReaction, "bearing_reaction", "N", "support, y", false, true, false, true},
 };
 
 inline const EffectKindInfo& Info(EffectKind kind) {

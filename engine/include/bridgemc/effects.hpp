@@ -50,9 +50,11 @@ struct EffectConfig {
 double SupportX(const DeckConfig& deck, int support);
 
 // The default set: deflection and moment_x at every point (labels "S1G1" and "Mx:S1G1"), the
-// strip moments of `girders` strips at every midspan ("M:S1G1"), the section moment at every
-// midspan ("M:S1") and over every inner support ("M:P2"), the reaction of every support line
-// ("R:P1"), the section shear beside every support ("V:P1", side auto).
+// strip moments of `girders` strips at every midspan ("M:S1G1"; on a deck with girders each
+// girder's moment there and over every inner support, "M:S1G1", "M:P2G1"), the section moment
+// at every midspan ("M:S1") and over every inner support ("M:P2"), the reaction of every support
+// line ("R:P1", and of each of its bearings, "R:P1B1"), the section shear beside every support
+// ("V:P1", side auto).
 std::vector<EffectConfig> DefaultEffects(const DeckConfig& deck, const std::vector<double>& point_x,
                                          const std::vector<double>& point_y,
                                          const std::vector<std::string>& point_labels, int girders);

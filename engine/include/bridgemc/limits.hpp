@@ -55,6 +55,12 @@ constexpr double kMinModulus = 1.0e6, kMaxModulus = 1.0e12;  // Pa
 constexpr int kMaxFeNodes = 40000;
 constexpr double kMaxShearRigidity = 1.0e15;  // N/m
 constexpr int kMinFeElementsAcross = 4;
+// Girders and bearings: a web from 5 cm to 10 m, sections to 100 m^2 and 1000 m^4 (a box
+// girder's), bearings from a soft elastomer's 1e6 N/m to 1e14 (beyond, rigid to rounding).
+constexpr double kMinGirderDimension = 0.05, kMaxGirderDimension = 10.0;  // m
+constexpr double kMaxGirderArea = 100.0, kMaxGirderInertia = 1000.0;      // m^2, m^4
+constexpr int kMaxGirders = 50, kMaxBearings = 400;
+constexpr double kMinBearingStiffness = 1.0e6, kMaxBearingStiffness = 1.0e14;
 
 // --- vehicle ---------------------------------------------------------------------------------
 constexpr int kMaxAxles = 20;
