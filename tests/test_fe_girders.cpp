@@ -268,6 +268,9 @@ TEST_CASE(
   const nlohmann::json j = nlohmann::json::parse(r.std_out);
   CHECK(j["mesh"]["girders"] == 5);
   CHECK(j["mesh"]["bearings"] == 10);
+  CHECK(!j.contains("basis"));  // the Ritz plate's, not a finite-element deck's
+  REQUIRE(j["girders"].size() == 5);
+  CHECK(j["girders"][0]["spans"][0]["torsion_m4"].get<double>() == Approx(0.023422).epsilon(1e-4));
   CHECK(j["modes"][0]["kind"] == "bending");
   // The examples' quasi-static extremes, rigid and on elastic bearings of k = 1e9 N/m: the ten
   // bearings carry the load P, so they settle by P / 10 k on average, and the girders' mid-span
@@ -379,4 +382,96 @@ TEST_CASE(
     WARN("with diaphragms, vertical mode " << i + 1 << ": bridgemc " << deck.frequencies_hz()(i)
                                            << " Hz, CalculiX " << hz[i] << " Hz");
   CHECK(deck.frequencies_hz()(0) == Approx(hz[0]).epsilon(0.02));
+}
+
+TEST_CASE(
+    "girder deck: over a pier of a continuous girder deck the girders' moments sum to the "
+    "section's moment, and the bearings' reactions to the load",
+    "[physics]") {
+  // Two 20 m spans on bearings under every girder at three support lines (statically
+  // indeterminate): the section moment over the pier (the elements' rotations' forces, the mean
+  // of both sides) and the girders' moments there (the left side's forces about each composite
+  // centroid, the u-forces' share summing to zero as no in-plane force arises) are two
+  // functionals of the same equilibrium: they must agree to rounding at every position, and the
+  // pier's hogging moment must be negative while the load is on a span.
+  CaseConfig c = GirderExample("girder_deck.json", 0.5, 6);
+  c.deck.spans = {20.0, 20.0};
+  c.deck.fe.slabs.resize(2, c.deck.fe.slabs.front());
+  c.deck.fe.bearings.clear();
+  for (int s = 1; s <= 3; ++s)
+    for (double y : {1.0, 3.0, 5.0, 7.0, 9.0}) c.deck.fe.bearings.push_back({s, y, 0.0, 0.0, 0.0});
+  std::vector<EffectConfig> effects;
+  EffectConfig section;
+  section.kind = EffectKind::kSectionMoment, section.label = "M:P2", section.x = 20.0;
+  effects.push_back(section);
+  for (int g = 0; g < 5; ++g) {
+    EffectConfig m;
+    m.kind = EffectKind::kGirderMoment, m.x = 20.0, m.y = 1.0 + 2 * g;
+    m.label = "M:P2G";
+    m.label += std::to_string(g + 1);
+    effects.push_back(m);
+  }
+  for (int s = 1; s <= 3; ++s) {
+    EffectConfig r;
+    r.kind = EffectKind::kReaction, r.support = s;
+    r.label = "R:P";
+    r.label += std::to_string(s);
+    effects.push_back(r);
+  }
+  c.effects = effects;
+  c.ApplyDefaults();
+  testcase::Runner run(c);
+  std::vector<double> v(effects.size()), forces(1);
+  const double P = 1e5, L = 40;
+  double worst_m = 0, worst_r = 0, hogging = 0;
+  for (double a = 0.05; a < L; a += 0.41) {
+    run.crossing->StaticEffects(a, v.data(), nullptr, forces.data());
+    double girders = 0;
+    for (int g = 1; g <= 5; ++g) girders += v[g];
+    worst_m = std::max(worst_m, std::abs(girders - v[0]) / (P * L));
+    worst_r = std::max(worst_r, std::abs(v[6] + v[7] + v[8] - P) / P);
+    hogging = std::max(hogging, v[0]);
+  }
+  INFO("worst |sum M_G - M:P2| / P L " << worst_m << ", |sum R - P| / P " << worst_r
+                                       << ", largest M:P2 " << hogging << " N m");
+  CHECK(worst_m < 1e-9);
+  CHECK(worst_r < 1e-9);
+  CHECK(hogging <= 1e-6 * P * L);
+}
+
+TEST_CASE(
+    "girder deck: a girder whose section changes from span to span gives the continuous "
+    "beam's pier moment (Clapeyron's three moments)",
+    "[physics]") {
+  // One girder under a 2 m slab over two 20 m spans on their three end lines: a 1.2 m web in span
+  // 1, a 0.8 m web in span 2 ("sections", one per span). A load P at mid-span of span 1 puts over
+  // the pier M_B = -P a (L1^2 - a^2) / (2 L1 I1 (L1 / I1 + L2 / I2)) (the theorem of three
+  // moments for spans of their own E I; a measured from the far support): with I1 / I2 = 2.64
+  // that is -103.0 kN m, against -187.5 for one section (3 P L / 32), so a deck that ignored
+  // span 2's own section would be 82 % off. Shear deformation (Timoshenko) and the slab's share
+  // move it by a little: the tolerance is 1.5 %.
+  const double P = 1e5, L = 20, a = 10, E = 30e9;
+  auto composite_I = [](double d) {
+    const double As = 0.4, Aw = 0.4 * d, e = 0.1 + d / 2, zc = e * Aw / (As + Aw);
+    return 2 * 0.008 / 12 + As * zc * zc + 0.4 * d * d * d / 12 + Aw * (e - zc) * (e - zc);
+  };
+  const double I1 = composite_I(1.2), I2 = composite_I(0.8);
+  const double expected = -P * a * (L * L - a * a) / (2 * L * I1 * (L / I1 + L / I2));
+  (void)E;
+  DeckConfig c = OneGirder(0.25);
+  c.spans = {L, L};
+  c.fe.slabs.resize(2, c.fe.slabs.front());
+  Girder deep = c.fe.girders.front(), shallow = deep;
+  shallow.web_depth = 0.8;
+  deep.y = shallow.y = 0;
+  c.fe.girders.front().per_span = {deep, shallow};
+  std::string error;
+  REQUIRE(c.IsValid(&error));
+  const FeDeck deck(c);
+  EffectConfig pier;
+  pier.kind = EffectKind::kSectionMoment, pier.label = "M:P2", pier.x = L;
+  const EffectFunctionals f = deck.CompileEffects({pier});
+  const double M = f.G.col(0).dot(deck.Solve(deck.PointLoad(a, 1.0, P)));
+  INFO("pier moment " << M << " N m against the three moments' " << expected << " N m");
+  CHECK(M == Approx(expected).epsilon(0.015));
 }

@@ -168,11 +168,14 @@ std::vector<double> FiniteElementSlab::RequiredRows(double width) const {
   std::vector<double> rows = {0.0, width / 2, width};
   for (std::size_t k = 0; k < girders.size(); ++k) {
     rows.push_back(girders[k].y);
-    if (girders[k].by_dimensions) {
-      // The web's faces: the slab over the web is the joint (fe_deck.cpp's JointSection).
-      rows.push_back(std::max(0.0, girders[k].y - girders[k].web_width / 2));
-      rows.push_back(std::min(width, girders[k].y + girders[k].web_width / 2));
-    }
+    std::vector<Girder> sections = girders[k].per_span;
+    if (sections.empty()) sections.push_back(girders[k]);
+    for (const Girder& g : sections)
+      if (g.by_dimensions) {
+        // The web's faces: the slab over the web is the joint (fe_deck.cpp's JointSection).
+        rows.push_back(std::max(0.0, girders[k].y - g.web_width / 2));
+        rows.push_back(std::min(width, girders[k].y + g.web_width / 2));
+      }
     if (k + 1 < girders.size()) rows.push_back(0.5 * (girders[k].y + girders[k + 1].y));
   }
   for (const Bearing& b : bearings) rows.push_back(b.y);
@@ -222,6 +225,19 @@ bool FiniteElementSlab::MembersValid(std::size_t spans, double width, std::strin
   for (std::size_t k = 0; k < girders.size(); ++k) {
     const std::string f = "deck.girders[" + std::to_string(k) + "]";
     if (!girders[k].IsValid(f, width, error)) return false;
+    const std::vector<Girder>& own = girders[k].per_span;
+    if (!own.empty() && own.size() != spans)
+      return Fail(error, f + ".sections: " + std::to_string(own.size()) +
+                             " sections, the deck has " + std::to_string(spans) +
+                             " spans (give one per span)");
+    for (std::size_t q = 0; q < own.size(); ++q) {
+      Girder one = own[q];
+      one.y = girders[k].y;
+      if (!one.per_span.empty())
+        return Fail(error,
+                    f + ".sections[" + std::to_string(q) + "]: a span's section has no sections");
+      if (!one.IsValid(f + ".sections[" + std::to_string(q) + "]", width, error)) return false;
+    }
     if (k > 0 && !(girders[k].y > girders[k - 1].y + 1e-6 * width))
       return Fail(error, f +
                              ".y: girders must be given in ascending y, each apart from the "
@@ -460,6 +476,38 @@ void ReadBasis(ObjectReader r, RitzBasis* b) {
 
 namespace {
 
+void ReadGirderSection(ObjectReader& g, Girder* girder);
+
+// A girder's sections per span ("sections": an array of sections, one per span), or its one
+// section from `g` itself.
+void ReadGirderSections(ObjectReader& g, Girder* girder) {
+  if (!g.Has("sections")) {
+    ReadGirderSection(g, girder);
+    return;
+  }
+  for (const char* key : {"web_width", "web_depth", "area", "inertia", "torsion", "offset",
+                          "shear_area", "E", "nu", "density"})
+    if (g.Has(key))
+      throw ConfigError(g.Path(key),
+                        "give the section in every span's entry of sections, or "
+                        "one section for all spans, not both");
+  const Json& list = g.Array("sections");
+  if (list.empty()) throw ConfigError(g.Path("sections"), "an empty array: give one per span");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    ObjectReader one(list[k], IndexPath(g.Path("sections"), k));
+    Girder section;
+    ReadGirderSection(one, &section);
+    one.Finish();
+    girder->per_span.push_back(section);
+  }
+  // The girder's own fields: its first span's (what a reader without the span sees).
+  const std::vector<Girder> list_copy = girder->per_span;
+  const double y = girder->y;
+  *girder = list_copy.front();
+  girder->y = y;
+  girder->per_span = list_copy;
+}
+
 // One girder's section and material from `g` (its y read by the caller).
 void ReadGirderSection(ObjectReader& g, Girder* girder) {
   const bool dims = g.Has("web_width") || g.Has("web_depth");
@@ -503,7 +551,7 @@ void ReadGirders(ObjectReader& r, DeckConfig* d) {
       ObjectReader g(given[k], IndexPath(r.Path("girders"), k));
       Girder girder;
       girder.y = g.Number("y");
-      ReadGirderSection(g, &girder);
+      ReadGirderSections(g, &girder);
       g.Finish();
       d->fe.girders.push_back(girder);
     }
@@ -513,7 +561,7 @@ void ReadGirders(ObjectReader& r, DeckConfig* d) {
   const std::vector<double> ys = g.Numbers("y");
   if (ys.empty()) throw ConfigError(g.Path("y"), "an empty array: give every girder's axis");
   Girder girder;
-  ReadGirderSection(g, &girder);
+  ReadGirderSections(g, &girder);
   g.Finish();
   for (double y : ys) {
     girder.y = y;

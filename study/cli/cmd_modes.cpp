@@ -47,7 +47,12 @@ int RunModes(const std::vector<std::string>& args) {
     }
     j["modes"] = list;
     j["model"] = DeckModelName(config.deck.model);
-    if (fe)
+    if (!fe)
+      j["basis"] = {{"beam_modes", config.deck.basis.beam_modes},
+                    {"transverse_terms", config.deck.basis.transverse_terms},
+                    {"elements_per_span", config.deck.basis.elements_per_span},
+                    {"stiffness_condition", modes.stiffness_condition()}};
+    else
       j["mesh"] = {{"element", "MITC4 Reissner-Mindlin plate"},
                    {"elements_per_span", per_span},
                    {"elements_across", across},
@@ -57,24 +62,23 @@ int RunModes(const std::vector<std::string>& args) {
                    {"girders", config.deck.fe.girders.size()},
                    {"bearings", config.deck.fe.bearings.size()}};
     if (fe && !config.deck.fe.girders.empty()) {
-      // Each girder's section as the elements take it (over the first span's slab).
-      Json sections = Json::array();
+      // Each girder's section in every span as the elements take it.
+      Json girders = Json::array();
       for (const Girder& g : config.deck.fe.girders) {
-        const GirderSection s = SectionOf(g, config.deck.fe.slabs.front());
-        sections.push_back({{"y", g.y},
-                            {"area_m2", s.area},
-                            {"inertia_m4", s.inertia},
-                            {"torsion_m4", s.torsion},
-                            {"offset_m", s.offset},
-                            {"shear_area_m2", s.shear_area},
-                            {"E_pa", s.E}});
+        Json spans = Json::array();
+        for (std::size_t k = 0; k < config.deck.spans.size(); ++k) {
+          const GirderSection s = SectionOf(g.In(k), config.deck.fe.slabs[k]);
+          spans.push_back({{"area_m2", s.area},
+                           {"inertia_m4", s.inertia},
+                           {"torsion_m4", s.torsion},
+                           {"offset_m", s.offset},
+                           {"shear_area_m2", s.shear_area},
+                           {"E_pa", s.E}});
+        }
+        girders.push_back({{"y", g.y}, {"spans", spans}});
       }
-      j["girders"] = sections;
-    } else
-      j["basis"] = {{"beam_modes", config.deck.basis.beam_modes},
-                    {"transverse_terms", config.deck.basis.transverse_terms},
-                    {"elements_per_span", config.deck.basis.elements_per_span},
-                    {"stiffness_condition", modes.stiffness_condition()}};
+      j["girders"] = girders;
+    }
     PrintJson(j);
     return kOk;
   }

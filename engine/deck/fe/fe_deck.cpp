@@ -231,9 +231,11 @@ void FeDeck::Build() {
   mesh_ = MakePlateMesh(config_.spans, config_.width, config_.fe.skew_deg, per_span,
                         FeMeshRows(config_));
   line_ = LineMesh(config_.spans, per_span, LineMesh::Shape::kLinear);
-  double row_height = config_.width;
-  for (int j = 0; j + 1 < mesh_.rows(); ++j)
-    row_height = std::min(row_height, mesh_.y[j + 1] - mesh_.y[j]);
+  // The rows' least height: a slab's uniform rows' width / across (its bits: invariant 8).
+  double row_height = config_.width / across;
+  if (!config_.fe.RequiredRows(config_.width).empty())
+    for (int j = 0; j + 1 < mesh_.rows(); ++j)
+      row_height = std::min(row_height, mesh_.y[j + 1] - mesh_.y[j]);
   sections_.clear();
   for (std::size_t k = 0; k < config_.spans.size(); ++k)
     sections_.push_back(Section(config_, static_cast<int>(k), per_span, row_height));
@@ -257,9 +259,10 @@ PlateSection FeDeck::JointSection(int span, int t) const {
   if (row_types_ == 1) return s;
   const double y0 = mesh_.y[t], y1 = mesh_.y[t + 1], tol = 1e-9 * config_.width;
   const SlabSection& slab = config_.fe.slabs[static_cast<std::size_t>(span)];
-  for (const Girder& g : config_.fe.girders) {
+  for (const Girder& girder : config_.fe.girders) {
+    const Girder& g = girder.In(static_cast<std::size_t>(span));
     if (!g.by_dimensions) continue;
-    if (y0 >= g.y - g.web_width / 2 - tol && y1 <= g.y + g.web_width / 2 + tol) {
+    if (y0 >= girder.y - g.web_width / 2 - tol && y1 <= girder.y + g.web_width / 2 + tol) {
       const GirderSection web = SectionOf(g, slab);
       const double depth = slab.thickness + g.web_depth, nu = slab.nu;
       s.Db(1, 1) = std::max(s.Db(1, 1),
@@ -460,11 +463,12 @@ void FeDeck::Assemble() {
   // The girders: per girder and span one element's matrices (a span's columns are uniform).
   girder_row_.clear();
   beam_K_.clear(), beam_M_.clear();
-  for (const Girder& g : fe.girders) {
-    girder_row_.push_back(RowAt(g.y));
+  for (const Girder& girder : fe.girders) {
+    girder_row_.push_back(RowAt(girder.y));
     for (int k = 0; k < spans; ++k) {
       const int i = mesh_.support_column[static_cast<std::size_t>(k)];
       const SlabSection& slab = fe.slabs[static_cast<std::size_t>(k)];
+      const Girder& g = girder.In(static_cast<std::size_t>(k));  // its section in span k
       const GirderSection sec = SectionOf(g, slab);
       const double polar = g.by_dimensions
                                ? g.web_width * g.web_depth *

@@ -104,7 +104,8 @@ std::pair<double, double> FeDeck::GirderShare(int g) const {
 }
 
 double FeDeck::CompositeCentroid(int g, int span) const {
-  const Girder& girder = config_.fe.girders[static_cast<std::size_t>(g)];
+  const Girder& girder =
+      config_.fe.girders[static_cast<std::size_t>(g)].In(static_cast<std::size_t>(span));
   const SlabSection& slab = config_.fe.slabs[static_cast<std::size_t>(span)];
   const GirderSection sec = SectionOf(girder, slab);
   const auto [y0, y1] = GirderShare(g);

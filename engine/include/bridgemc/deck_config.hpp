@@ -75,6 +75,12 @@ struct Girder {
   // 0: 5/6 of the area).
   double area = 0.0, inertia = 0.0, torsion = 0.0, offset = 0.0, shear_area = 0.0;
   double E = 0.0, nu = -1.0, density = 0.0;  // 0 (nu -1): the slab's
+  // A section of its own in every span ("sections": one per span, each a girder's section
+  // without y; empty: this one in every span). Only a girder's own list is read (not a list's
+  // entries').
+  std::vector<Girder> per_span;
+  // Its section in span k (0-based).
+  const Girder& In(std::size_t span) const { return per_span.empty() ? *this : per_span[span]; }
   // `field`: "deck.girders[k]", for the messages.
   bool IsValid(const std::string& field, double width, std::string* error) const;
 };
