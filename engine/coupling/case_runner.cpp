@@ -324,9 +324,11 @@ double FeDeckBytes(const DeckConfig& deck, double tracks, double modes, double p
   long mesh_columns = 0, mesh_rows = 0;
   FeMeshSize(deck, &mesh_columns, &mesh_rows);
   const double columns = static_cast<double>(mesh_columns), rows = static_cast<double>(mesh_rows);
-  const double dofs = 3 * columns * rows;
-  const double band = 3 * std::min(columns, rows) + 3;
-  double bytes = 2 * 12 * 27 * dofs;                     // K and M (compressed columns)
+  // DOFs a node: three on a slab, five on a girder deck (fe_deck.hpp, invariant 8).
+  const double per_node = deck.fe.girders.empty() ? 3 : 5;
+  const double dofs = per_node * columns * rows;
+  const double band = per_node * std::min(columns, rows) + per_node;
+  double bytes = 2 * 12 * 9 * per_node * dofs;           // K and M (compressed: 9 nodes a column)
   bytes += 2 * 12 * dofs * band;                         // the factors
   bytes += 8 * dofs * (2 * modes + 21);                  // the Lanczos basis (ncv vectors)
   const double line = 2 * columns;                       // a line's DOFs
