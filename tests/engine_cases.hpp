@@ -15,6 +15,14 @@ namespace testcase {
 
 using namespace bridgemc;
 
+// One effect, its location fields given (those its kind does not take left at 0).
+inline EffectConfig Effect(EffectKind kind, const std::string& label, double x = 0, double y = 0,
+                           int support = 0, ShearSide side = ShearSide::kAuto) {
+  EffectConfig e;
+  e.kind = kind, e.label = label, e.x = x, e.y = y, e.support = support, e.side = side;
+  return e;
+}
+
 inline CaseConfig Paper() { return LoadCaseConfig(testutil::Source("examples/paper.json")); }
 
 // A simply supported beam (length L, EI, mass per length m) as a one-span deck of unit width

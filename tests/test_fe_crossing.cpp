@@ -15,15 +15,9 @@
 
 using namespace bridgemc;
 using namespace bridgemc::internal;
+using testcase::Effect;
 
 namespace {
-
-EffectConfig Effect(EffectKind kind, const char* label, double x = 0, double y = 0, int support = 0,
-                    ShearSide side = ShearSide::kAuto) {
-  EffectConfig e;
-  e.kind = kind, e.label = label, e.x = x, e.y = y, e.support = support, e.side = side;
-  return e;
-}
 
 // The example slab (examples/decks/rect_slab.json or skew_slab.json) with `effects`.
 CaseConfig Slab(const char* file, std::vector<EffectConfig> effects) {

@@ -16,6 +16,7 @@
 
 using namespace bridgemc;
 using namespace bridgemc::internal;
+using testcase::Effect;
 
 namespace {
 
@@ -74,13 +75,8 @@ TEST_CASE(
     for (const EffectConfig& e : c.effects)
       if (e.kind == EffectKind::kBearingReaction || e.kind == EffectKind::kGirderMoment)
         effects.push_back(e);
-    for (const double y : {1.0, 3.0, 5.0, 7.0, 9.0}) {
-      EffectConfig m;
-      m.kind = EffectKind::kGirderMoment, m.x = 12.6, m.y = y;
-      m.label = "M12.6@";
-      m.label += std::to_string(y);
-      effects.push_back(m);
-    }
+    for (const double y : {1.0, 3.0, 5.0, 7.0, 9.0})
+      effects.push_back(Effect(EffectKind::kGirderMoment, "M12.6@" + std::to_string(y), 12.6, y));
     c.effects = effects;
     c.ApplyDefaults();
     testcase::Runner run(c);
@@ -400,24 +396,12 @@ TEST_CASE(
   c.deck.fe.bearings.clear();
   for (int s = 1; s <= 3; ++s)
     for (double y : {1.0, 3.0, 5.0, 7.0, 9.0}) c.deck.fe.bearings.push_back({s, y, 0.0, 0.0, 0.0});
-  std::vector<EffectConfig> effects;
-  EffectConfig section;
-  section.kind = EffectKind::kSectionMoment, section.label = "M:P2", section.x = 20.0;
-  effects.push_back(section);
-  for (int g = 0; g < 5; ++g) {
-    EffectConfig m;
-    m.kind = EffectKind::kGirderMoment, m.x = 20.0, m.y = 1.0 + 2 * g;
-    m.label = "M:P2G";
-    m.label += std::to_string(g + 1);
-    effects.push_back(m);
-  }
-  for (int s = 1; s <= 3; ++s) {
-    EffectConfig r;
-    r.kind = EffectKind::kReaction, r.support = s;
-    r.label = "R:P";
-    r.label += std::to_string(s);
-    effects.push_back(r);
-  }
+  std::vector<EffectConfig> effects = {Effect(EffectKind::kSectionMoment, "M:P2", 20.0)};
+  for (int g = 0; g < 5; ++g)
+    effects.push_back(
+        Effect(EffectKind::kGirderMoment, "M:P2G" + std::to_string(g + 1), 20.0, 1.0 + 2 * g));
+  for (int s = 1; s <= 3; ++s)
+    effects.push_back(Effect(EffectKind::kReaction, "R:P" + std::to_string(s), 0, 0, s));
   c.effects = effects;
   c.ApplyDefaults();
   testcase::Runner run(c);
@@ -468,9 +452,7 @@ TEST_CASE(
   std::string error;
   REQUIRE(c.IsValid(&error));
   const FeDeck deck(c);
-  EffectConfig pier;
-  pier.kind = EffectKind::kSectionMoment, pier.label = "M:P2", pier.x = L;
-  const EffectFunctionals f = deck.CompileEffects({pier});
+  const EffectFunctionals f = deck.CompileEffects({Effect(EffectKind::kSectionMoment, "M:P2", L)});
   const double M = f.G.col(0).dot(deck.Solve(deck.PointLoad(a, 1.0, P)));
   INFO("pier moment " << M << " N m against the three moments' " << expected << " N m");
   CHECK(M == Approx(expected).epsilon(0.015));

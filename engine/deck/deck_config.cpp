@@ -103,9 +103,12 @@ GirderSection SectionOf(const Girder& g, const SlabSection& slab) {
                 g.web_width * slab.thickness * slab.thickness * slab.thickness / 3;
     s.offset = slab.thickness / 2 + g.web_depth / 2;
     s.shear_area = 5.0 / 6.0 * s.area;
+    s.polar =
+        g.web_width * g.web_depth * (g.web_width * g.web_width + g.web_depth * g.web_depth) / 12;
   } else {
     s.area = g.area, s.inertia = g.inertia, s.torsion = g.torsion, s.offset = g.offset;
     s.shear_area = g.shear_area > 0 ? g.shear_area : 5.0 / 6.0 * g.area;
+    s.polar = g.inertia;
   }
   return s;
 }
@@ -224,8 +227,9 @@ bool FiniteElementSlab::MembersValid(std::size_t spans, double width, std::strin
                            std::to_string(lim::kMaxGirders));
   for (std::size_t k = 0; k < girders.size(); ++k) {
     const std::string f = "deck.girders[" + std::to_string(k) + "]";
-    if (!girders[k].IsValid(f, width, error)) return false;
     const std::vector<Girder>& own = girders[k].per_span;
+    // Its one section, or every span's (where its own fields are not read: Girder::In).
+    if (own.empty() && !girders[k].IsValid(f, width, error)) return false;
     if (!own.empty() && own.size() != spans)
       return Fail(error, f + ".sections: " + std::to_string(own.size()) +
                              " sections, the deck has " + std::to_string(spans) +
@@ -478,6 +482,19 @@ namespace {
 
 void ReadGirderSection(ObjectReader& g, Girder* girder);
 
+// A section's keys: the web's dimensions, then its properties, then its material.
+constexpr const char* kDimensionKeys[] = {"web_width", "web_depth"};
+constexpr const char* kPropertyKeys[] = {"area", "inertia", "torsion", "offset", "shear_area"};
+constexpr const char* kMaterialKeys[] = {"E", "nu", "density"};
+
+// The first of `keys` that `g` has, or null.
+template <std::size_t N>
+const char* FirstGiven(const ObjectReader& g, const char* const (&keys)[N]) {
+  for (const char* k : keys)
+    if (g.Has(k)) return k;
+  return nullptr;
+}
+
 // A girder's sections per span ("sections": an array of sections, one per span), or its one
 // section from `g` itself.
 void ReadGirderSections(ObjectReader& g, Girder* girder) {
@@ -485,9 +502,9 @@ void ReadGirderSections(ObjectReader& g, Girder* girder) {
     ReadGirderSection(g, girder);
     return;
   }
-  for (const char* key : {"web_width", "web_depth", "area", "inertia", "torsion", "offset",
-                          "shear_area", "E", "nu", "density"})
-    if (g.Has(key))
+  for (const char* key :
+       {FirstGiven(g, kDimensionKeys), FirstGiven(g, kPropertyKeys), FirstGiven(g, kMaterialKeys)})
+    if (key)
       throw ConfigError(g.Path(key),
                         "give the section in every span's entry of sections, or "
                         "one section for all spans, not both");
@@ -500,19 +517,12 @@ void ReadGirderSections(ObjectReader& g, Girder* girder) {
     one.Finish();
     girder->per_span.push_back(section);
   }
-  // The girder's own fields: its first span's (what a reader without the span sees).
-  const std::vector<Girder> list_copy = girder->per_span;
-  const double y = girder->y;
-  *girder = list_copy.front();
-  girder->y = y;
-  girder->per_span = list_copy;
 }
 
 // One girder's section and material from `g` (its y read by the caller).
 void ReadGirderSection(ObjectReader& g, Girder* girder) {
-  const bool dims = g.Has("web_width") || g.Has("web_depth");
-  const bool props = g.Has("area") || g.Has("inertia") || g.Has("torsion") || g.Has("offset") ||
-                     g.Has("shear_area");
+  const bool dims = FirstGiven(g, kDimensionKeys) != nullptr;
+  const bool props = FirstGiven(g, kPropertyKeys) != nullptr;
   if (dims && props)
     throw ConfigError(g.path(),
                       "give the web's dimensions (web_width, web_depth) or the section's "

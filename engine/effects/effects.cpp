@@ -142,31 +142,29 @@ std::vector<EffectConfig> DefaultEffects(const DeckConfig& deck, const std::vect
     label += std::to_string(c);
     return label;
   };
-  // A deck with girders: each girder's moment at every mid-span ("M:S1G1") and over every inner
-  // support ("M:P2G1") instead of the plate's strips.
-  for (int s = 1; own_girders && s <= spans; ++s)
-    for (std::size_t g = 0; g < deck.fe.girders.size(); ++g) {
-      const double y = deck.fe.girders[g].y;
-      EffectConfig* c =
-          add(EffectKind::kGirderMoment, label_of("M:S", s, 'G', static_cast<int>(g) + 1));
-      c->x = deck.LineStart(y) + SupportX(deck, s) + 0.5 * deck.spans[s - 1], c->y = y;
-    }
-  for (int j = 2; own_girders && j <= spans; ++j)
-    for (std::size_t g = 0; g < deck.fe.girders.size(); ++g) {
-      const double y = deck.fe.girders[g].y;
-      EffectConfig* c =
-          add(EffectKind::kGirderMoment, label_of("M:P", j, 'G', static_cast<int>(g) + 1));
-      c->x = deck.LineStart(y) + SupportX(deck, j), c->y = y;
-    }
-  for (int s = 1; !own_girders && s <= spans; ++s) {
-    const double mid = deck.LineStart(b / 2) + SupportX(deck, s) + 0.5 * deck.spans[s - 1];
-    for (int g = 1; g <= girders; ++g) {
-      std::string label = "M:S";
-      label += std::to_string(s);
-      label += 'G';
-      label += std::to_string(g);
-      EffectConfig* c = add(EffectKind::kStripMoment, label);
-      c->x = mid, c->y0 = (g - 1) * b / girders, c->y1 = g * b / girders;
+  if (own_girders) {
+    // A deck with girders: each girder's moment at every mid-span ("M:S1G1") and over every
+    // inner support ("M:P2G1") instead of the plate's strips.
+    const std::vector<Girder>& own = deck.fe.girders;
+    auto girder_moment = [&](std::string label, double x_at_y0, double y) {
+      EffectConfig* c = add(EffectKind::kGirderMoment, std::move(label));
+      c->x = deck.LineStart(y) + x_at_y0, c->y = y;
+    };
+    for (int s = 1; s <= spans; ++s)
+      for (std::size_t g = 0; g < own.size(); ++g)
+        girder_moment(label_of("M:S", s, 'G', static_cast<int>(g) + 1),
+                      SupportX(deck, s) + 0.5 * deck.spans[s - 1], own[g].y);
+    for (int j = 2; j <= spans; ++j)
+      for (std::size_t g = 0; g < own.size(); ++g)
+        girder_moment(label_of("M:P", j, 'G', static_cast<int>(g) + 1), SupportX(deck, j),
+                      own[g].y);
+  } else {
+    for (int s = 1; s <= spans; ++s) {
+      const double mid = deck.LineStart(b / 2) + SupportX(deck, s) + 0.5 * deck.spans[s - 1];
+      for (int g = 1; g <= girders; ++g) {
+        EffectConfig* c = add(EffectKind::kStripMoment, label_of("M:S", s, 'G', g));
+        c->x = mid, c->y0 = (g - 1) * b / girders, c->y1 = g * b / girders;
+      }
     }
   }
   for (int s = 1; s <= spans; ++s) {

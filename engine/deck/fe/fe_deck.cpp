@@ -219,21 +219,21 @@ void FeDeck::Build() {
   std::vector<int>& per_span = per_span_;
   int across = 0;
   FeMeshDivisions(config_, &per_span, &across);
-  // The node count first (in long: a hostile element size asks for more nodes than an int).
-  long columns = 0, rows = 0;
-  FeMeshSize(config_, &columns, &rows);
-  if (static_cast<double>(columns) * static_cast<double>(rows) > limits::kMaxFeNodes)
+  // The node count first (in doubles: a hostile element size asks for more nodes than an int).
+  const double nodes =
+      (1.0 + std::accumulate(per_span.begin(), per_span.end(), 0.0)) * (across + 1.0);
+  if (nodes > limits::kMaxFeNodes)
     throw ConfigError("deck.mesh.element_size",
-                      "the mesh would have " +
-                          Num(static_cast<double>(columns) * static_cast<double>(rows)) +
-                          " nodes, must be <= " + std::to_string(limits::kMaxFeNodes) +
-                          " (give a larger element_size)");
+                      "the mesh would have " + Num(nodes) + " nodes, must be <= " +
+                          std::to_string(limits::kMaxFeNodes) + " (give a larger element_size)");
   mesh_ = MakePlateMesh(config_.spans, config_.width, config_.fe.skew_deg, per_span,
                         FeMeshRows(config_));
   line_ = LineMesh(config_.spans, per_span, LineMesh::Shape::kLinear);
+  // Row types (Assemble): one on a slab's uniform rows, one per row on a girder deck's.
+  row_types_ = config_.fe.RequiredRows(config_.width).empty() ? 1 : mesh_.rows() - 1;
   // The rows' least height: a slab's uniform rows' width / across (its bits: invariant 8).
   double row_height = config_.width / across;
-  if (!config_.fe.RequiredRows(config_.width).empty())
+  if (row_types_ > 1)
     for (int j = 0; j + 1 < mesh_.rows(); ++j)
       row_height = std::min(row_height, mesh_.y[j + 1] - mesh_.y[j]);
   sections_.clear();
@@ -287,7 +287,7 @@ void FeDeck::AssembleDiaphragms() {
   diaphragms_.clear();
   const Diaphragms& dia = config_.fe.diaphragms;
   if (!dia.given()) return;
-  const double cs = 1 / std::sqrt(1 + mesh_.tan_skew * mesh_.tan_skew), sn = mesh_.tan_skew * cs;
+  const double cs = mesh_.cos_skew(), sn = mesh_.sin_skew();
   Eigen::Matrix<double, 10, 10> T = Eigen::Matrix<double, 10, 10>::Zero();
   for (int a = 0; a < 2; ++a) {
     const int o = 5 * a;
@@ -309,13 +309,9 @@ void FeDeck::AssembleDiaphragms() {
   const Girder& g = dia.section;
   for (const auto& [c, span] : columns) {
     const GirderSection sec = SectionOf(g, config_.fe.slabs[static_cast<std::size_t>(span)]);
-    const double polar = g.by_dimensions
-                             ? g.web_width * g.web_depth *
-                                   (g.web_width * g.web_width + g.web_depth * g.web_depth) / 12
-                             : sec.inertia;
     for (int j = 0; j + 1 < mesh_.rows(); ++j) {
       BeamMatrix Kb, Mb;
-      GirderMatrices((mesh_.y[j + 1] - mesh_.y[j]) / cs, sec, polar, &Kb, &Mb);
+      GirderMatrices((mesh_.y[j + 1] - mesh_.y[j]) / cs, sec, &Kb, &Mb);
       diaphragms_.push_back({c, j, T.transpose() * Kb * T, T.transpose() * Mb * T});
     }
   }
@@ -323,20 +319,11 @@ void FeDeck::AssembleDiaphragms() {
 
 void FeDeck::ColumnMembers(int c, const Eigen::MatrixXd& coef, Eigen::Ref<Eigen::VectorXd> G,
                            Eigen::Ref<Eigen::VectorXd> mass) const {
-  const int pn = per_node_;
   for (const DiaphragmElement& d : diaphragms_) {
     if (d.column != c) continue;
     const int nodes[2] = {mesh_.Node(c, d.row), mesh_.Node(c, d.row + 1)};
     for (int local = 0; local < 2; ++local)
-      for (int k = 0; k < pn; ++k) {
-        const double cf = coef(d.row + local, k);
-        if (cf == 0) continue;
-        for (int b = 0; b < 2 * pn; ++b) {
-          const int dof = pn * nodes[b / pn] + b % pn;
-          G(dof) += cf * d.K(pn * local + k, b);
-          mass(dof) += cf * d.M(pn * local + k, b);
-        }
-      }
+      NodeRows(d.K, d.M, nodes, 2, local, d.row + local, coef, G, mass);
   }
 }
 
@@ -425,7 +412,6 @@ void FeDeck::Assemble() {
   // on its corners' differences only). On a slab every row is one type, its first (invariant
   // 8: the bits of a slab's deck). The largest element eigenvalue bounds the assembled
   // problem's (the element eigenvalue theorem): the condition's numerator.
-  row_types_ = fe.RequiredRows(config_.width).empty() ? 1 : mesh_.rows() - 1;
   const int ne = 4 * pn;
   plate_K_.assign(static_cast<std::size_t>(spans * row_types_), Eigen::MatrixXd::Zero(ne, ne));
   plate_M_ = plate_K_;
@@ -469,13 +455,8 @@ void FeDeck::Assemble() {
       const int i = mesh_.support_column[static_cast<std::size_t>(k)];
       const SlabSection& slab = fe.slabs[static_cast<std::size_t>(k)];
       const Girder& g = girder.In(static_cast<std::size_t>(k));  // its section in span k
-      const GirderSection sec = SectionOf(g, slab);
-      const double polar = g.by_dimensions
-                               ? g.web_width * g.web_depth *
-                                     (g.web_width * g.web_width + g.web_depth * g.web_depth) / 12
-                               : sec.inertia;
       BeamMatrix Kb, Mb;
-      GirderMatrices(mesh_.u[i + 1] - mesh_.u[i], sec, polar, &Kb, &Mb);
+      GirderMatrices(mesh_.u[i + 1] - mesh_.u[i], SectionOf(g, slab), &Kb, &Mb);
       beam_K_.push_back(Kb), beam_M_.push_back(Mb);
       bound(Kb, Mb);
     }
@@ -488,17 +469,20 @@ void FeDeck::Assemble() {
   std::vector<Eigen::Triplet<double>> kt, mt;
   kt.reserve(static_cast<std::size_t>(mesh_.elements()) * ne * ne);
   mt.reserve(kt.capacity());
-  for (int e = 0; e < mesh_.elements(); ++e) {
-    int nodes[4];
-    mesh_.ElementNodes(e, nodes);
-    const Eigen::MatrixXd& Ke = plate_K_[static_cast<std::size_t>(PlateType(e))];
-    const Eigen::MatrixXd& Me = plate_M_[static_cast<std::size_t>(PlateType(e))];
-    for (int a = 0; a < ne; ++a)
-      for (int b = 0; b < ne; ++b) {
+  // An element's matrices over its `count` nodes (per_node() DOFs each, node by node).
+  auto scatter = [&](const int* nodes, int count, const auto& Ke, const auto& Me) {
+    for (int a = 0; a < count * pn; ++a)
+      for (int b = 0; b < count * pn; ++b) {
         const int da = pn * nodes[a / pn] + a % pn, db = pn * nodes[b / pn] + b % pn;
         kt.emplace_back(da, db, Ke(a, b));
         mt.emplace_back(da, db, Me(a, b));
       }
+  };
+  for (int e = 0; e < mesh_.elements(); ++e) {
+    int nodes[4];
+    mesh_.ElementNodes(e, nodes);
+    const std::size_t type = static_cast<std::size_t>(PlateType(e));
+    scatter(nodes, 4, plate_K_[type], plate_M_[type]);
   }
   for (std::size_t g = 0; g < girder_row_.size(); ++g)
     for (int i = 0; i < per_row; ++i) {
@@ -506,28 +490,18 @@ void FeDeck::Assemble() {
           g * static_cast<std::size_t>(spans) +
           static_cast<std::size_t>(span_of_column_[static_cast<std::size_t>(i)]);
       const int nodes[2] = {mesh_.Node(i, girder_row_[g]), mesh_.Node(i + 1, girder_row_[g])};
-      for (int a = 0; a < 2 * pn; ++a)
-        for (int b = 0; b < 2 * pn; ++b) {
-          const int da = pn * nodes[a / pn] + a % pn, db = pn * nodes[b / pn] + b % pn;
-          kt.emplace_back(da, db, beam_K_[type](a, b));
-          mt.emplace_back(da, db, beam_M_[type](a, b));
-        }
+      scatter(nodes, 2, beam_K_[type], beam_M_[type]);
     }
   for (const DiaphragmElement& d : diaphragms_) {
     const int nodes[2] = {mesh_.Node(d.column, d.row), mesh_.Node(d.column, d.row + 1)};
-    for (int a = 0; a < 2 * pn; ++a)
-      for (int b = 0; b < 2 * pn; ++b) {
-        const int da = pn * nodes[a / pn] + a % pn, db = pn * nodes[b / pn] + b % pn;
-        kt.emplace_back(da, db, d.K(a, b));
-        mt.emplace_back(da, db, d.M(a, b));
-      }
+    scatter(nodes, 2, d.K, d.M);
   }
   for (const auto& line : springs_)
     for (const auto& [d, k] : line) kt.emplace_back(d, d, k);
   {
     // A rotational bearing resists the slope normal to the support line, n = (cos, -sin) of
     // the skew (the rotation about the line).
-    const double cs = 1 / std::sqrt(1 + mesh_.tan_skew * mesh_.tan_skew), sn = mesh_.tan_skew * cs;
+    const double cs = mesh_.cos_skew(), sn = mesh_.sin_skew();
     const double n[2] = {cs, -sn};
     for (const auto& [node, k] : rotational)
       for (int a = 0; a < 2; ++a)

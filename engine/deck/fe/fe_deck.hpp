@@ -166,6 +166,11 @@ class FeDeck final : public Deck {
   // weighted by coef(row, d), as functionals of the stiffness and of the mass.
   void ColumnForces(int c, bool left, const Eigen::MatrixXd& coef, Eigen::Ref<Eigen::VectorXd> G,
                     Eigen::Ref<Eigen::VectorXd> mass) const;
+  // One element's rows of its local node `local` (on node row `row`) weighted by coef(row, DOF)
+  // into G and mass, over its `count` nodes: what ColumnForces and ColumnMembers add per node.
+  void NodeRows(const Eigen::MatrixXd& Ke, const Eigen::MatrixXd& Me, const int* nodes, int count,
+                int local, int row, const Eigen::MatrixXd& coef, Eigen::Ref<Eigen::VectorXd> G,
+                Eigen::Ref<Eigen::VectorXd> mass) const;
   // coef for ColumnForces: every row's weight times comp (per DOF, per_node() of them), times
   // sign.
   Eigen::MatrixXd Coefficients(const std::vector<double>& weights, const double* comp,

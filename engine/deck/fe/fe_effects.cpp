@@ -58,24 +58,25 @@ Eigen::MatrixXd FeDeck::Coefficients(const std::vector<double>& weights, const d
   return coef;
 }
 
+void FeDeck::NodeRows(const Eigen::MatrixXd& Ke, const Eigen::MatrixXd& Me, const int* nodes,
+                      int count, int local, int row, const Eigen::MatrixXd& coef,
+                      Eigen::Ref<Eigen::VectorXd> G, Eigen::Ref<Eigen::VectorXd> mass) const {
+  const int pn = per_node_;
+  for (int d = 0; d < pn; ++d) {
+    const double cf = coef(row, d);
+    if (cf == 0) continue;
+    for (int b = 0; b < count * pn; ++b) {
+      const int dof = pn * nodes[b / pn] + b % pn;
+      G(dof) += cf * Ke(pn * local + d, b);
+      mass(dof) += cf * Me(pn * local + d, b);
+    }
+  }
+}
+
 void FeDeck::ColumnForces(int c, bool left, const Eigen::MatrixXd& coef,
                           Eigen::Ref<Eigen::VectorXd> G, Eigen::Ref<Eigen::VectorXd> mass) const {
-  const int ic = left ? c - 1 : c, per_row = mesh_.columns() - 1, pn = per_node_;
+  const int ic = left ? c - 1 : c, per_row = mesh_.columns() - 1;
   if (ic < 0 || ic >= per_row) return;
-  // One element's rows of the nodes on the column (`on`: local node, its node row) into G and
-  // mass, over its `count` nodes.
-  auto add = [&](const Eigen::MatrixXd& Ke, const Eigen::MatrixXd& Me, const int* nodes, int count,
-                 int local, int row) {
-    for (int d = 0; d < pn; ++d) {
-      const double cf = coef(row, d);
-      if (cf == 0) continue;
-      for (int b = 0; b < count * pn; ++b) {
-        const int dof = pn * nodes[b / pn] + b % pn;
-        G(dof) += cf * Ke(pn * local + d, b);
-        mass(dof) += cf * Me(pn * local + d, b);
-      }
-    }
-  };
   // The plates' corners on the column (plate_mesh.hpp, invariant 3) and their node rows.
   const int on[2] = {left ? 1 : 0, left ? 2 : 3};
   for (int j = 0; j + 1 < mesh_.rows(); ++j) {
@@ -84,14 +85,14 @@ void FeDeck::ColumnForces(int c, bool left, const Eigen::MatrixXd& coef,
     mesh_.ElementNodes(e, nodes);
     const std::size_t type = static_cast<std::size_t>(PlateType(e));
     for (int side = 0; side < 2; ++side)
-      add(plate_K_[type], plate_M_[type], nodes, 4, on[side], j + side);
+      NodeRows(plate_K_[type], plate_M_[type], nodes, 4, on[side], j + side, coef, G, mass);
   }
   const std::size_t span = static_cast<std::size_t>(span_of_column_[static_cast<std::size_t>(ic)]);
   for (std::size_t g = 0; g < girder_row_.size(); ++g) {
     const int j = girder_row_[g];
     const int nodes[2] = {mesh_.Node(ic, j), mesh_.Node(ic + 1, j)};
     const std::size_t type = g * config_.spans.size() + span;
-    add(beam_K_[type], beam_M_[type], nodes, 2, left ? 1 : 0, j);
+    NodeRows(beam_K_[type], beam_M_[type], nodes, 2, left ? 1 : 0, j, coef, G, mass);
   }
 }
 
@@ -194,7 +195,7 @@ EffectFunctionals FeDeck::CompileEffects(const std::vector<EffectConfig>& effect
   f.G = Eigen::MatrixXd::Zero(dofs(), ne);
   f.Mass = Eigen::MatrixXd::Zero(dofs(), ne);
   const double b = config_.width;
-  const double cs = 1 / std::sqrt(1 + mesh_.tan_skew * mesh_.tan_skew), sn = mesh_.tan_skew * cs;
+  const double cs = mesh_.cos_skew(), sn = mesh_.sin_skew();
   const double w_dof[5] = {1, 0, 0, 0, 0};
   const double normal[5] = {0, cs, -sn, 0, 0};  // the unit slope normal to a (skewed) section
   const std::vector<double> whole(static_cast<std::size_t>(mesh_.rows()), 1.0);
@@ -265,11 +266,9 @@ EffectFunctionals FeDeck::CompileEffects(const std::vector<EffectConfig>& effect
           GirderMoment(g, column, 1.0, i, &f);
           break;
         }
-        const std::vector<double>& nx = line_.node_x();
-        const int left =
-            std::clamp(static_cast<int>(std::upper_bound(nx.begin(), nx.end(), u) - nx.begin()) - 1,
-                       0, static_cast<int>(nx.size()) - 2);
-        const double t = (u - nx[left]) / (nx[left + 1] - nx[left]);
+        int left = 0;
+        double t = 0;
+        line_.Locate(u, &left, &t);  // the element between columns left and left + 1
         GirderMoment(g, left, 1 - t, i, &f);
         GirderMoment(g, left + 1, t, i, &f);
         break;
@@ -312,10 +311,11 @@ EffectFunctionals FeDeck::CompileEffects(const std::vector<EffectConfig>& effect
         }
         // R = the elements' forces on the column's w DOFs on both sides, plus the wheel's load
         // on those elements' column nodes (effects.hpp).
-        ColumnForces(column, true, Coefficients(w, w_dof, 1.0), f.G.col(i), f.Mass.col(i));
-        ColumnForces(column, false, Coefficients(w, w_dof, 1.0), f.G.col(i), f.Mass.col(i));
+        const Eigen::MatrixXd coef = Coefficients(w, w_dof, 1.0);
+        ColumnForces(column, true, coef, f.G.col(i), f.Mass.col(i));
+        ColumnForces(column, false, coef, f.G.col(i), f.Mass.col(i));
         // A diaphragm on the support line rests on it too.
-        ColumnMembers(column, Coefficients(w, w_dof, 1.0), f.G.col(i), f.Mass.col(i));
+        ColumnMembers(column, coef, f.G.col(i), f.Mass.col(i));
         if (column > 0) f.loads.push_back({i, column - 1, 2, 1.0, psi_of(w)});
         if (column + 1 < mesh_.columns()) f.loads.push_back({i, column, 0, 1.0, psi_of(w)});
         break;

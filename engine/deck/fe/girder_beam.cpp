@@ -6,7 +6,7 @@ namespace {
 constexpr int kW = 0, kBx = 1, kBy = 2, kU = 3, kV = 4, kPer = 5;
 }  // namespace
 
-void GirderMatrices(double L, const GirderSection& s, double polar, BeamMatrix* K, BeamMatrix* M) {
+void GirderMatrices(double L, const GirderSection& s, BeamMatrix* K, BeamMatrix* M) {
   K->setZero();
   M->setZero();
   const double e = s.offset, dN[2] = {-1 / L, 1 / L};
@@ -37,7 +37,7 @@ void GirderMatrices(double L, const GirderSection& s, double polar, BeamMatrix* 
       *M += m * nn * (ua.transpose() * ub + va.transpose() * vb);
       (*M)(kPer * a + kW, kPer * b + kW) += m * nn;
       (*M)(kPer * a + kBx, kPer * b + kBx) += s.density * s.inertia * nn;
-      (*M)(kPer * a + kBy, kPer * b + kBy) += s.density * polar * nn;
+      (*M)(kPer * a + kBy, kPer * b + kBy) += s.density * s.polar * nn;
     }
   }
 }

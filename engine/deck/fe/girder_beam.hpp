@@ -13,8 +13,7 @@
 //                             which keeps it from locking as MITC4 does the slab)
 //   torsion    by'            GJ (St Venant)
 // Kinetic energy: rho A (w'^2 + u_c'^2 + v_c'^2) + rho I bx'^2 + rho I_p by'^2, consistent
-// (exact for the linear shapes); I_p the polar moment about the centroid (b d (b^2 + d^2) / 12 for
-// a web by its dimensions; the inertia I for one by its properties, a thin web's I_z being small).
+// (exact for the linear shapes); I_p the polar moment about the centroid (GirderSection::polar).
 // The web's bending across (in plan) is not modelled: the slab's membrane, tied to the web, is
 // stiffer across by orders of magnitude.
 #pragma once
@@ -28,7 +27,7 @@ namespace bridgemc::internal {
 using BeamMatrix = Eigen::Matrix<double, 10, 10>;
 
 // Stiffness and mass (node 0 then node 1, five DOFs each) of a girder element of length L (m)
-// with section s; `polar` the polar moment about the centroid (m^4).
-void GirderMatrices(double L, const GirderSection& s, double polar, BeamMatrix* K, BeamMatrix* M);
+// with section s.
+void GirderMatrices(double L, const GirderSection& s, BeamMatrix* K, BeamMatrix* M);
 
 }  // namespace bridgemc::internal

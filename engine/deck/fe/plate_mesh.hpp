@@ -16,6 +16,7 @@
 //  3. elements are counter-clockwise: (i, j), (i+1, j), (i+1, j+1), (i, j+1).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 namespace bridgemc::internal {
@@ -31,6 +32,9 @@ struct PlateMesh {
   int elements() const { return (columns() - 1) * (rows() - 1); }
   int Node(int i, int j) const { return j * columns() + i; }
   double X(int i, int j) const { return u[i] + y[j] * tan_skew; }
+  // The skew's cosine and sine: a support line's direction is (sin, cos), its normal (cos, -sin).
+  double cos_skew() const { return 1 / std::sqrt(1 + tan_skew * tan_skew); }
+  double sin_skew() const { return tan_skew * cos_skew(); }
   // The element holding (x, y) and its local coordinates r, s in [-1, 1]; false outside the deck.
   bool Locate(double x, double yy, int* element, double* r, double* s) const;
   // The element's four nodes (invariant 3) and their coordinates.

@@ -76,8 +76,8 @@ struct Girder {
   double area = 0.0, inertia = 0.0, torsion = 0.0, offset = 0.0, shear_area = 0.0;
   double E = 0.0, nu = -1.0, density = 0.0;  // 0 (nu -1): the slab's
   // A section of its own in every span ("sections": one per span, each a girder's section
-  // without y; empty: this one in every span). Only a girder's own list is read (not a list's
-  // entries').
+  // without y; empty: this one in every span). Given, the girder's own section fields are unused
+  // (every reader takes In(span)); a list's entries have no list of their own.
   std::vector<Girder> per_span;
   // Its section in span k (0-based).
   const Girder& In(std::size_t span) const { return per_span.empty() ? *this : per_span[span]; }
@@ -86,10 +86,13 @@ struct Girder {
 };
 
 // A girder's section as the element takes it (by dimensions: A = b d, I = b d^3 / 12, the
-// rectangle's St Venant constant, offset = slab thickness / 2 + d / 2, shear area 5/6 A), over
-// the slab `slab` of its span (whose material it takes unless it has its own).
+// rectangle's St Venant constant, offset = slab thickness / 2 + d / 2, shear area 5/6 A, polar
+// moment b d (b^2 + d^2) / 12; by properties the polar moment is the inertia, a thin web's
+// lateral moment being small), over the slab `slab` of its span (whose material it takes unless
+// it has its own).
 struct GirderSection {
   double E = 0, G = 0, area = 0, inertia = 0, torsion = 0, offset = 0, shear_area = 0;
+  double polar = 0;  // about the centroid (m^4): the twisting's rotary inertia
   double density = 0;
 };
 GirderSection SectionOf(const Girder& girder, const SlabSection& slab);
